@@ -14,7 +14,8 @@ PCDIR      = $(LIBDIR)/pkgconfig
 
 DEPS_PC   := fftw3 lapacke openblas plplot cmocka inih
 DEB_PKGS  := build-essential pkg-config libfftw3-dev liblapacke-dev libopenblas-dev \
-             libplplot-dev plplot-driver-cairo fonts-dejavu-core libcmocka-dev libinih-dev
+             libplplot-dev plplot-driver-cairo fonts-dejavu-core libcmocka-dev libinih-dev \
+             clang libclang-rt-14-dev
 
 CSTD      := -std=c11
 WARN      := -Wall -Wextra -Werror

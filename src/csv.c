@@ -36,9 +36,11 @@ int sky_csv_rewind(sky_csv_reader *r)
 
 long sky_csv_next(sky_csv_reader *r)
 {
+    if (sky_fault_hit()) { errno = ENOMEM; return -2; }
     errno = 0;
     ssize_t n = getline(&r->line, &r->cap, r->f);
-    if (n < 0) return ferror(r->f) ? -2 : -1;
+    /* getline fails with ENOMEM without setting the stream's error flag */
+    if (n < 0) return ferror(r->f) || errno == ENOMEM ? -2 : -1;
     r->lineno++;
     if (n > 0 && r->line[n - 1] == '\n') r->line[--n] = '\0';
     if (n > 0 && r->line[n - 1] == '\r') r->line[--n] = '\0';
@@ -56,11 +58,17 @@ long sky_csv_next_record(sky_csv_reader *r)
     return len;
 }
 
+int sky_csv_read_error(const sky_csv_reader *r, sky_error *err)
+{
+    if (errno == ENOMEM)
+        return sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory reading the line", r->path, r->lineno + 1);
+    return sky_fail(err, SKY_EIO, "%s:%zu: read error: %s", r->path, r->lineno + 1, strerror(errno));
+}
+
 int sky_csv_header(sky_csv_reader *r, sky_error *err)
 {
     long len = sky_csv_next_record(r);
-    if (len == -2)
-        return sky_fail(err, SKY_EIO, "%s:%zu: read error: %s", r->path, r->lineno + 1, strerror(errno));
+    if (len == -2) return sky_csv_read_error(r, err);
     if (len == -1)
         return sky_fail(err, SKY_EPARSE, "%s:%zu: %s", r->path, r->lineno ? r->lineno : 1,
                         r->lineno ? "no header row (only blank or comment lines)" : "empty file");
@@ -73,8 +81,7 @@ int sky_csv_header(sky_csv_reader *r, sky_error *err)
 int sky_csv_row(sky_csv_reader *r, char **fields, size_t width, sky_error *err)
 {
     long len = sky_csv_next_record(r);
-    if (len == -2)
-        return -sky_fail(err, SKY_EIO, "%s:%zu: read error: %s", r->path, r->lineno + 1, strerror(errno));
+    if (len == -2) return -sky_csv_read_error(r, err);
     if (len == -1) return 1;
     if (strlen(r->line) != (size_t)len)
         return -sky_fail(err, SKY_EPARSE, "%s:%zu: line contains a NUL byte", r->path, r->lineno);

@@ -13,10 +13,29 @@ int sky_fail(sky_error *err, int code, const char *fmt, ...)
 #endif
     ;
 
-/* Allocation through one door, so a test build can fail the k-th call. */
+/* Allocation through one door, so a test can fail the k-th call: every
+ * allocation the library makes itself goes through these (FFTW's aligned
+ * arrays through sky_fftw_malloc, freed with fftw_free). */
 void *sky_malloc(size_t n);
 void *sky_calloc(size_t count, size_t size);
+void *sky_realloc(void *p, size_t n);
+char *sky_strdup(const char *s);
+void *sky_fftw_malloc(size_t n);
 void sky_free(void *p);
+
+/* Fault injection (error.c), for the allocation-failure sweep in
+ * tests/test_faults.c.  sky_fault_arm(k), k >= 1: of the resource requests
+ * from then on (allocations, FFTW plans, threads, line buffers), the k-th
+ * fails; k = 0 disarms.  sky_fault_hit() is the check each such request
+ * makes first (1: fail it); it costs one relaxed atomic load when disarmed.
+ * sky_fault_count() is the number of requests since arming and
+ * sky_fault_fired() whether the failure was delivered.  In a build with
+ * -DSKY_FAULT_INJECTION the environment variable SKY_FAULT_ALLOC=k arms the
+ * hook at load time, so the program itself can be swept. */
+void sky_fault_arm(long k);
+int sky_fault_hit(void);
+long sky_fault_count(void);
+int sky_fault_fired(void);
 
 /* Gauss–Kronrod 10/21 rule on [−1, 1] (QUADPACK qk21): Kronrod nodes ±x[j]
  * (x[10] = 0) with weights wk[j]; the embedded 10-point Gauss rule uses the
@@ -54,6 +73,11 @@ int sky_csv_rewind(sky_csv_reader *r);
  * bytes (it may hold NUL bytes, so strlen(r->line) can be less), -1 at the
  * end of the file, -2 on a read error (errno tells which). */
 long sky_csv_next(sky_csv_reader *r);
+
+/* Record the error of a -2 from sky_csv_next (errno still set): SKY_ENOMEM
+ * ("PATH:LINE: out of memory reading the line") or SKY_EIO ("PATH:LINE: read
+ * error: ...").  Returns the code. */
+int sky_csv_read_error(const sky_csv_reader *r, sky_error *err);
 
 /* sky_csv_next, passing over the lines sky_csv_skipped() skips. */
 long sky_csv_next_record(sky_csv_reader *r);

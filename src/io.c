@@ -25,7 +25,7 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
     sky_atomic_file *f = sky_calloc(1, sizeof *f);
     if (!f) return sky_fail(err, SKY_ENOMEM, "out of memory opening '%s'", path);
     if (strcmp(path, "-") == 0) {
-        f->path = strdup(path);
+        f->path = sky_strdup(path);
         if (!f->path) { sky_free(f); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
         f->stream = stdout;
         *out = f;
@@ -39,7 +39,7 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
     }
     if (exists && !S_ISREG(st.st_mode)) {
         /* /dev/null, /dev/stdout, a FIFO: nothing to replace atomically, write in place */
-        f->path = strdup(path);
+        f->path = sky_strdup(path);
         f->stream = f->path ? fopen(path, "w") : NULL;
         if (!f->stream) {
             int e = errno;
@@ -57,7 +57,7 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
     }
     /* a symbolic link: replace what it points to, keep the link */
     char *real = exists ? realpath(path, NULL) : NULL;
-    f->path = real ? real : strdup(path);
+    f->path = real ? real : sky_strdup(path);
     if (!f->path) { sky_free(f); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
     /* Temporary beside the target, hidden, same directory so rename is atomic. */
     const char *slash = strrchr(f->path, '/');

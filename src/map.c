@@ -507,7 +507,7 @@ static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, con
         if (!(nn > n)) nn = P->nhi;
         if (np == cap) {
             cap *= 2;
-            panel *t = realloc(pa, cap * sizeof *pa);
+            panel *t = sky_realloc(pa, cap * sizeof *pa);
             if (!t) goto nomem;
             pa = t;
         }

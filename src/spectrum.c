@@ -440,7 +440,13 @@ static int read_spec(parser *P, FILE *f)
     char *buf = NULL;
     size_t cap = 0;
     int rc = SKY_OK;
-    while (getline(&buf, &cap, f) >= 0) {
+    for (;;) {
+        if (sky_fault_hit()) { errno = ENOMEM; rc = perr(P, P->lines + 1, SKY_ENOMEM, "out of memory reading the line"); break; }
+        errno = 0;
+        if (getline(&buf, &cap, f) < 0) {
+            if (errno == ENOMEM) rc = perr(P, P->lines + 1, SKY_ENOMEM, "out of memory reading the line");
+            break;
+        }
         P->lines++;
         char *hash = strchr(buf, '#');
         if (hash) *hash = '\0';
@@ -759,7 +765,7 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
         if ((rc = check_row(&P, r.lineno, P.n, P.m, x, y, "n"))) break;
         if (push_row(&P.n, &P.S, &P.m, &P.mcap, x, y)) rc = perr(&P, r.lineno, SKY_ENOMEM, "out of memory");
     }
-    if (!rc && len == -2) rc = perr(&P, r.lineno, SKY_EIO, "read error");
+    if (!rc && len == -2) rc = sky_csv_read_error(&r, P.err);
     sky_csv_close(&r);
     sky_free(field);
     if (!rc && !have_header) rc = perr(&P, r.lineno, SKY_EPARSE, "no header row");

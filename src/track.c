@@ -82,9 +82,9 @@ int sky_track_synthesize(const sky_spectrum *s, double gain, double nmin, double
     if (rc) return rc;
     if (ncols == 0) return SKY_OK;
     double *half = sky_malloc(N / 2 * sizeof *half);
-    fftw_complex *X = fftw_malloc((N / 2 + 1) * sizeof *X);
-    double *x = fftw_malloc(N * sizeof *x);
-    fftw_plan plan = (X && x && N <= 0x7fffffff) ? fftw_plan_dft_c2r_1d((int)N, X, x, FFTW_ESTIMATE) : NULL;
+    fftw_complex *X = sky_fftw_malloc((N / 2 + 1) * sizeof *X);
+    double *x = sky_fftw_malloc(N * sizeof *x);
+    fftw_plan plan = (X && x && N <= 0x7fffffff && !sky_fault_hit()) ? fftw_plan_dft_c2r_1d((int)N, X, x, FFTW_ESTIMATE) : NULL;
     if (!half || !X || !x || !plan) {
         sky_free(half); fftw_free(X); fftw_free(x);
         if (plan) fftw_destroy_plan(plan);

@@ -255,9 +255,9 @@ int sky_welch_plan_create(const sky_welch_config *cfg, sky_welch_plan **out, sky
     p->ramp_c = 0.5 * (dn - 1.0);
     p->ramp_inv = 12.0 / (dn * (dn * dn - 1.0));
 
-    double *in = fftw_malloc(n * sizeof *in);
-    fftw_complex *spec = fftw_malloc(p->nfreq * sizeof *spec);
-    if (in && spec) {
+    double *in = sky_fftw_malloc(n * sizeof *in);
+    fftw_complex *spec = sky_fftw_malloc(p->nfreq * sizeof *spec);
+    if (in && spec && !sky_fault_hit()) {
         planner_lock();
         p->fft = fftw_plan_dft_r2c_1d((int)n, in, spec, FFTW_ESTIMATE);
         planner_unlock();
@@ -401,7 +401,7 @@ static int workspace_alloc(const sky_welch_plan *p, workspace *ws)
     size_t r_in = page_round(n * sizeof(double)), r_spec = page_round(nf * sizeof(fftw_complex) + 1024);
     size_t r_blk = page_round(nf * sizeof(double) + 2048), r_win = page_round(n * sizeof(double) + 3072);
     memset(ws, 0, sizeof *ws);
-    ws->mem = fftw_malloc(4096 + r_in + r_spec + r_blk + r_win);
+    ws->mem = sky_fftw_malloc(4096 + r_in + r_spec + r_blk + r_win);
     if (!ws->mem) return -1;
     char *base = (char *)ws->mem + (4096 - (uintptr_t)ws->mem % 4096) % 4096;
     ws->in = (double *)(void *)base;
@@ -869,7 +869,7 @@ static int estimate_threaded(const sky_welch_plan *p, const double *x, size_t ns
     if (ok) ok = have_cnd = cnd_init(&sh.turn) == thrd_success;
     if (ok) {
         /* a thread that cannot be started leaves its share to the others */
-        for (size_t t = 1; t < nt; t++) wk[t].started = thrd_create(&wk[t].thread, work, &wk[t]) == thrd_success;
+        for (size_t t = 1; t < nt; t++) wk[t].started = !sky_fault_hit() && thrd_create(&wk[t].thread, work, &wk[t]) == thrd_success;
         work(&wk[0]);
         for (size_t t = 1; t < nt; t++)
             if (wk[t].started) thrd_join(wk[t].thread, NULL);
