@@ -133,11 +133,14 @@ run-bench: build $(BENCH_BIN)
 
 # ------------------------------------------------------------ checkers
 # The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer in
-# a separate tree; any report fails the run.
+# a separate tree; any report fails the run.  The tree is also built with
+# SKY_FAULT_INJECTION, so tests/test_faults.c sweeps the program itself
+# (SKY_FAULT_ALLOC=k) as well as the library, with LeakSanitizer watching.
 sanitize: check-deps
 	@LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp):print_suppressions=0 \
 	 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	 $(MAKE) --no-print-directory B=build-san OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
+	 $(MAKE) --no-print-directory B=build-san CFLAGS=-DSKY_FAULT_INJECTION \
+	  OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
 	  LDFLAGS_EXTRA="-fsanitize=address,undefined" SKIP_INSTALL_TEST=1 run-tests
 
 valgrind: check-deps

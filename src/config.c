@@ -18,6 +18,9 @@ static int handler(void *user, const char *section, const char *name, const char
 {
     ctx *c = user;
     sky_error e;
+    /* inih goes on after a handler error and returns the first error's line:
+     * keep the first error's message with it (later lines are not looked at) */
+    if (c->failed) return 0;
     if (section[0] && strcmp(section, "cabin") != 0 && strcmp(section, "skytrain") != 0) {
         sky_fail(c->err, SKY_EPARSE, "unknown section [%s] (use [cabin] or none)", section);
         c->failed = 1;

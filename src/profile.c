@@ -63,29 +63,6 @@ static unit name_unit(char *name, char *base, size_t basecap)
     return UNIT_NONE;
 }
 
-/* Growable row-major table of values. */
-typedef struct table {
-    double *v;
-    size_t rows, cap;   /* rows stored, rows with room */
-    size_t width;
-} table;
-
-static int table_row(table *t, double **row)
-{
-    if (t->rows == t->cap) {
-        size_t cap = t->cap ? 2 * t->cap : 256;
-        if (cap > SIZE_MAX / sizeof(double) / t->width) return -1;
-        double *v = sky_malloc(cap * t->width * sizeof *v);
-        if (!v) return -1;
-        if (t->rows) memcpy(v, t->v, t->rows * t->width * sizeof *v);
-        sky_free(t->v);
-        t->v = v;
-        t->cap = cap;
-    }
-    *row = t->v + t->rows++ * t->width;
-    return 0;
-}
-
 void sky_profile_destroy(sky_profile *p)
 {
     if (!p) return;
@@ -104,162 +81,234 @@ int sky_profile_column(const sky_profile *p, const char *name)
     return -1;
 }
 
-static char *dup_string(const char *s)
+/* ------------------------------------------------------------ streaming */
+struct sky_profile_reader {
+    sky_csv_reader r;
+    char *path;           /* owned copy, r.path points here               */
+    size_t width;         /* fields per row: distance + ncols             */
+    char **names;         /* ncols names without their unit               */
+    char **fields;        /* width split fields of the current row        */
+    double *scale;        /* per field: 1 (m) or 1000 (mm, a divisor)     */
+    size_t n;             /* rows read                                    */
+    double first, prev, step;
+    size_t last_row_line;
+    int at_end;
+};
+
+void sky_profile_close(sky_profile_reader *pr)
 {
-    size_t n = strlen(s) + 1;
-    char *d = sky_malloc(n);
-    if (d) memcpy(d, s, n);
-    return d;
+    if (!pr) return;
+    if (pr->names)
+        for (size_t c = 0; c + 1 < pr->width; c++) sky_free(pr->names[c]);
+    sky_free(pr->names);
+    sky_free(pr->fields);
+    sky_free(pr->scale);
+    sky_csv_close(&pr->r);
+    sky_free(pr->path);
+    sky_free(pr);
 }
 
-int sky_profile_read(const char *path, sky_profile **out, sky_error *err)
+size_t sky_profile_reader_ncols(const sky_profile_reader *pr) { return pr->width - 1; }
+const char *sky_profile_reader_name(const sky_profile_reader *pr, size_t c)
 {
-    if (!out) return sky_fail(err, SKY_EINVAL, "no place for the profile");
+    return c + 1 < pr->width ? pr->names[c] : NULL;
+}
+
+void sky_profile_reader_step(const sky_profile_reader *pr, double *x0, double *dx, size_t *n)
+{
+    if (x0) *x0 = pr->n ? pr->first : 0.0;
+    if (dx) *dx = pr->n >= 2 ? (pr->prev - pr->first) / (double)(pr->n - 1) : 0.0;
+    if (n) *n = pr->n;
+}
+
+int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err)
+{
+    if (!out) return sky_fail(err, SKY_EINVAL, "no place for the profile reader");
     *out = NULL;
     if (!path) return sky_fail(err, SKY_EINVAL, "no profile file name");
-    sky_csv_reader r;
-    if (sky_csv_open(&r, path)) return sky_fail(err, SKY_EIO, "%s: cannot open: %s", path, strerror(errno));
-
+    sky_profile_reader *pr = sky_calloc(1, sizeof *pr);
+    if (!pr) return sky_fail(err, SKY_ENOMEM, "%s: out of memory", path);
+    if (!(pr->path = sky_strdup(path))) { sky_free(pr); return sky_fail(err, SKY_ENOMEM, "%s: out of memory", path); }
     int rc = SKY_OK;
-    sky_profile *p = NULL;
-    char **fields = NULL;
-    double *scale = NULL;   /* per column (distance first): 1 or 1000 (divisor) */
-    table t = {NULL, 0, 0, 0};
-    size_t width = 0;
-
-    /* header */
-    if ((rc = sky_csv_header(&r, err))) goto done;
-    width = sky_csv_count_fields(r.line);
-    p = sky_calloc(1, sizeof *p);
-    fields = sky_malloc(width * sizeof *fields);
-    scale = sky_malloc(width * sizeof *scale);
-    if (!p || !fields || !scale) goto nomem;
-    sky_csv_split(r.line, fields, width);
+    if (sky_csv_open(&pr->r, pr->path)) {
+        rc = sky_fail(err, SKY_EIO, "%s: cannot open: %s", path, strerror(errno));
+        goto fail;
+    }
+    sky_csv_reader *r = &pr->r;
+    if ((rc = sky_csv_header(r, err))) goto fail;
+    size_t width = sky_csv_count_fields(r->line);
+    pr->fields = sky_malloc(width * sizeof *pr->fields);
+    pr->scale = sky_malloc(width * sizeof *pr->scale);
+    if (!pr->fields || !pr->scale) goto nomem;
+    sky_csv_split(r->line, pr->fields, width);
     if (width < 2) {
         rc = sky_fail(err, SKY_EPARSE, "%s:%zu: header '%.60s' has no signal column "
-                      "(need distance, then signal columns, separated by commas)", path, r.lineno, fields[0]);
-        goto done;
+                      "(need distance, then signal columns, separated by commas)", path, r->lineno, pr->fields[0]);
+        goto fail;
     }
-    p->ncols = width - 1;
-    p->names = sky_calloc(p->ncols, sizeof *p->names);
-    if (!p->names) goto nomem;
+    pr->names = sky_calloc(width - 1, sizeof *pr->names);
+    if (!pr->names) goto nomem;
+    pr->width = width;
     for (size_t c = 0; c < width; c++) {
-        char *name = sky_csv_unquote(fields[c]);
+        char *name = sky_csv_unquote(pr->fields[c]);
         char base[256];
         unit u = name_unit(name, base, sizeof base);
         if (c == 0) {                       /* distance: m unless it says mm */
-            scale[0] = u == UNIT_MM ? 1000.0 : 1.0;
+            pr->scale[0] = u == UNIT_MM ? 1000.0 : 1.0;
             continue;
         }
         if (u == UNIT_NONE) {
             rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu '%.60s' has no unit "
-                          "(end the name in _m or _mm, or add [m], [mm], (m) or (mm))", path, r.lineno, c + 1, name);
-            goto done;
+                          "(end the name in _m or _mm, or add [m], [mm], (m) or (mm))", path, r->lineno, c + 1, name);
+            goto fail;
         }
         if (base[0] == '\0') {
-            rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu '%.60s' has a unit but no name", path, r.lineno,
+            rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu '%.60s' has a unit but no name", path, r->lineno,
                           c + 1, name);
-            goto done;
+            goto fail;
         }
         for (size_t d = 0; d + 1 < c; d++)
-            if (strcmp(p->names[d], base) == 0) {
+            if (strcmp(pr->names[d], base) == 0) {
                 rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column name '%.60s' appears twice (columns %zu and %zu)",
-                              path, r.lineno, base, d + 2, c + 1);
-                goto done;
+                              path, r->lineno, base, d + 2, c + 1);
+                goto fail;
             }
-        scale[c] = u == UNIT_MM ? 1000.0 : 1.0;
-        if (!(p->names[c - 1] = dup_string(base))) goto nomem;
+        pr->scale[c] = u == UNIT_MM ? 1000.0 : 1.0;
+        if (!(pr->names[c - 1] = sky_strdup(base))) goto nomem;
     }
+    *out = pr;
+    return SKY_OK;
+nomem:
+    rc = sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory", path, pr->r.lineno);
+fail:
+    sky_profile_close(pr);
+    return rc;
+}
 
-    /* rows */
-    t.width = width;
-    double first = 0, prev = 0, step = 0;
-    size_t last_row_line = 0;
+/* Parse the split row in pr->fields into row[0..width) (in m) and check
+ * the distance against the rows before. */
+static int parse_row(sky_profile_reader *pr, double *row, sky_error *err)
+{
+    const char *path = pr->path;
+    size_t line = pr->r.lineno;
+    for (size_t c = 0; c < pr->width; c++) {
+        double v;
+        int bad = sky_csv_number(pr->fields[c], &v);
+        const char *col = c == 0 ? "distance" : pr->names[c - 1];
+        if (bad == SKY_CSV_NOT_NUMBER)
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu (%s): '%.40s' is not a number", path, line, c + 1,
+                            col, pr->fields[c]);
+        if (bad == SKY_CSV_NOT_FINITE)
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu (%s): '%.40s' is not finite", path, line, c + 1,
+                            col, pr->fields[c]);
+        if (bad == SKY_CSV_OVERFLOW)
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu (%s): '%.40s' overflows a double", path, line,
+                            c + 1, col, pr->fields[c]);
+        row[c] = pr->scale[c] == 1.0 ? v : v / pr->scale[c];
+    }
+    double x = row[0];
+    if (pr->n == 0) {
+        pr->first = x;
+    } else {
+        double prev = pr->prev;
+        if (x == prev)
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: distance %.15g m repeats the previous row's", path, line, x);
+        if (x < prev)
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: distance decreases (%.15g m after %.15g m)", path, line, x,
+                            prev);
+        double d = x - prev;
+        if (pr->n == 1) {
+            pr->step = d;
+        } else if (fabs(d - pr->step) > STEP_RTOL * pr->step) {
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: non-uniform spacing: step %.12g m differs from the first "
+                            "step %.12g m by %.3g of it (more than %g)", path, line, d, pr->step,
+                            fabs(d - pr->step) / pr->step, STEP_RTOL);
+        }
+    }
+    pr->prev = x;
+    pr->last_row_line = line;
+    pr->n++;
+    return SKY_OK;
+}
+
+int sky_profile_next(sky_profile_reader *pr, double *const *cols, size_t max, size_t *got, sky_error *err)
+{
+    *got = 0;
+    if (pr->at_end) return SKY_OK;
+    double stack[16], *row = pr->width <= 16 ? stack : sky_malloc(pr->width * sizeof *row);
+    if (!row) return sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory", pr->path, pr->r.lineno);
+    int rc = SKY_OK;
+    size_t k = 0;
+    while (k < max) {
+        int st = sky_csv_row(&pr->r, pr->fields, pr->width, err);
+        if (st < 0) { rc = -st; break; }
+        if (st == 1) {
+            pr->at_end = 1;
+            if (pr->n == 0)
+                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: header only: no data rows", pr->path, pr->r.header_line);
+            else if (pr->n < 2)
+                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: only one data row; need at least 2 to define the step",
+                              pr->path, pr->last_row_line);
+            break;
+        }
+        if ((rc = parse_row(pr, row, err))) break;
+        for (size_t c = 0; c + 1 < pr->width; c++) cols[c][k] = row[c + 1];
+        k++;
+    }
+    if (row != stack) sky_free(row);
+    if (rc) pr->at_end = 1;   /* the first error is the only one */
+    *got = rc ? 0 : k;
+    return rc;
+}
+
+/* ------------------------------------------------------------ whole file */
+int sky_profile_read(const char *path, sky_profile **out, sky_error *err)
+{
+    if (!out) return sky_fail(err, SKY_EINVAL, "no place for the profile");
+    *out = NULL;
+    sky_profile_reader *pr;
+    int rc = sky_profile_open(path, &pr, err);
+    if (rc) return rc;
+    size_t nc = sky_profile_reader_ncols(pr), cap = 0, n = 0;
+    double *data = NULL;   /* nc columns of cap rows: data[c*cap + k] */
+    double **cols = NULL;
+    sky_profile *p = sky_calloc(1, sizeof *p);
+    if (!p || !(cols = sky_malloc(nc * sizeof *cols)) || !(p->names = sky_calloc(nc, sizeof *p->names))) goto nomem;
+    p->ncols = nc;
+    for (size_t c = 0; c < nc; c++)
+        if (!(p->names[c] = sky_strdup(pr->names[c]))) goto nomem;
     for (;;) {
-        int st = sky_csv_row(&r, fields, width, err);
-        if (st < 0) { rc = -st; goto done; }
-        if (st == 1) break;
-        double *row;
-        if (table_row(&t, &row)) goto nomem;
-        for (size_t c = 0; c < width; c++) {
-            double v;
-            int bad = sky_csv_number(fields[c], &v);
-            const char *col = c == 0 ? "distance" : p->names[c - 1];
-            if (bad == SKY_CSV_NOT_NUMBER) {
-                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu (%s): '%.40s' is not a number", path, r.lineno,
-                              c + 1, col, fields[c]);
-                goto done;
-            }
-            if (bad == SKY_CSV_NOT_FINITE) {
-                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu (%s): '%.40s' is not finite", path, r.lineno,
-                              c + 1, col, fields[c]);
-                goto done;
-            }
-            if (bad == SKY_CSV_OVERFLOW) {
-                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu (%s): '%.40s' overflows a double", path,
-                              r.lineno, c + 1, col, fields[c]);
-                goto done;
-            }
-            row[c] = scale[c] == 1.0 ? v : v / scale[c];
+        if (n == cap) {   /* grow: a new block with every column copied over */
+            size_t ncap = cap ? 2 * cap : 1024;
+            if (ncap > SIZE_MAX / sizeof(double) / nc) goto nomem;
+            double *grown = sky_malloc(ncap * nc * sizeof *grown);
+            if (!grown) goto nomem;
+            for (size_t c = 0; c < nc && n; c++) memcpy(grown + c * ncap, data + c * cap, n * sizeof *grown);
+            sky_free(data);
+            data = grown;
+            cap = ncap;
         }
-        double x = row[0];
-        size_t k = t.rows - 1;
-        if (k == 0) {
-            first = x;
-        } else {
-            if (x == prev) {
-                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: distance %.15g m repeats the previous row's", path,
-                              r.lineno, x);
-                goto done;
-            }
-            if (x < prev) {
-                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: distance decreases (%.15g m after %.15g m)", path,
-                              r.lineno, x, prev);
-                goto done;
-            }
-            double d = x - prev;
-            if (k == 1) {
-                step = d;
-            } else if (fabs(d - step) > STEP_RTOL * step) {
-                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: non-uniform spacing: step %.12g m differs from the first "
-                              "step %.12g m by %.3g of it (more than %g)", path, r.lineno, d, step,
-                              fabs(d - step) / step, STEP_RTOL);
-                goto done;
-            }
-        }
-        prev = x;
-        last_row_line = r.lineno;
+        for (size_t c = 0; c < nc; c++) cols[c] = data + c * cap + n;
+        size_t got;
+        if ((rc = sky_profile_next(pr, cols, cap - n, &got, err))) goto done;
+        if (got == 0) break;
+        n += got;
     }
-    if (t.rows == 0) {
-        rc = sky_fail(err, SKY_EPARSE, "%s:%zu: header only: no data rows", path, r.header_line);
-        goto done;
-    }
-    if (t.rows < 2) {
-        rc = sky_fail(err, SKY_EPARSE, "%s:%zu: only one data row; need at least 2 to define the step", path,
-                      last_row_line);
-        goto done;
-    }
-
-    /* column-major copy of the signal columns */
-    p->n = t.rows;
-    p->x0 = first;
-    p->dx = (prev - first) / (double)(t.rows - 1);
-    if (p->ncols > SIZE_MAX / sizeof(double) / p->n) goto nomem;
-    p->data = sky_malloc(p->ncols * p->n * sizeof *p->data);
-    if (!p->data) goto nomem;
-    for (size_t c = 0; c < p->ncols; c++)
-        for (size_t k = 0; k < p->n; k++) p->data[c * p->n + k] = t.v[k * width + c + 1];
+    /* pack the columns (c·n <= c·cap, so moving forward in order is safe) */
+    for (size_t c = 1; c < nc; c++) memmove(data + c * n, data + c * cap, n * sizeof *data);
+    p->n = n;
+    sky_profile_reader_step(pr, &p->x0, &p->dx, NULL);
+    p->data = data;
+    data = NULL;
     *out = p;
     p = NULL;
     goto done;
-
 nomem:
-    rc = sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory", path, r.lineno);
+    rc = sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory", path, pr->r.lineno);
 done:
     sky_profile_destroy(p);
-    sky_free(fields);
-    sky_free(scale);
-    sky_free(t.v);
-    sky_csv_close(&r);
+    sky_free(data);
+    sky_free(cols);
+    sky_profile_close(pr);
     return rc;
 }

@@ -1,3 +1,4 @@
+#include <float.h>
 #include <math.h>
 #include <string.h>
 #include "internal.h"
@@ -76,13 +77,50 @@ int sky_response_init(sky_response *r, const sky_derived *d, sky_input in, sky_o
     return SKY_OK;
 }
 
+/* The cases the fast formula cannot take: |den|² not a normal number (an
+ * exact pole, or so close to one that it under- or overflows), or a
+ * non-finite ω. */
+static double complex eval_careful(const sky_response *r, double omega, double w2, double dr, double di,
+                                   double nr, double ni)
+{
+    if (isnan(omega)) return CMPLX(NAN, NAN);
+    double g = r->acc ? -w2 : 1.0;
+    if (dr == 0.0 && di == 0.0) {
+        /* An exact pole: D = 0 (c1 = 0, so n1 = 0 too) and ω² = ω0².  If the
+         * numerator vanishes there as well, H = g (n0 + n2 ω²)/(ω0² − ω²) with
+         * n0 = −n2 ω0² is −n2 g for every ω: the singularity is removable
+         * (b = 0 with input β: H ≡ 0; J_C/J_B = 1 to working precision:
+         * y_c/y ≡ 1).  Otherwise the undamped resonance: +∞. */
+        if (nr == 0.0 && ni == 0.0) return CMPLX(-r->n2 * g + 0.0, 0.0);
+        return CMPLX(INFINITY, 0.0);
+    }
+    if (isinf(omega)) {
+        /* ω → ∞: H → g·(n2 ω² + j n1 ω)/(−ω²) */
+        if (!r->acc) return CMPLX(-r->n2 + 0.0, 0.0);
+        return CMPLX(r->n2 == 0.0 ? 0.0 : copysign(INFINITY, r->n2), r->n1 == 0.0 ? 0.0 : -INFINITY);
+    }
+    /* Smith's complex division, scaled so that nothing under- or overflows
+     * before the result itself does. */
+    double qr, qi;
+    if (fabs(dr) >= fabs(di)) {
+        double t = di / dr, den = dr + di * t;
+        qr = (nr + ni * t) / den;
+        qi = (ni - nr * t) / den;
+    } else {
+        double t = dr / di, den = dr * t + di;
+        qr = (nr * t + ni) / den;
+        qi = (ni * t - nr) / den;
+    }
+    return CMPLX(qr * g, qi * g);
+}
+
 double complex sky_response_eval(const sky_response *r, double omega)
 {
     double w2 = omega * omega;
     double dr = r->w0sq - w2, di = r->c1 * omega;
     double nr = r->n0 + r->n2 * w2, ni = r->n1 * omega;
     double den2 = dr * dr + di * di;
-    if (den2 == 0.0) return CMPLX(INFINITY, 0.0);
+    if (!(den2 >= DBL_MIN && den2 <= DBL_MAX)) return eval_careful(r, omega, w2, dr, di, nr, ni);
     double g = r->acc ? -w2 : 1.0;
     double s = g / den2;
     return CMPLX((nr * dr + ni * di) * s, (ni * dr - nr * di) * s);

@@ -544,6 +544,7 @@ static int build(parser *P, sky_spectrum *s)
 {
     const entry *ename, *equant, *eform, *evar, *eside, *eunit, *esrc;
     int rc;
+    if (P->lines == 0) return perr(P, 1, SKY_EPARSE, "empty file");   /* no line 0 to name */
     if ((rc = need(P, "formula", &eform))) return rc;
     int fam = family_parse(eform->value);
     if (fam < 0)
@@ -768,7 +769,9 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
     if (!rc && len == -2) rc = sky_csv_read_error(&r, P.err);
     sky_csv_close(&r);
     sky_free(field);
-    if (!rc && !have_header) rc = perr(&P, r.lineno, SKY_EPARSE, "no header row");
+    if (!rc && !have_header)   /* an empty file has no line 0: name line 1, as csv.c does */
+        rc = perr(&P, r.lineno ? r.lineno : 1, SKY_EPARSE, "%s",
+                  r.lineno ? "no header row (only blank or comment lines)" : "empty file");
     if (!rc && P.m < 2) rc = perr(&P, r.lineno, SKY_EPARSE, "table needs at least 2 rows (has %zu)", P.m);
     if (!rc) {
         s->family = F_TABLE;

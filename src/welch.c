@@ -131,6 +131,7 @@ struct sky_welch_plan {
     size_t nfreq;      /* nperseg/2 + 1 */
     size_t step;       /* nperseg - noverlap */
     double *win;       /* periodic window, nperseg */
+    double wsq;        /* Σ w² */
     double scale;      /* 1 / (fs Σ w²) */
     double ramp_c;     /* (nperseg − 1)/2: centre of the linear-detrend ramp */
     double ramp_inv;   /* 1 / Σ (i − ramp_c)² */
@@ -247,7 +248,8 @@ int sky_welch_plan_create(const sky_welch_config *cfg, sky_welch_plan **out, sky
     }
     make_window(cfg->window, n, p->win);
     for (size_t i = 0; i < n; i++) sq[i] = p->win[i] * p->win[i];
-    p->scale = 1.0 / (cfg->fs * pairwise_sum(sq, n));
+    p->wsq = pairwise_sum(sq, n);
+    p->scale = 1.0 / (cfg->fs * p->wsq);
     sky_free(sq);
     /* Σ (i − c)² for i = 0..n−1, c = (n−1)/2, is (n³ − n)/12; computed in
      * doubles it is exact up to n ≈ 2^17 and correct to ε beyond. */
@@ -285,6 +287,14 @@ void sky_welch_plan_destroy(sky_welch_plan *p)
 }
 
 size_t sky_welch_nfreq(const sky_welch_plan *p) { return p ? p->nfreq : 0; }
+
+int sky_welch_plan_set_fs(sky_welch_plan *p, double fs, sky_error *err)
+{
+    if (!(fs > 0.0) || !isfinite(fs)) return sky_fail(err, SKY_EINVAL, "fs must be finite and > 0 (got %g)", fs);
+    p->cfg.fs = fs;
+    p->scale = 1.0 / (fs * p->wsq);   /* as sky_welch_plan_create computes it */
+    return SKY_OK;
+}
 
 void sky_welch_freqs(const sky_welch_plan *p, double *freq)
 {

@@ -25,8 +25,28 @@ typedef struct sky_profile {
     double *data;        /* ncols × n, column-major: data[c*n + k] [m] */
 } sky_profile;
 
-/* Read a whole profile.  SKY_EIO, SKY_EPARSE ("FILE:LINE: what"). */
+/* Read a whole profile.  SKY_EIO, SKY_EPARSE ("FILE:LINE: what"),
+ * SKY_ENOMEM.  Memory: the columns themselves (ncols × n doubles) while
+ * growing by doubling, so up to 1.5× that at the peak. */
 int sky_profile_read(const char *path, sky_profile **out, sky_error *err);
+
+/* Streaming: a profile of any length in blocks, memory independent of its
+ * length (a file, a FIFO or /dev/stdin).  open reads and checks the header;
+ * each next call reads up to max more rows, the signal columns in m into
+ * cols[c][0..*got), with every check sky_profile_read makes as it goes.
+ * *got = 0 means the end, where fewer than two rows in all is an error
+ * ("header only: no data rows", "only one data row").  After an error the
+ * reader only reports the end.  The same messages as sky_profile_read. */
+typedef struct sky_profile_reader sky_profile_reader;
+int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err);
+size_t sky_profile_reader_ncols(const sky_profile_reader *r);
+/* Name of signal column c (without its unit), NULL if c is out of range. */
+const char *sky_profile_reader_name(const sky_profile_reader *r, size_t c);
+int sky_profile_next(sky_profile_reader *r, double *const *cols, size_t max, size_t *got, sky_error *err);
+/* So far: first distance x0 [m], step dx = (x_last − x0)/(n − 1) [m] (0
+ * before two rows) and rows n; any pointer may be NULL. */
+void sky_profile_reader_step(const sky_profile_reader *r, double *x0, double *dx, size_t *n);
+void sky_profile_close(sky_profile_reader *r);    /* NULL is a no-op */
 void sky_profile_destroy(sky_profile *p);          /* NULL is a no-op */
 /* Index of the column with that name (as stored in names), or -1. */
 int sky_profile_column(const sky_profile *p, const char *name);

@@ -46,6 +46,12 @@ typedef struct sky_welch_plan sky_welch_plan;
 /* SKY_EINVAL naming the bad field; SKY_ENOMEM. */
 int sky_welch_plan_create(const sky_welch_config *cfg, sky_welch_plan **out, sky_error *err);
 void sky_welch_plan_destroy(sky_welch_plan *p);    /* NULL is a no-op */
+/* Change fs, which only sky_welch_result and sky_welch_freqs use, so it
+ * may be set after the samples were pushed (a streamed profile's step is
+ * known only at its end); the result is the same bit for bit as with a plan
+ * made with that fs.  Not while estimators of the plan are in a result call.
+ * SKY_EINVAL unless fs is finite and > 0. */
+int sky_welch_plan_set_fs(sky_welch_plan *p, double fs, sky_error *err);
 /* nperseg/2 + 1 one-sided frequencies; freq[k] = k fs / nperseg. */
 size_t sky_welch_nfreq(const sky_welch_plan *p);
 void sky_welch_freqs(const sky_welch_plan *p, double *freq);

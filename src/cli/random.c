@@ -117,12 +117,19 @@ int welch_option(const cli *c, int opt, const char *arg, welch_opts *w)
     return -1;
 }
 
+/* A profile that cannot be opened or parsed is an input error (2); only
+ * running out of memory is a runtime failure (1). */
+static int profile_error(const cli *c, const sky_error *e)
+{
+    return cli_error(c, e->code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s", e->msg);
+}
+
 /* Read a profile and report errors. */
 static int read_profile(const cli *c, const char *path, sky_profile **prof)
 {
     sky_error e;
     sky_error_clear(&e);
-    if (sky_profile_read(path, prof, &e)) return cli_error(c, EXIT_USAGE, "%s", e.msg);
+    if (sky_profile_read(path, prof, &e)) return profile_error(c, &e);
     return 0;
 }
 
@@ -151,6 +158,76 @@ static int welch_column(const cli *c, const welch_opts *w, const double *x, size
     sky_welch_destroy(est);
     sky_welch_plan_destroy(plan);
     if (rc) { free(*freq); free(*psd); *freq = *psd = NULL; }
+    return rc;
+}
+
+/* Welch PSD of every column of a profile file, streamed in blocks: memory
+ * O(columns × (block + nperseg)) whatever the length.  The plan starts with
+ * fs = 1 and gets fs = 1/dx at the end, when the step is known.  On success
+ * *prof is the (finished) reader for the column names, psd[ncols][nf] and
+ * freq[nf] malloc'd. */
+static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky_profile_reader **prof,
+                        double **freq, double ***psd, size_t *nf)
+{
+    enum { BLOCK = 65536 };
+    sky_welch_config cfg = w->cfg;
+    cfg.fs = 1.0;
+    if (!w->have_noverlap) cfg.noverlap = cfg.nperseg / 2;
+    sky_error e;
+    sky_error_clear(&e);
+    sky_welch_plan *plan = NULL;
+    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_error(c, EXIT_USAGE, "%s", e.msg);
+    if (sky_profile_open(path, prof, &e)) {
+        sky_welch_plan_destroy(plan);
+        return profile_error(c, &e);
+    }
+    size_t nc = sky_profile_reader_ncols(*prof), n = 0;
+    *nf = sky_welch_nfreq(plan);
+    sky_welch **est = calloc(nc, sizeof *est);
+    double **col = calloc(nc, sizeof *col), *buf = malloc(nc * (size_t)BLOCK * sizeof *buf);
+    *psd = calloc(nc, sizeof **psd);
+    *freq = malloc(*nf * sizeof **freq);
+    int rc = 0;
+    if (!est || !col || !buf || !*psd || !*freq) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
+    for (size_t j = 0; j < nc; j++) {
+        col[j] = buf + j * (size_t)BLOCK;
+        if (sky_welch_create(plan, &est[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
+    }
+    for (size_t got;;) {
+        if (sky_profile_next(*prof, col, BLOCK, &got, &e)) { rc = profile_error(c, &e); goto out; }
+        if (got == 0) break;
+        for (size_t j = 0; j < nc; j++)
+            if (sky_welch_push(est[j], col[j], got, &e)) { rc = cli_lib_error(c, &e); goto out; }
+        n += got;
+    }
+    double dx;
+    sky_profile_reader_step(*prof, NULL, &dx, NULL);
+    if (n < cfg.nperseg) {
+        rc = cli_error(c, EXIT_USAGE, "%s: %zu samples, fewer than one segment (--nperseg %zu)", path, n,
+                       cfg.nperseg);
+        goto out;
+    }
+    if (sky_welch_plan_set_fs(plan, 1.0 / dx, &e)) { rc = cli_lib_error(c, &e); goto out; }
+    sky_welch_freqs(plan, *freq);
+    for (size_t j = 0; j < nc; j++) {
+        if (!((*psd)[j] = malloc(*nf * sizeof ***psd))) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
+        if (sky_welch_result(est[j], (*psd)[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
+    }
+out:
+    for (size_t j = 0; est && j < nc; j++) sky_welch_destroy(est[j]);
+    free(est);
+    free(col);
+    free(buf);
+    sky_welch_plan_destroy(plan);
+    if (rc) {
+        for (size_t j = 0; *psd && j < nc; j++) free((*psd)[j]);
+        free(*psd);
+        free(*freq);
+        *psd = NULL;
+        *freq = NULL;
+        sky_profile_close(*prof);
+        *prof = NULL;
+    }
     return rc;
 }
 
@@ -330,21 +407,16 @@ int cmd_psd(int argc, char **argv)
     if (optind >= argc) return cli_error(&c, EXIT_USAGE, "needs a PROFILE.csv (see skytrain psd --help)");
     const char *path = argv[optind++];
     if ((rc = cli_finish(&c, argc, argv))) return rc;
-    sky_profile *prof;
-    if ((rc = read_profile(&c, path, &prof))) return rc;
-    size_t nf = 0, nc = prof->ncols;
-    double *freq = NULL, **psd = calloc(nc, sizeof *psd);
-    if (!psd) { sky_profile_destroy(prof); return cli_error(&c, EXIT_RUNTIME, "out of memory"); }
-    for (size_t j = 0; j < nc && !rc; j++) {
-        double *fj;
-        rc = welch_column(&c, &w, prof->data + j * prof->n, prof->n, 1.0 / prof->dx, &fj, &psd[j], &nf);
-        if (!rc) { free(freq); freq = fj; }
-    }
+    sky_profile_reader *prof = NULL;
+    size_t nf = 0, nc = 0;
+    double *freq = NULL, **psd = NULL;
+    if ((rc = welch_stream(&c, &w, path, &prof, &freq, &psd, &nf))) return rc;
+    nc = sky_profile_reader_ncols(prof);
     sky_atomic_file *f;
     if (!rc && !(rc = cli_open_output(&c, &f))) {
         FILE *o = sky_atomic_stream(f);
         fputs("n_cpm", o);
-        for (size_t j = 0; j < nc; j++) fprintf(o, ",%s_psd", prof->names[j]);
+        for (size_t j = 0; j < nc; j++) fprintf(o, ",%s_psd", sky_profile_reader_name(prof, j));
         fputc('\n', o);
         for (size_t k = 0; k < nf; k++) {
             cli_csv_num(o, freq[k]);
@@ -356,7 +428,8 @@ int cmd_psd(int argc, char **argv)
     if (!rc && c.plot) {
         sky_plot_series ser[8];
         size_t ns = nc < 8 ? nc : 8;
-        for (size_t j = 0; j < ns; j++) ser[j] = (sky_plot_series){freq + 1, psd[j] + 1, nf - 1, prof->names[j]};
+        for (size_t j = 0; j < ns; j++)
+            ser[j] = (sky_plot_series){freq + 1, psd[j] + 1, nf - 1, sky_profile_reader_name(prof, j)};
         sky_plot_panel pan = {"spatial frequency n [cycles/m]", "one-sided PSD [m²/(cycle/m)]",
                               "Welch estimate of the profile PSD", 1, 1, NAN, NAN, NAN, NAN, ser, ns, 0, 0};
         rc = cli_plot(&c, c.plot, &pan, 1);
@@ -364,7 +437,7 @@ int cmd_psd(int argc, char **argv)
     for (size_t j = 0; j < nc; j++) free(psd[j]);
     free(psd);
     free(freq);
-    sky_profile_destroy(prof);
+    sky_profile_close(prof);
     return rc;
 }
 

@@ -1,0 +1,10 @@
+name = c
+quantity = alignment
+formula = sncf
+variable = cycle/m
+sided = one
+unit = cm
+A = 2 * 3e-3 cm²/(cycles/m)
+n0 = 0.05 cycle/m
+band = 2:50 m
+source = s # comment

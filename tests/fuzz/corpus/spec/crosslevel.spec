@@ -1,0 +1,13 @@
+name=cl
+quantity=crosslevel
+formula=ore-crosslevel
+variable=rad/m
+sided=one
+unit=m
+A_v=1e-6 m^2 rad/m
+b_r=0.75 m
+Omega_c=0.8 rad/m
+Omega_r=0.02 rad/m
+Omega_s=0.4 rad/m
+band=1:80
+source=s

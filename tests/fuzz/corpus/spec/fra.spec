@@ -1,0 +1,11 @@
+name=f
+quantity=vertical
+formula=fra-vertical
+variable=rad/m
+sided=one
+unit=m
+k=0.25
+A_v=1e-7 mÂ·mÂ·rad/m
+Omega_c=0.82 rad/m
+band=1:300
+source=s

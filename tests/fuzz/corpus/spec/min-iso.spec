@@ -1,0 +1,11 @@
+name=x
+quantity=vertical
+formula=iso8608
+variable=cycle/m
+sided=one
+unit=m
+G0=1e-6 m^3
+n0=0.1 1/m
+w=2
+band=1:100
+source=s

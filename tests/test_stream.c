@@ -1,0 +1,237 @@
+/* Streamed profiles (sky_profile_open/next) and `skytrain psd` on inputs of
+ * any length: the blocks give exactly what the whole-file reader gives,
+ * errors come at the same line with the same message, a plan whose fs is
+ * set after the pushes gives the same bits as one made with it, and the
+ * program's memory does not grow with the profile (measured on a pipe, so
+ * no file is ever held). */
+#include "testutil.h"
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/types.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define UNDER_ASAN 1
+#endif
+#endif
+#ifndef UNDER_ASAN
+#define UNDER_ASAN 0
+#endif
+
+static char dir[64];
+
+static int setup(void **state)
+{
+    (void)state;
+    strcpy(dir, "/tmp/skytrain-stream.XXXXXX");
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static void row(FILE *f, long i)
+{
+    fprintf(f, "%.3f,%.6f,%.6f\n", 0.125 * (double)i, sin(0.01 * (double)i) + 0.3 * sin(0.31 * (double)i),
+            cos(0.013 * (double)i));
+}
+
+static void write_profile(const char *path, long n, const char *extra)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("# streamed\nx_m,left_mm,right [mm]\n", f);
+    for (long i = 0; i < n; i++) row(f, i);
+    if (extra) fputs(extra, f);
+    fclose(f);
+}
+
+/* Every block size gives the whole-file reader's columns, bit for bit. */
+static void test_blocks_equal_whole(void **state)
+{
+    (void)state;
+    char path[128];
+    snprintf(path, sizeof path, "%s/p.csv", dir);
+    write_profile(path, 5003, NULL);
+    sky_profile *whole;
+    sky_error e;
+    assert_int_equal(sky_profile_read(path, &whole, &e), SKY_OK);
+    assert_int_equal(whole->n, 5003);
+    static const size_t blocks[] = {1, 2, 7, 1000, 5003, 100000};
+    for (size_t b = 0; b < sizeof blocks / sizeof blocks[0]; b++) {
+        sky_profile_reader *r;
+        assert_int_equal(sky_profile_open(path, &r, &e), SKY_OK);
+        assert_int_equal(sky_profile_reader_ncols(r), 2);
+        assert_string_equal(sky_profile_reader_name(r, 0), "left");
+        assert_string_equal(sky_profile_reader_name(r, 1), "right");
+        assert_null(sky_profile_reader_name(r, 2));
+        double *c0 = malloc(blocks[b] * sizeof *c0), *c1 = malloc(blocks[b] * sizeof *c1), *cols[2] = {c0, c1};
+        size_t n = 0, got;
+        do {
+            assert_int_equal(sky_profile_next(r, cols, blocks[b], &got, &e), SKY_OK);
+            assert_true(n + got <= whole->n);
+            assert_memory_equal(c0, whole->data + n, got * sizeof *c0);
+            assert_memory_equal(c1, whole->data + whole->n + n, got * sizeof *c1);
+            n += got;
+        } while (got);
+        assert_int_equal(n, whole->n);
+        double x0, dx;
+        size_t rows;
+        sky_profile_reader_step(r, &x0, &dx, &rows);
+        assert_int_equal(rows, whole->n);
+        assert_true(x0 == whole->x0 && dx == whole->dx);   /* the same arithmetic */
+        /* after the end it stays at the end */
+        assert_int_equal(sky_profile_next(r, cols, blocks[b], &got, &e), SKY_OK);
+        assert_int_equal(got, 0);
+        sky_profile_close(r);
+        free(c0);
+        free(c1);
+    }
+    sky_profile_destroy(whole);
+}
+
+/* An error late in the file: the same message from both readers, the rows
+ * before it delivered by the stream. */
+static void test_errors_same(void **state)
+{
+    (void)state;
+    static const char *tails[] = {"1000.000,1,2\n", "625.125,nan,1\n", "625.125,1\n", "625.250,1,1\n"};
+    for (size_t t = 0; t < 4; t++) {
+        char path[128];
+        snprintf(path, sizeof path, "%s/bad%zu.csv", dir, t);
+        write_profile(path, 5001, tails[t]);
+        sky_profile *p = NULL;
+        sky_error e1, e2;
+        int rc1 = sky_profile_read(path, &p, &e1);
+        assert_int_equal(rc1, SKY_EPARSE);
+        assert_null(p);
+        /* the bad row is line 5004: two header lines, 5001 good rows */
+        char want[160];
+        snprintf(want, sizeof want, "%s:5004: ", path);
+        if (strncmp(e1.msg, want, strlen(want)) != 0) fail_msg("message '%s' does not start '%s'", e1.msg, want);
+        sky_profile_reader *r;
+        assert_int_equal(sky_profile_open(path, &r, &e2), SKY_OK);
+        double a[64], b[64], *cols[2] = {a, b};
+        size_t n = 0, got;
+        int rc2;
+        while (!(rc2 = sky_profile_next(r, cols, 64, &got, &e2)) && got) n += got;
+        assert_int_equal(rc2, SKY_EPARSE);
+        assert_string_equal(e1.msg, e2.msg);
+        assert_true(n <= 5001 && n >= 5001 - 64);
+        assert_int_equal(sky_profile_next(r, cols, 64, &got, &e2), SKY_OK);   /* then only the end */
+        assert_int_equal(got, 0);
+        sky_profile_close(r);
+    }
+}
+
+/* sky_welch_plan_set_fs after the pushes = a plan made with that fs. */
+static void test_set_fs(void **state)
+{
+    (void)state;
+    size_t n = 20000;
+    double *x = malloc(n * sizeof *x), a[129], b[129], fa[129], fb[129];
+    for (size_t i = 0; i < n; i++) x[i] = sin(0.05 * (double)i) + 0.01 * (double)(i % 17);
+    sky_welch_config cfg = sky_welch_default();
+    sky_error e;
+    for (int avg = 0; avg < 2; avg++) {
+        cfg.average = avg ? SKY_AVG_MEDIAN : SKY_AVG_MEAN;
+        cfg.fs = 1.0 / 0.125;
+        assert_int_equal(sky_welch_estimate(&cfg, x, n, a, &e), SKY_OK);
+        sky_welch_plan *p;
+        assert_int_equal(sky_welch_plan_create(&cfg, &p, &e), SKY_OK);
+        sky_welch_freqs(p, fa);
+        sky_welch_plan_destroy(p);
+        cfg.fs = 1.0;
+        sky_welch *w;
+        assert_int_equal(sky_welch_plan_create(&cfg, &p, &e), SKY_OK);
+        assert_int_equal(sky_welch_create(p, &w, &e), SKY_OK);
+        assert_int_equal(sky_welch_push(w, x, n, &e), SKY_OK);
+        assert_int_equal(sky_welch_plan_set_fs(p, 8.0, &e), SKY_OK);
+        assert_int_equal(sky_welch_result(w, b, &e), SKY_OK);
+        sky_welch_freqs(p, fb);
+        assert_memory_equal(a, b, sizeof a);
+        assert_memory_equal(fa, fb, sizeof fa);
+        assert_int_equal(sky_welch_plan_set_fs(p, 0.0, &e), SKY_EINVAL);
+        assert_int_equal(sky_welch_plan_set_fs(p, NAN, &e), SKY_EINVAL);
+        sky_welch_destroy(w);
+        sky_welch_plan_destroy(p);
+    }
+    free(x);
+}
+
+/* Run `skytrain psd /dev/stdin ...` with n rows written into its stdin by
+ * this process; returns the exit status, its peak RSS in KiB in *rss_kb. */
+static int psd_from_pipe(long n, const char *out, long *rss_kb)
+{
+    int fd[2];
+    assert_int_equal(pipe(fd), 0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        dup2(fd[0], 0);
+        close(fd[0]);
+        close(fd[1]);
+        int null = open("/dev/null", O_WRONLY);
+        dup2(null, 2);
+        execl(tu_bin(), "skytrain", "psd", "/dev/stdin", "--nperseg", "1024", "-o", out, (char *)NULL);
+        _exit(127);
+    }
+    close(fd[0]);
+    FILE *f = fdopen(fd[1], "w");
+    fputs("x_m,left_mm,right [mm]\n", f);
+    for (long i = 0; i < n; i++) row(f, i);
+    fclose(f);
+    int st;
+    struct rusage ru;
+    assert_int_equal(wait4(pid, &st, 0, &ru), pid);
+    *rss_kb = ru.ru_maxrss;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* The same bytes through a pipe as from a file; memory independent of the
+ * length. */
+static void test_psd_pipe(void **state)
+{
+    (void)state;
+    char path[128], out1[128], out2[128], cmd[512];
+    snprintf(path, sizeof path, "%s/q.csv", dir);
+    snprintf(out1, sizeof out1, "%s/file.csv", dir);
+    snprintf(out2, sizeof out2, "%s/pipe.csv", dir);
+    long n = 200000;
+    FILE *f = fopen(path, "w");
+    fputs("x_m,left_mm,right [mm]\n", f);
+    for (long i = 0; i < n; i++) row(f, i);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "psd %s --nperseg 1024 -o %s", path, out1);
+    assert_int_equal(tu_run(cmd, NULL, NULL), 0);
+    long rss_small, rss_big;
+    assert_int_equal(psd_from_pipe(n, out2, &rss_small), 0);
+    snprintf(cmd, sizeof cmd, "cmp -s %s %s", out1, out2);
+    assert_int_equal(system(cmd), 0);
+    if (getenv("SKYTRAIN_UNDER_VALGRIND")) return;   /* 4e6 rows take minutes there */
+    /* 4·10⁶ rows: held whole, the two columns alone would be 64 MB */
+    long big = 4000000;
+    assert_int_equal(psd_from_pipe(big, out2, &rss_big), 0);
+    print_message("  psd peak RSS: %ld KiB for %ld rows, %ld KiB for %ld rows\n", rss_small, n, rss_big, big);
+    if (UNDER_ASAN) return;   /* ASan's shadow and quarantine are not the program's */
+    assert_true(rss_big < 32 * 1024);          /* half of what holding it would take */
+    assert_true(rss_big < rss_small + 8 * 1024);  /* 20× the rows, (almost) the same memory */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_blocks_equal_whole),
+        cmocka_unit_test(test_errors_same),
+        cmocka_unit_test(test_set_fs),
+        cmocka_unit_test(test_psd_pipe),
+    };
+    return cmocka_run_group_tests_name("stream", tests, setup, teardown);
+}
