@@ -280,6 +280,10 @@ static double print_half_unit(const char *s)
 {
     const char *e = strpbrk(s, "eE"), *dot = strchr(s, '.');
     long ex = e ? strtol(e + 1, NULL, 10) : 0;
+    /* an exponent beyond any double's (strtol clamps at LONG_MIN/MAX) gives
+     * 0 or inf below all the same, without overflowing ex − dec */
+    if (ex > 100000) ex = 100000;
+    if (ex < -100000) ex = -100000;
     long dec = 0;
     if (dot && (!e || dot < e))
         for (const char *c = dot + 1; *c >= '0' && *c <= '9' && (!e || c < e); c++) dec++;

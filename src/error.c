@@ -60,10 +60,22 @@ long sky_fault_count(void) { return atomic_load(&fault_seen); }
 int sky_fault_fired(void) { return atomic_load(&fault_done); }
 
 #ifdef SKY_FAULT_INJECTION
+/* Test builds only: SKY_FAULT_ALLOC=k arms the hook at load time and, with
+ * SKY_FAULT_LOG=FILE, "REQUESTS FIRED" is written to FILE at exit, so that
+ * a sweep knows when k has passed the last request. */
 __attribute__((constructor)) static void fault_from_environment(void)
 {
     const char *k = getenv("SKY_FAULT_ALLOC");
     if (k && *k) sky_fault_arm(strtol(k, NULL, 10));
+}
+
+__attribute__((destructor)) static void fault_log(void)
+{
+    const char *path = getenv("SKY_FAULT_LOG");
+    FILE *f = path && *path ? fopen(path, "w") : NULL;
+    if (!f) return;
+    fprintf(f, "%ld %d\n", sky_fault_count(), sky_fault_fired());
+    fclose(f);
 }
 #endif
 

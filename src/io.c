@@ -119,8 +119,11 @@ int sky_atomic_commit(sky_atomic_file *f, sky_error *err)
     if (!f) return sky_fail(err, SKY_EINVAL, "no output file");
     int rc = SKY_OK;
     if (!f->temp && !f->direct) { /* stdout */
-        if (fflush(f->stream) != 0 || ferror(f->stream))
-            rc = sky_fail(err, SKY_EIO, "writing standard output failed: %s", strerror(errno));
+        errno = 0;
+        int bad = fflush(f->stream) != 0;
+        int e = errno;
+        if (bad || ferror(f->stream))   /* an earlier write failed: its errno is usually still there */
+            rc = sky_fail(err, SKY_EIO, "write error on standard output: %s", e ? strerror(e) : "I/O error");
         release(f);
         return rc;
     }

@@ -592,6 +592,12 @@ noconv:
     sky_free(pa);
     sky_free(q);
     sky_free(err_p);
+    if (g->have_seg && g->sth < 1e-4)   /* the likely cause, named */
+        return sky_fail(err, SKY_ENOCONV,
+                        "quadrature grid at %g m/s would need more than %d panels for rtol %g: the lightest "
+                        "damping in the grid, D = %g, makes the cabin resonance too narrow for the map's fixed "
+                        "grid (skytrain rms integrates adaptively down to D = %g)",
+                        g->v, MAX_PANELS, rtol, g->sth, SKY_RMS_MIN_DAMPING);
     return sky_fail(err, SKY_ENOCONV,
                     "quadrature grid at %g m/s would need more than %d panels for rtol %g", g->v, MAX_PANELS, rtol);
 }

@@ -84,6 +84,11 @@ int sky_derive(const sky_params *p, sky_derived *d, sky_error *err)
     d->lc = p->lc;
     d->b = p->b;
     d->damping = p->damping;
+    if (isfinite(d->omega0) && !(d->omega0 > 0))
+        return sky_fail(err, SKY_EDOMAIN,
+                        "the natural frequency omega0 = sqrt(m g l_c/J_B) underflows to 0 for these parameters "
+                        "(l_c = %g m, m = %g kg, J_C = %g kg m^2, g = %g m/s^2): l_c is too small",
+                        p->lc, p->mass, p->inertia, p->gravity);
     if (!isfinite(d->omega0) || !isfinite(d->eta) || !isfinite(d->joint_acc) || d->omega0 <= 0)
         return sky_fail(err, SKY_EDOMAIN,
                         "derived quantities overflow for these parameters (omega0 = %g 1/s, eta = %g)",

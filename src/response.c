@@ -94,10 +94,13 @@ static double complex eval_careful(const sky_response *r, double omega, double w
         if (nr == 0.0 && ni == 0.0) return CMPLX(-r->n2 * g + 0.0, 0.0);
         return CMPLX(INFINITY, 0.0);
     }
-    if (isinf(omega)) {
-        /* ω → ∞: H → g·(n2 ω² + j n1 ω)/(−ω²) */
+    if (isinf(w2)) {
+        /* |ω| beyond 1e154 (ω² overflows): the limit ω → ∞, where
+         * H/g → −n2 − j (n1 + n2 c1)/ω: −n2 for φ and y_c, and for the
+         * acceleration (g = −ω²) n2 ω² + j (n1 + n2 c1) ω, infinite. */
         if (!r->acc) return CMPLX(-r->n2 + 0.0, 0.0);
-        return CMPLX(r->n2 == 0.0 ? 0.0 : copysign(INFINITY, r->n2), r->n1 == 0.0 ? 0.0 : -INFINITY);
+        double im = (r->n1 + r->n2 * r->c1) * omega;
+        return CMPLX(r->n2 == 0.0 ? 0.0 : copysign(INFINITY, r->n2), im == 0.0 ? 0.0 : copysign(INFINITY, im));
     }
     /* Smith's complex division, scaled so that nothing under- or overflows
      * before the result itself does. */
@@ -141,6 +144,8 @@ void sky_response_eval_n(const sky_response *r, const double *omega, size_t n, d
 
 double sky_acc_damped(const sky_derived *d)
 {
+    /* no excitation (A = 0): zero, also at an undamped resonance (not 0·∞) */
+    if (d->beta0 == 0.0) return 0.0;
     sky_response r;
     sky_derived dd = *d;
     if (sky_response_init(&r, &dd, SKY_IN_BETA, SKY_OUT_ACC, NULL)) return NAN;
@@ -149,5 +154,7 @@ double sky_acc_damped(const sky_derived *d)
 
 double sky_acc_undamped(const sky_derived *d)
 {
+    /* the joint does not move (b = 0 or A = 0): zero, also at η = 1 (not 0·∞) */
+    if (d->joint_acc == 0.0) return 0.0;
     return fabs(sky_eq6(d->ratio, d->eta)) * d->joint_acc;
 }

@@ -48,25 +48,55 @@ typedef struct integrand {
     double scale;               /* gain / (2a)²        */
     double La, Lb;
     sky_weighting w;            /* for acc_w           */
+    int precise;                /* light damping: see eval_f */
+    double k, omega0;           /* 2π v, ω0            */
 } integrand;
 
 static double mag2(double complex h) { return creal(h) * creal(h) + cimag(h) * cimag(h); }
 
-/* The densities at temporal frequency f for an input power W (β² per unit). */
-static void densities(const sky_response r[3], sky_weighting w, double f, double W, double out[NOUT])
+/* The comfort densities from the three |H|²·W in out[0..2], at f. */
+static void weights(sky_weighting w, double f, double out[NOUT])
 {
-    double om = 2 * PI * f;
-    for (int c = 0; c < 3; c++) out[c] = mag2(sky_response_eval(&r[c], om)) * W;
     double by = sky_sperling_B(f, 1);
     out[3] = out[0] * sky_weighting_mag2(SKY_W_D, f);
     out[4] = out[0] * by * by;
     out[5] = w == SKY_W_NONE ? out[0] : out[0] * sky_weighting_mag2(w, f);
 }
 
+/* The densities at temporal frequency f for an input power W (β² per unit). */
+static void densities(const sky_response r[3], sky_weighting w, double f, double W, double out[NOUT])
+{
+    double om = 2 * PI * f;
+    for (int c = 0; c < 3; c++) out[c] = mag2(sky_response_eval(&r[c], om)) * W;
+    weights(w, f, out);
+}
+
+/* Below this damping ratio the resonance peak (relative width ~D) is
+ * integrated with the denominator evaluated as a smooth function of n. */
+#define LIGHT_DAMPING 1e-3
+
 static void eval_f(const integrand *f, double n, double out[NOUT])
 {
     double W = f->scale * sky_spectrum_eval(f->s, n) * sky_geo_filter2(n, f->La, f->Lb);
-    densities(f->r, f->w, f->v * n, W, out);
+    if (!f->precise) {
+        densities(f->r, f->w, f->v * n, W, out);
+        return;
+    }
+    /* Light damping: ω = 2π v n rounded to a double jitters by ε ω, which
+     * near the peak changes |H|² by ~ε/D relative; that noise, not the rule,
+     * would stop the quadrature from reaching its tolerance.  Here
+     * ω0 − ω = fma(−k, n, ω0) (one rounding, relative to itself) and
+     * ω0² − ω² = (ω0 − ω)(ω0 + ω), so the integrand is smooth in n. */
+    double om = f->k * n, x = om * om;
+    double u = fma(-f->k, n, f->omega0) * (f->omega0 + om);
+    for (int c = 0; c < 3; c++) {
+        const sky_response *r = &f->r[c];
+        double t = r->n0 + r->n2 * x, q = r->n1 * om, cd = r->c1 * om;
+        double den = u * u + cd * cd;
+        double h2 = den > 0 ? (t * t + q * q) / den : (t == 0 && q == 0 ? r->n2 * r->n2 : INFINITY);
+        out[c] = (r->acc ? x * x : 1.0) * h2 * W;
+    }
+    weights(f->w, f->v * n, out);
 }
 
 typedef struct panel {
@@ -234,22 +264,43 @@ int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, s
             out->acc = out->phi = out->yc = out->acc_wd = out->wz = out->acc_w = INFINITY;
             return SKY_OK;
         }
+        /* a resonance narrower than the quadrature resolves in double
+         * precision (the nodes' own rounding, ε n, against the peak's width
+         * D n): refused rather than integrated to a wrong number */
+        if (p->damping > 0 && p->damping < SKY_RMS_MIN_DAMPING && p->speed > 0 && nres >= nlo * (1 - 1e-3) &&
+            nres <= nhi * (1 + 1e-3))
+            return sky_fail(err, SKY_EDOMAIN,
+                            "damping D = %g is too light for the RMS integral: the cabin resonance at n = %g "
+                            "cycles/m (%g m) lies in the band and its width D n is below what the quadrature "
+                            "resolves; use D >= %g, or D = 0 (an infinite RMS)",
+                            p->damping, nres, 1 / nres, SKY_RMS_MIN_DAMPING);
         f.v = p->speed;
         f.s = in->spectrum;
         f.scale = in->gain / (4 * p->a * p->a);
         f.La = in->axle_spacing;
         f.Lb = in->bogie_spacing;
+        f.precise = p->damping < LIGHT_DAMPING;
+        f.k = 2 * PI * p->speed;
+        f.omega0 = d.omega0;
         /* breakpoints: 8 per decade, and the resonance with its half-power points */
         double brk[256];
         size_t nb = 0;
         brk[nb++] = nlo;
         double step = pow(10.0, 1.0 / 8);
         for (double x = nlo * step; x < nhi && nb < 200; x *= step) brk[nb++] = x;
-        if (p->speed > 0)
+        if (p->speed > 0) {
             for (int k = -3; k <= 3; k++) {
                 double x = nres * (1 + k * fmax(p->damping, 1e-3));
                 if (x > nlo && x < nhi) brk[nb++] = x;
             }
+            /* light damping: the peak's own scale, nres (1 ± 3^j D), j >= 0,
+             * up to the fixed ones above */
+            for (double h = p->damping; f.precise && h < 1e-3 && nb + 2 < 250; h *= 3)
+                for (int sg = -1; sg <= 1; sg += 2) {
+                    double x = nres * (1 + sg * h);
+                    if (x > nlo && x < nhi) brk[nb++] = x;
+                }
+        }
         brk[nb++] = nhi;
         /* sort (insertion; nb is small) */
         for (size_t i = 1; i < nb; i++)

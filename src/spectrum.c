@@ -152,7 +152,13 @@ static double table_eval(const sky_spectrum *s, double n)
         if (s->n[mid] <= n) lo = mid; else hi = mid;
     }
     if (n == s->n[lo]) return s->G[lo];
-    return s->G[lo] * pow(n / s->n[lo], s->slope[lo]);
+    double g = s->G[lo] * pow(n / s->n[lo], s->slope[lo]);
+    if (isfinite(g) && g > 0) return g;
+    /* n/n[lo] or the power beyond a double (a table spanning hundreds of
+     * decades): the same interpolant in logarithms, within its two rows */
+    g = exp(log(s->G[lo]) + s->slope[lo] * (log(n) - log(s->n[lo])));
+    double a = s->G[lo], b = s->G[lo + 1], gmin = a < b ? a : b, gmax = a < b ? b : a;
+    return g < gmin ? gmin : g > gmax ? gmax : g;
 }
 
 double sky_spectrum_eval(const sky_spectrum *s, double n)
@@ -317,6 +323,7 @@ typedef struct parser {
     entry *e;
     size_t ne, cap;
     double *n, *S;       /* table rows as written */
+    size_t *row_line;    /* the line of each row */
     size_t m, mcap;
     size_t table_line;   /* line of "table:", 0 if none */
     size_t lines;        /* lines read */
@@ -344,26 +351,74 @@ static void parser_free(parser *P)
     sky_free(P->e);
     sky_free(P->n);
     sky_free(P->S);
+    sky_free(P->row_line);
 }
 
-/* Append a table row, growing the arrays geometrically. */
-static int push_row(double **a, double **b, size_t *m, size_t *cap, double x, double y)
+/* Append a table row (and its line), growing the arrays geometrically. */
+static int push_row(parser *P, double x, double y, size_t line)
 {
-    if (*m == *cap) {
-        size_t nc = *cap ? 2 * *cap : 64;
+    if (P->m == P->mcap) {
+        size_t nc = P->mcap ? 2 * P->mcap : 64;
         double *na = sky_malloc(nc * sizeof *na), *nb = sky_malloc(nc * sizeof *nb);
-        if (!na || !nb) { sky_free(na); sky_free(nb); return -1; }
-        if (*m) { memcpy(na, *a, *m * sizeof *na); memcpy(nb, *b, *m * sizeof *nb); }
-        sky_free(*a);
-        sky_free(*b);
-        *a = na;
-        *b = nb;
-        *cap = nc;
+        size_t *nl = sky_malloc(nc * sizeof *nl);
+        if (!na || !nb || !nl) { sky_free(na); sky_free(nb); sky_free(nl); return -1; }
+        if (P->m) {
+            memcpy(na, P->n, P->m * sizeof *na);
+            memcpy(nb, P->S, P->m * sizeof *nb);
+            memcpy(nl, P->row_line, P->m * sizeof *nl);
+        }
+        sky_free(P->n);
+        sky_free(P->S);
+        sky_free(P->row_line);
+        P->n = na;
+        P->S = nb;
+        P->row_line = nl;
+        P->mcap = nc;
     }
-    (*a)[*m] = x;
-    (*b)[*m] = y;
-    (*m)++;
+    P->n[P->m] = x;
+    P->S[P->m] = y;
+    P->row_line[P->m] = line;
+    P->m++;
     return 0;
+}
+
+/* Move the m >= 2 table rows into s as n = x/ndiv [cycles/m] and
+ * G = gscale·S [m²/(cycle/m)] with the log-log slopes between them.  The
+ * rows were checked as written (> 0, x increasing); what the conversion can
+ * still break is refused here, naming the row: n or G beyond a double,
+ * two x that give the same n, a slope that is not finite. */
+static int table_convert(parser *P, sky_spectrum *s, double ndiv, double gscale)
+{
+    for (size_t i = 0; i < P->m; i++) {
+        double x = P->n[i], y = P->S[i], n = x / ndiv, G = y * gscale;
+        if (!(n > 0))
+            return perr(P, P->row_line[i], SKY_EPARSE, "n %g is too small: %g cycle/m after conversion", x, n);
+        if (i && !(n > P->n[i - 1]))
+            return perr(P, P->row_line[i], SKY_EPARSE,
+                        "n %.17g gives the same %.17g cycle/m as the previous row after conversion", x, n);
+        if (!(isfinite(G) && G > 0))
+            return perr(P, P->row_line[i], SKY_EPARSE,
+                        "PSD %g is beyond the range of a double after conversion to m^2/(cycle/m) (%g)", y, G);
+        P->n[i] = n;
+        P->S[i] = G;
+    }
+    s->m = P->m;
+    s->n = P->n;
+    s->G = P->S;
+    P->n = P->S = NULL;
+    s->slope = sky_malloc((s->m - 1) * sizeof *s->slope);
+    if (!s->slope) return perr(P, P->row_line[s->m - 1], SKY_ENOMEM, "out of memory");
+    for (size_t i = 0; i + 1 < s->m; i++) {
+        double q = log(s->G[i + 1] / s->G[i]) / log(s->n[i + 1] / s->n[i]);
+        if (!isfinite(q))   /* a ratio beyond a double: the logarithms apart */
+            q = (log(s->G[i + 1]) - log(s->G[i])) / (log(s->n[i + 1]) - log(s->n[i]));
+        if (!isfinite(q))
+            return perr(P, P->row_line[i + 1], SKY_EPARSE,
+                        "log-log slope from the previous row is not finite (n %.17g to %.17g cycle/m, "
+                        "PSD %g to %g)", s->n[i], s->n[i + 1], s->G[i], s->G[i + 1]);
+        s->slope[i] = q;
+    }
+    return SKY_OK;
 }
 
 /* Check a row (n, PSD) against the previous one; 0 or an error. */
@@ -391,7 +446,7 @@ static int table_row(parser *P, char *s)
     if (*p) return perr(P, P->lines, SKY_EPARSE, "table row must be two numbers (n PSD): '%.80s'", s);
     int rc = check_row(P, P->lines, P->n, P->m, x, y, "n");
     if (rc) return rc;
-    if (push_row(&P->n, &P->S, &P->m, &P->mcap, x, y))
+    if (push_row(P, x, y, P->lines))
         return perr(P, P->lines, SKY_ENOMEM, "out of memory");
     return SKY_OK;
 }
@@ -616,18 +671,7 @@ static int build(parser *P, sky_spectrum *s)
         if (P->m < 2)
             return perr(P, P->lines, SKY_EPARSE, "table needs at least 2 rows (has %zu)", P->m);
         double ndiv = (var == VAR_RAD) ? TWO_PI : 1.0;   /* n = Ω/2π */
-        for (size_t i = 0; i < P->m; i++) {
-            P->n[i] /= ndiv;
-            P->S[i] *= s->factor;
-        }
-        s->m = P->m;
-        s->n = P->n;
-        s->G = P->S;
-        P->n = P->S = NULL;
-        s->slope = sky_malloc((s->m - 1) * sizeof *s->slope);
-        if (!s->slope) return perr(P, P->lines, SKY_ENOMEM, "out of memory");
-        for (size_t i = 0; i + 1 < s->m; i++)
-            s->slope[i] = log(s->G[i + 1] / s->G[i]) / log(s->n[i + 1] / s->n[i]);
+        if ((rc = table_convert(P, s, ndiv, s->factor))) return rc;
     } else if (P->table_line) {
         return perr(P, P->table_line, SKY_EPARSE, "'table:' is only allowed with formula = table");
     }
@@ -650,6 +694,20 @@ static int build(parser *P, sky_spectrum *s)
         s->band_hi = s->n[s->m - 1];
     } else {
         return perr(P, P->lines, SKY_EPARSE, "end of file: missing key 'band' (required)");
+    }
+    if (!s->m) {
+        /* constants at the ends of a double's range can overflow or cancel in
+         * the formula (inf/inf, 0/0): refuse what is not a number in the band
+         * or at its n = 0 limit */
+        double lo = s->band_lo, hi = s->band_hi;
+        const double at[] = {lo, hi, sqrt(lo) * sqrt(hi), lo + 0.5 * (hi - lo), 0.0};
+        for (size_t i = 0; i < sizeof at / sizeof at[0]; i++) {
+            double g = analytic(s, at[i]);
+            if (isnan(g) || (i < 4 && !isfinite(g)))
+                return perr(P, eform->line, SKY_EPARSE,
+                            "formula %s with these constants gives G = %g at n = %g cycle/m (a constant is "
+                            "too large or too small)", F->name, g, at[i]);
+        }
     }
     s->name = dupstr(ename->value);
     s->source = dupstr(esrc->value);
@@ -764,7 +822,7 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
         }
         if (P.m == 0 && x == 0.0) continue; /* the DC bin of a Welch estimate (skytrain psd) */
         if ((rc = check_row(&P, r.lineno, P.n, P.m, x, y, "n"))) break;
-        if (push_row(&P.n, &P.S, &P.m, &P.mcap, x, y)) rc = perr(&P, r.lineno, SKY_ENOMEM, "out of memory");
+        if (push_row(&P, x, y, r.lineno)) rc = perr(&P, r.lineno, SKY_ENOMEM, "out of memory");
     }
     if (!rc && len == -2) rc = sky_csv_read_error(&r, P.err);
     sky_csv_close(&r);
@@ -777,18 +835,10 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
         s->family = F_TABLE;
         s->quantity = quantity;
         s->factor = gscale;
-        s->m = P.m;
-        s->n = P.n;
-        s->G = P.S;
-        P.n = P.S = NULL;
-        for (size_t i = 0; i < s->m; i++) { s->n[i] /= ndiv; s->G[i] *= gscale; }
-        s->band_lo = s->n[0];
-        s->band_hi = s->n[s->m - 1];
-        s->slope = sky_malloc((s->m - 1) * sizeof *s->slope);
-        if (!s->slope) rc = sky_fail(err, SKY_ENOMEM, "out of memory loading '%s'", path);
-        else
-            for (size_t i = 0; i + 1 < s->m; i++)
-                s->slope[i] = log(s->G[i + 1] / s->G[i]) / log(s->n[i + 1] / s->n[i]);
+        if (!(rc = table_convert(&P, s, ndiv, gscale))) {
+            s->band_lo = s->n[0];
+            s->band_hi = s->n[s->m - 1];
+        }
     }
     if (!rc) {
         /* name: the file's base name without extension (":COLUMN" when several) */

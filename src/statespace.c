@@ -8,7 +8,8 @@ int sky_ss_eq10(const sky_params *p, double A[16], double C[4], double x0[4], sk
     if (rc) return rc;
     if (!(p->b > 0))
         return sky_fail(err, SKY_EDOMAIN,
-                        "eq. (10) needs b > 0 (its a24 = 2*D*omega0/b); use the cabin-only form for b = 0");
+                        "eq. (10) needs b > 0 m (b, the roll-centre-to-joint distance, got %g; its a24 = "
+                        "2*D*omega0/b); the cabin-only form takes b = 0", p->b);
     const double w0sq = d.omega0 * d.omega0, W2 = d.Omega * d.Omega;
     memset(A, 0, 16 * sizeof *A);
 #define AT(i, j) A[((i) - 1) + 4 * ((j) - 1)]

@@ -268,7 +268,7 @@ int sky_welch_plan_create(const sky_welch_config *cfg, sky_welch_plan **out, sky
     fftw_free(spec);
     if (!p->fft) {
         sky_welch_plan_destroy(p);
-        return sky_fail(err, SKY_ENOMEM, "FFTW could not plan a real transform of %zu points", n);
+        return sky_fail(err, SKY_ENOMEM, "out of memory: FFTW could not plan a real transform of %zu points", n);
     }
     *out = p;
     return SKY_OK;

@@ -11,9 +11,11 @@
  *   - everything it had is freed: under `make sanitize` (ASan + LSan) and
  *     `make valgrind` a leak on any of these error paths fails the run.
  * In a build with -DSKY_FAULT_INJECTION (make sanitize) the program itself
- * is swept too: SKY_FAULT_ALLOC=k makes its k-th request fail, and each run
- * must exit 1 with one "out of memory" line, or succeed with the same bytes,
- * and leave no output or temporary file.
+ * is swept too (psd, track, rms, map): SKY_FAULT_ALLOC=k makes its k-th
+ * request fail, and each run must exit 1 with one "out of memory" line, or
+ * succeed with the same bytes, and leave no output or temporary file.  The
+ * comfort command reads its file twice, a request per line, so its sweep
+ * (4046 requests) runs in process only.
  *
  * What it cannot reach: allocations inside FFTW's planner and LAPACK/OpenBLAS
  * (they abort or return their own codes), PLplot's, and libgomp's. */
@@ -457,64 +459,84 @@ static void test_outputs(void **state)
 
 /* ------------------------------------------------- the program itself */
 #ifdef SKY_FAULT_INJECTION
-/* Run the command with SKY_FAULT_ALLOC=k for k = 1 … until the output
- * equals the reference; every earlier run must exit 1 (or 0 with the same
- * bytes) and leave the output directory empty. */
+/* Run the command with SKY_FAULT_ALLOC=k for k = 1, 2, … until the program
+ * reports (SKY_FAULT_LOG) that its k-th request was never made; every run
+ * where it was must exit 1 with one line saying "out of memory" and leave
+ * the output directory empty, or exit 0 with the reference bytes. */
 static void sweep_cli(const char *name, const char *args)
 {
-    char dir[128], out[192], cmd[4096];
+    char dir[128], out[192], log[192], cmd[4096];
     snprintf(dir, sizeof dir, "%s/cli", tmpdir);
     mkdir(dir, 0755);
     snprintf(out, sizeof out, "%s/result.csv", dir);
+    snprintf(log, sizeof log, "%s/fault.log", tmpdir);
     snprintf(cmd, sizeof cmd, "%s -o %s", args, out);
-    char *ref = NULL;
     assert_int_equal(tu_run(cmd, NULL, NULL), 0);
-    ref = slurp(out);
+    char *ref = slurp(out);
     assert_non_null(ref);
     unlink(out);
-    long k = 1, last = 0;
+    setenv("SKY_FAULT_LOG", log, 1);
+    long k = 1, degraded = 0;
     for (;; k++) {
-        char env[64], full[4200], *err = NULL;
-        snprintf(env, sizeof env, "SKY_FAULT_ALLOC=%ld", k);
-        setenv("SKY_FAULT_ALLOC", env + strlen("SKY_FAULT_ALLOC="), 1);
-        snprintf(full, sizeof full, "%s", cmd);
-        int st = tu_run(full, NULL, &err);
+        char kk[32], *err = NULL;
+        snprintf(kk, sizeof kk, "%ld", k);
+        setenv("SKY_FAULT_ALLOC", kk, 1);
+        unlink(log);
+        int st = tu_run(cmd, NULL, &err);
         unsetenv("SKY_FAULT_ALLOC");
-        if (st == -1) fail_msg("%s: k=%ld: killed by a signal; stderr: %s", name, k, err);
+        long seen = -1;
+        int fired = -1;
+        FILE *lf = fopen(log, "r");
+        if (!lf || fscanf(lf, "%ld %d", &seen, &fired) != 2) fired = -1;
+        if (lf) fclose(lf);
+        char msg[512];
+        snprintf(msg, sizeof msg, "%s", err ? err : "");
+        free(err);
+        if (st == -1) { free(ref); fail_msg("%s: k=%ld: killed by a signal; stderr: %s", name, k, msg); }
+        if (fired < 0) { free(ref); fail_msg("%s: k=%ld: no fault log (exit %d): %s", name, k, st, msg); }
         if (st == 0) {
             char *got = slurp(out);
             int same = got && strcmp(got, ref) == 0;
             free(got);
             unlink(out);
-            if (!same) fail_msg("%s: k=%ld: exit 0 but the output differs", name, k);
-            free(err);
-            /* k beyond the requests: three clean runs in a row end the sweep */
-            if (k - last >= 3) break;
+            if (!same) { free(ref); fail_msg("%s: k=%ld: exit 0 but the output differs", name, k); }
+            if (!fired) break;   /* past the last request: the sweep is complete */
+            degraded++;
             continue;
         }
-        last = k;
-        if (st != 1) fail_msg("%s: k=%ld: exit %d instead of 1; stderr: %s", name, k, st, err);
-        if (!strstr(err, "out of memory")) fail_msg("%s: k=%ld: no 'out of memory' in: %s", name, k, err);
-        if (strchr(err, '\n') != err + strlen(err) - 1) fail_msg("%s: k=%ld: not one line: %s", name, k, err);
-        if (dir_entries(dir) != 0) fail_msg("%s: k=%ld: exit 1 but %s is not empty", name, k, dir);
-        free(err);
+        int bad = st != 1 ? 1 : !strstr(msg, "out of memory") ? 2 : strchr(msg, '\n') != msg + strlen(msg) - 1 ? 3
+                : dir_entries(dir) != 0 ? 4 : !fired ? 5 : 0;
+        if (bad) {
+            free(ref);
+            fail_msg("%s: k=%ld: %s; exit %d, stderr: %s", name, k,
+                     bad == 1 ? "exit status not 1" : bad == 2 ? "no 'out of memory' in the message"
+                     : bad == 3 ? "not one line" : bad == 4 ? "output directory not empty" : "failed without a fault",
+                     st, msg);
+        }
     }
-    print_message("  %-22s failures at k = 1 … %ld, each exit 1 with nothing written\n", name, last);
-    assert_true(last >= 1);
+    unsetenv("SKY_FAULT_LOG");
+    print_message("  %-22s %4ld requests swept: each failure exit 1, nothing written; %ld degraded\n", name,
+                  k - 1, degraded);
+    assert_true(k > 1);
     free(ref);
 }
 
 static void test_program(void **state)
 {
     (void)state;
-    char args[1024];
-    snprintf(args, sizeof args, "psd %s --nperseg 256", profile_path);
+    /* a short profile: every line read is a request, and each run of the
+     * sanitized program costs a few tenths of a second */
+    char small[160], args[1024];
+    snprintf(small, sizeof small, "%s/short.csv", tmpdir);
+    FILE *f = fopen(small, "w");
+    fputs("x_m,crosslevel_mm\n", f);
+    for (int i = 0; i < 150; i++) fprintf(f, "%.2f,%.6f\n", 0.25 * i, sin(0.3 * i));
+    fclose(f);
+    snprintf(args, sizeof args, "psd %s --nperseg 64", small);
     sweep_cli("skytrain psd", args);
-    sweep_cli("skytrain track", "track --spectrum ore-low-crosslevel --length 500 --dx 0.25 --seed 7");
+    sweep_cli("skytrain track", "track --spectrum ore-low-crosslevel --length 100 --dx 0.25 --seed 7");
     sweep_cli("skytrain rms", "rms --spectrum ore-low-crosslevel --speeds 10:40:10");
     sweep_cli("skytrain map", "map --spectrum ore-low-crosslevel --speeds 10:40:10 --vary b=0.1:0.4:4 --quiet");
-    snprintf(args, sizeof args, "comfort %s", accel_path);
-    sweep_cli("skytrain comfort", args);
 }
 #else
 static void test_program(void **state)

@@ -56,7 +56,13 @@ int sky_response_init(sky_response *r, const sky_derived *d, sky_input in,
                       sky_output out, sky_error *err);
 
 /* H(jω) at one circular frequency ω [rad/s].  At an undamped resonance
- * (D = 0, ω = ω0) the value is complex infinity (an infinite real part). */
+ * (D = 0, ω = ω0 exactly) the value is complex infinity, returned as
+ * CMPLX(+INFINITY, 0) (never NaN), unless the numerator vanishes there too:
+ * then the singularity is removable and the value is the limit (b = 0 with
+ * input β: 0, the cabin is not excited; J_C/J_B = 1 to working precision:
+ * y_c/y = 1).  Near a pole, where |den|² would underflow, the division is
+ * scaled (Smith) instead of overflowing to ∞ or NaN; |ω| > 1e154 gives the
+ * ω → ∞ limit; NaN ω gives NaN. */
 double complex sky_response_eval(const sky_response *r, double omega);
 
 /* H(jω_k) for k < n, and |H(jω_k)|² into mag2 (either output may be NULL). */
@@ -64,9 +70,12 @@ void sky_response_eval_n(const sky_response *r, const double *omega, size_t n,
                          double complex *H, double *mag2);
 
 /* The steady-state CG acceleration amplitude of the damped model under the
- * paper's harmonic, |H_aβ(jΩ)| A/a  [m/s²]. */
+ * paper's harmonic, |H_aβ(jΩ)| A/a  [m/s²]; +INFINITY at an undamped
+ * resonance (D = 0, η = 1), 0 when A = 0 or v = 0. */
 double sky_acc_damped(const sky_derived *d);
-/* Eq. (6) applied to the paper's harmonic, |eq6(r, η)| Ω² A b/a  [m/s²]. */
+/* Eq. (6) applied to the paper's harmonic, |eq6(r, η)| Ω² A b/a  [m/s²];
+ * +INFINITY at η = 1 exactly (r < 1), 0 when the joint does not move
+ * (b = 0, A = 0 or v = 0), also at η = 1. */
 double sky_acc_undamped(const sky_derived *d);
 
 #ifdef __cplusplus

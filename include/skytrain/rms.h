@@ -63,10 +63,20 @@ typedef struct sky_rms {
     double acc_w;  /* acceleration weighted with sky_track_input.weighting [m/s²] */
 } sky_rms;
 
-/* The RMS response at the speed in p.  An undamped cabin whose resonance lies
- * in the band gives +INFINITY (the integral diverges).  Errors: SKY_EPARAM,
- * SKY_EINVAL (band not inside the spectrum's domain, inverted, or <= 0;
- * negative spacing), SKY_ENOMEM. */
+/* The lightest damping ratio sky_rms_eval integrates when the cabin
+ * resonance n = ω0/(2π v) lies in the band (the RMS grows as D^-1/2). */
+#define SKY_RMS_MIN_DAMPING 1e-8
+
+/* The RMS response at the speed in p.  An undamped cabin (D = 0) whose
+ * resonance lies in the band (ends included) gives +INFINITY in every output
+ * (the integrand has a non-integrable double pole there); at speed 0 the
+ * excitation is static: acc, phi, acc_wd, wz, acc_w are 0 and yc is the
+ * static b·β over standing positions (H_ycβ(0) = b).  Below 1e-3 the
+ * resonance peak is integrated with a rounding-smooth denominator.  Errors:
+ * SKY_EPARAM, SKY_EINVAL (band not inside the spectrum's domain, inverted,
+ * or <= 0; negative spacing), SKY_EDOMAIN (0 < D < SKY_RMS_MIN_DAMPING with
+ * the resonance in the band, within 1e-3 relative), SKY_ENOCONV (tolerance
+ * not reached), SKY_ENOMEM. */
 int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, sky_error *err);
 
 /* The same chain for a discrete (e.g. Welch) spectrum of the cross-level:

@@ -62,6 +62,15 @@ int cli_check_plot_path(const cli *c, const char *path);
 int cli_lib_error(const cli *c, const sky_error *e);
 int cli_status_for(int code);
 
+/* Refuse (status 1, "out of memory: WHAT needs about N GB, more than the M GB
+ * available") a run that needs more memory than the machine has free, where
+ * malloc would succeed (overcommit) and the kernel kill the process later. */
+int cli_check_memory(const cli *c, double bytes, const char *what);
+/* Signal handling for the whole program (main calls it first): SIGPIPE becomes
+ * "skytrain: CMD: write error on standard output: Broken pipe" and status 1;
+ * SIGINT, SIGTERM and SIGHUP remove the temporary output files first. */
+void cli_signals_init(const char *cmd);
+
 /* Parse helpers that report through cli_error; return 0 or 2. */
 int cli_double(const cli *c, const char *opt, const char *arg, double *out);
 int cli_count(const cli *c, const char *opt, const char *arg, size_t max, size_t *out);

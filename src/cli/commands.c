@@ -52,16 +52,30 @@ int cmd_params(int argc, char **argv)
     if ((rc = cli_open_output(&c, &f))) return rc;
     FILE *o = sky_atomic_stream(f);
     size_t n = sizeof rows / sizeof rows[0];
+    /* Only the two amplitudes can be infinite (sky_derive refuses an infinite
+     * derived quantity): at an undamped resonance, D = 0 and eta = 1 exactly.
+     * Text: "inf" and the reason; JSON: null, and the key listed with the
+     * reason in "infinite" (present only then), so that it stays valid JSON. */
+    static const char why_inf[] = "undamped resonance";
     if (c.json) {
         fputc('{', o);
         for (size_t i = 0; i < n; i++) {
             fprintf(o, "%s\"%s\": ", i ? ", " : "", rows[i].key);
             cli_json_num(o, rows[i].v);
         }
+        int ninf = 0;
+        for (size_t i = 0; i < n; i++)
+            if (isinf(rows[i].v))
+                fprintf(o, "%s\"%s\": \"%s\"", ninf++ ? ", " : ", \"infinite\": {", rows[i].key, why_inf);
+        if (ninf) fputc('}', o);
         fputs("}\n", o);
     } else {
         for (size_t i = 0; i < n; i++) {
-            fprintf(o, "%-13s %14.6g %-7s %s\n", rows[i].key, rows[i].v, rows[i].unit, rows[i].what);
+            if (isinf(rows[i].v))
+                fprintf(o, "%-13s %14s %-7s %s: infinite (%s)\n", rows[i].key, rows[i].v > 0 ? "inf" : "-inf",
+                        rows[i].unit, rows[i].what, why_inf);
+            else
+                fprintf(o, "%-13s %14.6g %-7s %s\n", rows[i].key, rows[i].v, rows[i].unit, rows[i].what);
         }
     }
     return cli_commit_output(&c, f);
@@ -164,7 +178,9 @@ static const char freqresp_help[] =
     "displacement y [m] or the bogie roll beta [rad] to the CG acceleration [m/s^2],\n"
     "the cabin angle phi [rad] or the CG displacement y_c [m] (docs/model.md).\n"
     "CSV: f_hz, omega (rad/s), eta (-), re, im, mag (units of output per input),\n"
-    "phase_deg (principal value, -180..180).\n"
+    "phase_deg (principal value, -180..180).  At an exact undamped resonance (D = 0,\n"
+    "omega = omega0) re and mag are 'inf', im 0 and phase_deg the limit D -> 0+ there\n"
+    "(-90 for phi and yc, +90 for acc).\n"
     "\n"
     "  --fmin F           first frequency, Hz                    [0.01]\n"
     "  --fmax F           last frequency, Hz                     [20]\n"
@@ -231,9 +247,21 @@ int cmd_freqresp(int argc, char **argv)
     FILE *o = sky_atomic_stream(f);
     fprintf(o, "f_hz,omega,eta,re,im,mag,phase_deg\n");
     for (size_t k = 0; k < npts; k++) {
-        double re = creal(H[k]), im = cimag(H[k]);
+        /* + 0.0 turns a negative zero into +0: no "-0" in the CSV, and a zero
+         * response (at omega = 0) gets phase 0, not atan2(-0, -0) = -180 */
+        double re = creal(H[k]) + 0.0, im = cimag(H[k]) + 0.0;
         mag[k] = cabs(H[k]);
-        ph[k] = isfinite(mag[k]) ? atan2(im, re) * 180.0 / PI : NAN;
+        if (isfinite(mag[k])) {
+            ph[k] = atan2(im, re) * 180.0 / PI;
+        } else {
+            /* an exact undamped resonance (D = 0, omega = omega0): the library
+             * returns +inf; the phase there is the limit D -> 0+ at omega =
+             * omega0, the midpoint of the 180 degree jump: -90 for phi and
+             * y_c, +90 for the acceleration (the numerator is real and of the
+             * sign of n0 + n2 omega0^2, times -omega^2 for acc) */
+            double nr = r.n0 + r.n2 * w[k] * w[k], g = r.acc ? -w[k] * w[k] : 1.0;
+            ph[k] = g * nr > 0 ? -90.0 : 90.0;
+        }
         double row[7] = {fz[k], w[k], w[k] / d.omega0, re, im, mag[k], ph[k]};
         for (int i = 0; i < 7; i++) { if (i) fputc(',', o); cli_csv_num(o, row[i]); }
         fputc('\n', o);

@@ -1,8 +1,10 @@
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <strings.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <stdlib.h>
@@ -110,22 +112,78 @@ int cli_common(cli *c, int opt, const char *arg, char **argv)
 static char pending[4][4096];
 static volatile sig_atomic_t pending_used[4];
 
-static void on_signal(int sig)
+static void remove_pending(void)
 {
     for (int i = 0; i < 4; i++)
         if (pending_used[i]) unlink(pending[i]);
+}
+
+static void on_signal(int sig)
+{
+    remove_pending();
     signal(sig, SIG_DFL);
     raise(sig);
 }
 
+/* SIGPIPE (the reader of a pipe went away, e.g. `skytrain track … | head`) is a
+ * write failure, not a reason to die by a signal: remove the temporary files,
+ * say which output failed and exit with status 1 at once (instead of computing
+ * on into a dead pipe).  The line is formatted in advance; write and _exit are
+ * async-signal-safe. */
+static char pipe_msg[4400];
+static volatile sig_atomic_t pipe_len;
+
+static void on_sigpipe(int sig)
+{
+    (void)sig;
+    remove_pending();
+    if (pipe_len > 0) {
+        ssize_t w = write(STDERR_FILENO, pipe_msg, (size_t)pipe_len);
+        (void)w;
+    }
+    _exit(EXIT_RUNTIME);
+}
+
+/* Which output a broken pipe would belong to (NULL: standard output). */
+static void set_pipe_target(const char *cmd, const char *path)
+{
+    int n;
+    if (path)
+        n = snprintf(pipe_msg, sizeof pipe_msg, "skytrain: %s%swriting '%s' failed: %s\n", cmd ? cmd : "",
+                     cmd ? ": " : "", path, strerror(EPIPE));
+    else
+        n = snprintf(pipe_msg, sizeof pipe_msg, "skytrain: %s%swrite error on standard output: %s\n",
+                     cmd ? cmd : "", cmd ? ": " : "", strerror(EPIPE));
+    if (n < 0) n = 0;
+    if ((size_t)n >= sizeof pipe_msg) {   /* a very long path: keep the line ending */
+        n = (int)sizeof pipe_msg - 1;
+        pipe_msg[n - 1] = '\n';
+    }
+    pipe_len = n;
+}
+
+void cli_signals_init(const char *cmd)
+{
+    set_pipe_target(cmd, NULL);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
+    sa.sa_handler = on_sigpipe;
+    sigaction(SIGPIPE, &sa, NULL);
+    /* a SIGPIPE blocked by the parent would never arrive: then the write fails
+     * with EPIPE and the commit reports it */
+    int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (int i = 0; i < 3; i++) {
+        struct sigaction old;
+        /* a signal the parent ignores (nohup, a background job) stays ignored */
+        if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+        sa.sa_handler = on_signal;
+        sigaction(sigs[i], &sa, NULL);
+    }
+}
+
 static void track_temp(const char *temp, int add)
 {
-    static int installed;
-    if (!installed) {
-        int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
-        for (int i = 0; i < 4; i++) signal(sigs[i], on_signal);
-        installed = 1;
-    }
     for (int i = 0; i < 4; i++) {
         if (add && !pending_used[i]) {
             snprintf(pending[i], sizeof pending[i], "%s", temp);
@@ -143,6 +201,7 @@ static void track_temp(const char *temp, int add)
 static int check_writable_dir(const cli *c, const char *opt, const char *path)
 {
     char dir[4096];
+    if (!*path) return cli_error(c, EXIT_USAGE, "%s needs a file name (got '')", opt);
     const char *slash = strrchr(path, '/');
     if (!slash) snprintf(dir, sizeof dir, ".");
     else if (slash == path) snprintf(dir, sizeof dir, "/");
@@ -150,6 +209,8 @@ static int check_writable_dir(const cli *c, const char *opt, const char *path)
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
         return cli_error(c, EXIT_RUNTIME, "%s %s: directory '%s' does not exist", opt, path, dir);
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return cli_error(c, EXIT_RUNTIME, "%s %s: it is a directory, not a file name", opt, path);
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) return 0; /* a device: written in place */
     if (access(dir, W_OK) != 0)
         return cli_error(c, EXIT_RUNTIME, "%s %s: directory '%s' is not writable", opt, path, dir);
@@ -162,6 +223,33 @@ int cli_check_plot_path(const cli *c, const char *path)
     if (!dot || (strcasecmp(dot, ".png") && strcasecmp(dot, ".svg") && strcasecmp(dot, ".pdf")))
         return cli_error(c, EXIT_USAGE, "--plot %s: the name must end in .png, .svg or .pdf", path);
     return check_writable_dir(c, "--plot", path);
+}
+
+/* The line of a config file that sets parameter idx (0: not found).  A light
+ * reading of the INI syntax libinih accepts (comments ';' and '#', sections,
+ * "key = value" or "key: value", an optional UTF-8 byte-order mark), used only
+ * to say where a value that parsed but is out of range came from. */
+static long config_key_line(const char *path, int idx)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    char *buf = NULL;
+    size_t cap = 0;
+    long lineno = 0, found = 0;
+    while (!found && getline(&buf, &cap, f) >= 0) {
+        char *s = buf;
+        if (++lineno == 1 && strncmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3;
+        while (*s == ' ' || *s == '\t') s++;
+        if (*s == ';' || *s == '#' || *s == '[') continue;
+        size_t k = strcspn(s, "=:");
+        if (!s[k]) continue;
+        while (k && (s[k - 1] == ' ' || s[k - 1] == '\t')) k--;
+        s[k] = '\0';
+        if (sky_param_index(s) == idx) found = lineno;
+    }
+    free(buf);
+    fclose(f);
+    return found;
 }
 
 int cli_finish(cli *c, int argc, char **argv)
@@ -189,11 +277,61 @@ int cli_finish(cli *c, int argc, char **argv)
         if (rc) return cli_error(c, EXIT_USAGE, "--%s: %s", sky_param_name(i), e.msg);
     }
     if (sky_params_validate(&c->p, &e)) {
-        /* name the source of the bad value */
-        return cli_error(c, EXIT_USAGE, "%s%s%s", e.msg, c->config ? " (parameters from " : "",
-                         c->config ? "config file and command line)" : "");
+        /* name the source of the bad value: the option, or the config file and line
+         * (the defaults are valid, and every parameter is checked on its own) */
+        int bad = -1;
+        for (int i = 0; i < SKY_PARAM_COUNT && bad < 0; i++) {
+            sky_params one = sky_params_default();
+            *sky_param_field(&one, i) = *sky_param_field(&c->p, i);
+            sky_error e1;
+            if (sky_params_validate(&one, &e1)) bad = i;
+        }
+        if (bad >= 0 && c->param_arg[bad])
+            return cli_error(c, EXIT_USAGE, "--%s %s: %s", sky_param_name(bad), c->param_arg[bad], e.msg);
+        if (bad >= 0 && c->config) {
+            long line = config_key_line(c->config, bad);
+            if (line > 0) return cli_error(c, EXIT_USAGE, "%s:%ld: %s", c->config, line, e.msg);
+            return cli_error(c, EXIT_USAGE, "%s: %s", c->config, e.msg);
+        }
+        return cli_error(c, EXIT_USAGE, "%s", e.msg);
     }
     return 0;
+}
+
+/* Memory the program may still use: MemAvailable of /proc/meminfo (else the
+ * physical memory), and no more than the address-space and data limits. */
+static double memory_available(void)
+{
+    double avail = INFINITY;
+    FILE *f = fopen("/proc/meminfo", "r");
+    if (f) {
+        char line[256];
+        while (fgets(line, sizeof line, f)) {
+            unsigned long long kb;
+            if (sscanf(line, "MemAvailable: %llu kB", &kb) == 1) { avail = (double)kb * 1024.0; break; }
+        }
+        fclose(f);
+    }
+    if (isinf(avail)) {
+        long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+        if (pages > 0 && size > 0) avail = (double)pages * (double)size;
+    }
+    int lims[] = {RLIMIT_AS, RLIMIT_DATA};
+    for (int i = 0; i < 2; i++) {
+        struct rlimit rl;
+        if (getrlimit(lims[i], &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && (double)rl.rlim_cur < avail)
+            avail = (double)rl.rlim_cur;
+    }
+    return avail;
+}
+
+int cli_check_memory(const cli *c, double bytes, const char *what)
+{
+    double avail = memory_available();
+    if (bytes <= avail) return 0;
+    /* malloc would succeed (overcommit) and the kernel kill the process later */
+    return cli_error(c, EXIT_RUNTIME, "out of memory: %s needs about %.3g GB, more than the %.3g GB available", what,
+                     bytes / 1e9, avail / 1e9);
 }
 
 int cli_double(const cli *c, const char *opt, const char *arg, double *out)
@@ -216,6 +354,8 @@ int cli_open_output(const cli *c, sky_atomic_file **f)
     if (sky_atomic_open(c->output ? c->output : "-", f, &e)) return cli_lib_error(c, &e);
     const char *t = sky_atomic_temp_path(*f);
     if (t && c->output && strcmp(t, c->output) != 0) track_temp(t, 1);
+    /* a broken pipe names the output: standard output, or a FIFO written in place */
+    set_pipe_target(c->cmd, t && c->output && strcmp(t, c->output) == 0 ? c->output : NULL);
     return 0;
 }
 

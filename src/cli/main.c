@@ -1,4 +1,5 @@
 /* skytrain — command-line program: dispatches to one command per word. */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include "cli.h"
@@ -51,7 +52,32 @@ static void usage(FILE *f)
             "Exit status: 0 success, 1 failure while computing or writing, 2 bad usage or input.\n");
 }
 
+/* What went to standard output outside the commands' own outputs (--help,
+ * --version) must have arrived too: status 1 and a message if not. */
+static int finish_stdout(int rc, const char *cmd)
+{
+    errno = 0;
+    int bad = fflush(stdout) != 0 || ferror(stdout);
+    if (bad && rc == EXIT_OK) {
+        fprintf(stderr, "skytrain: %s%swrite error on standard output: %s\n", cmd ? cmd : "", cmd ? ": " : "",
+                errno ? strerror(errno) : "I/O error");
+        return EXIT_RUNTIME;
+    }
+    return rc;
+}
+
+static int run(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    const char *cmd = NULL;
+    for (size_t i = 0; argc > 1 && i < NCOMMANDS; i++)
+        if (strcmp(argv[1], commands[i].name) == 0) cmd = commands[i].name;
+    cli_signals_init(cmd);
+    return finish_stdout(run(argc, argv), cmd);
+}
+
+static int run(int argc, char **argv)
 {
     if (argc < 2) {
         fprintf(stderr, "skytrain: missing COMMAND (see skytrain --help)\n");

@@ -125,8 +125,16 @@ int cmd_map(int argc, char **argv)
     sky_map_spec spec;
     sky_map_spec_init(&spec, NULL, NULL);
     spec.base = c.p;
-    for (size_t i = 0; i < nvary; i++)
+    for (size_t i = 0; i < nvary; i++) {
         if (sky_map_axis_parse(vary[i], &spec.axes[i], &e)) return cli_error(&c, EXIT_USAGE, "--vary: %s", e.msg);
+        if (spec.axes[i].param == sky_param_index("speed"))
+            return cli_error(&c, EXIT_USAGE, "--vary %s: the speeds are --speeds FROM:TO:STEP, not a --vary axis",
+                             vary[i]);
+        for (size_t j = 0; j < i; j++)
+            if (spec.axes[j].param == spec.axes[i].param)
+                return cli_error(&c, EXIT_USAGE, "--vary %s: %s is already varied by --vary %s", vary[i],
+                                 sky_param_name(spec.axes[i].param), vary[j]);
+    }
     spec.naxes = nvary;
     /* a grid far too large for any run is a usage error, not an endless one */
     double points = (double)sr.count;

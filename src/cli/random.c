@@ -36,6 +36,13 @@ size_t cli_spectra_dirs(const char **dirs)
     return n;
 }
 
+/* An input file (profile, spectrum) that cannot be opened or parsed is an
+ * input error (2); only running out of memory is a runtime failure (1). */
+static int input_file_error(const cli *c, const sky_error *e)
+{
+    return cli_error(c, e->code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s", e->msg);
+}
+
 /* A spectrum by name (searched in the spectra directories), by path (.spec), or
  * a tabulated PSD as CSV (.csv) holding the given quantity. */
 int cli_find_spectrum(const cli *c, const char *name, int quantity, sky_spectrum **s)
@@ -53,7 +60,7 @@ int cli_find_spectrum(const cli *c, const char *name, int quantity, sky_spectrum
         size_t nd = cli_spectra_dirs(dirs);
         rc = sky_spectrum_find(name, dirs, nd, s, &e);
     }
-    if (rc) return cli_error(c, EXIT_USAGE, "%s", e.msg);
+    if (rc) return input_file_error(c, &e);
     return 0;
 }
 
@@ -117,19 +124,13 @@ int welch_option(const cli *c, int opt, const char *arg, welch_opts *w)
     return -1;
 }
 
-/* A profile that cannot be opened or parsed is an input error (2); only
- * running out of memory is a runtime failure (1). */
-static int profile_error(const cli *c, const sky_error *e)
-{
-    return cli_error(c, e->code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s", e->msg);
-}
 
 /* Read a profile and report errors. */
 static int read_profile(const cli *c, const char *path, sky_profile **prof)
 {
     sky_error e;
     sky_error_clear(&e);
-    if (sky_profile_read(path, prof, &e)) return profile_error(c, &e);
+    if (sky_profile_read(path, prof, &e)) return input_file_error(c, &e);
     return 0;
 }
 
@@ -143,7 +144,7 @@ static int welch_column(const cli *c, const welch_opts *w, const double *x, size
     sky_welch_plan *plan;
     sky_error e;
     sky_error_clear(&e);
-    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_error(c, EXIT_USAGE, "%s", e.msg);
+    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_lib_error(c, &e);
     *nf = sky_welch_nfreq(plan);
     *freq = malloc(*nf * sizeof **freq);
     *psd = malloc(*nf * sizeof **psd);
@@ -176,10 +177,10 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky
     sky_error e;
     sky_error_clear(&e);
     sky_welch_plan *plan = NULL;
-    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_error(c, EXIT_USAGE, "%s", e.msg);
+    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_lib_error(c, &e);
     if (sky_profile_open(path, prof, &e)) {
         sky_welch_plan_destroy(plan);
-        return profile_error(c, &e);
+        return input_file_error(c, &e);
     }
     size_t nc = sky_profile_reader_ncols(*prof), n = 0;
     *nf = sky_welch_nfreq(plan);
@@ -194,7 +195,7 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky
         if (sky_welch_create(plan, &est[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
     }
     for (size_t got;;) {
-        if (sky_profile_next(*prof, col, BLOCK, &got, &e)) { rc = profile_error(c, &e); goto out; }
+        if (sky_profile_next(*prof, col, BLOCK, &got, &e)) { rc = input_file_error(c, &e); goto out; }
         if (got == 0) break;
         for (size_t j = 0; j < nc; j++)
             if (sky_welch_push(est[j], col[j], got, &e)) { rc = cli_lib_error(c, &e); goto out; }
@@ -754,6 +755,14 @@ int cmd_track(int argc, char **argv)
     if (isnan(nmin)) sky_spectrum_band(s, &nmin, &nmax);
     sky_quantity qt = sky_spectrum_quantity(s);
     size_t ncols = qt == SKY_Q_VERTICAL ? 2 : 1;
+    /* the profile, and the synthesis's half spectrum, complex spectrum and real
+     * transform: (8 ncols + 28) bytes a sample */
+    char what[64];
+    snprintf(what, sizeof what, "a track of %zu samples", N);
+    if ((rc = cli_check_memory(&c, (8.0 * (double)ncols + 28.0) * (double)N, what))) {
+        sky_spectrum_destroy(s);
+        return rc;
+    }
     double *x = malloc(ncols * N * sizeof *x);
     sky_error e;
     sky_error_clear(&e);

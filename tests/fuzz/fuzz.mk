@@ -54,7 +54,7 @@ fuzz: fuzz-build
 	   $(FUZZ_B)/bin/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) $(FUZZ_FLAGS) \
 	     -artifact_prefix=$(FUZZ_B)/artifacts/$$t- $$c \
 	     > $(FUZZ_B)/fuzz_$$t.log 2>&1 || { fail="$$fail $$t"; echo "fuzz: $$t FAILED, see $(FUZZ_B)/fuzz_$$t.log"; }; \
-	   grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec)' $(FUZZ_B)/fuzz_$$t.log; \
+	   grep -E '^(#[0-9]+[[:space:]]+DONE|stat::number_of_executed_units|stat::average_exec_per_sec)' $(FUZZ_B)/fuzz_$$t.log; \
 	   grep -E '^(==[0-9]+==ERROR|SUMMARY|artifact_prefix|Test unit written)' $(FUZZ_B)/fuzz_$$t.log; \
 	 done; \
 	 if [ -n "$$fail" ]; then echo "fuzz: failed:$$fail"; exit 1; fi; \
