@@ -216,6 +216,9 @@ static int parse_row(sky_profile_reader *pr, double *row, sky_error *err)
         if (x < prev)
             return sky_fail(err, SKY_EPARSE, "%s:%zu: distance decreases (%.15g m after %.15g m)", path, line, x,
                             prev);
+        if (!isfinite(x - pr->first))   /* then the step (x_last − x_0)/(n − 1) would be infinite */
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: distance span %.15g m to %.15g m overflows a double", path,
+                            line, pr->first, x);
         double d = x - prev;
         if (pr->n == 1) {
             pr->step = d;

@@ -279,7 +279,7 @@ int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, s
         f.scale = in->gain / (4 * p->a * p->a);
         f.La = in->axle_spacing;
         f.Lb = in->bogie_spacing;
-        f.precise = p->damping < LIGHT_DAMPING;
+        f.precise = p->damping > 0 && p->damping < LIGHT_DAMPING;
         f.k = 2 * PI * p->speed;
         f.omega0 = d.omega0;
         /* breakpoints: 8 per decade, and the resonance with its half-power points */
@@ -295,7 +295,7 @@ int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, s
             }
             /* light damping: the peak's own scale, nres (1 ± 3^j D), j >= 0,
              * up to the fixed ones above */
-            for (double h = p->damping; f.precise && h < 1e-3 && nb + 2 < 250; h *= 3)
+            for (double h = p->damping; f.precise && h > 0 && h < 1e-3 && nb + 2 < 250; h *= 3)
                 for (int sg = -1; sg <= 1; sg += 2) {
                     double x = nres * (1 + sg * h);
                     if (x > nlo && x < nhi) brk[nb++] = x;

@@ -194,12 +194,20 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky
         col[j] = buf + j * (size_t)BLOCK;
         if (sky_welch_create(plan, &est[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
     }
+    int tty = isatty(2);   /* a running count of rows, only on a terminal */
+    size_t shown = 0;
     for (size_t got;;) {
-        if (sky_profile_next(*prof, col, BLOCK, &got, &e)) { rc = input_file_error(c, &e); goto out; }
+        int bad_read = sky_profile_next(*prof, col, BLOCK, &got, &e) != SKY_OK, bad_push = 0;
+        for (size_t j = 0; !bad_read && !bad_push && j < nc; j++)
+            bad_push = sky_welch_push(est[j], col[j], got, &e) != SKY_OK;
+        if (shown && (bad_read || bad_push || got == 0)) fputs("\r\033[K", stderr);   /* clear the count */
+        if (bad_read || bad_push) { rc = bad_read ? input_file_error(c, &e) : cli_lib_error(c, &e); goto out; }
         if (got == 0) break;
-        for (size_t j = 0; j < nc; j++)
-            if (sky_welch_push(est[j], col[j], got, &e)) { rc = cli_lib_error(c, &e); goto out; }
         n += got;
+        if (tty && n - shown >= 1000000) {
+            fprintf(stderr, "\rskytrain psd: %.1f million rows read", (double)n / 1e6);
+            shown = n;
+        }
     }
     double dx;
     sky_profile_reader_step(*prof, NULL, &dx, NULL);
