@@ -60,8 +60,9 @@ help:
 	@echo "  make bench      run the benchmarks (see docs/performance.md)"
 	@echo "  make sanitize   the test suite under AddressSanitizer + UBSan (build-san/)"
 	@echo "  make valgrind   the cmocka tests under valgrind memcheck"
+	@echo "  make fuzz       each libFuzzer target for FUZZ_SECONDS (60) s (build-fuzz/)"
 	@echo "  make install    PREFIX=$(PREFIX) DESTDIR=... ; make uninstall"
-	@echo "  make clean      remove build/"
+	@echo "  make clean      remove build/, build-san/ and build-fuzz/"
 
 # ------------------------------------------------------------ dependencies
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -150,6 +151,9 @@ valgrind: check-deps
 	   valgrind -q --error-exitcode=3 --leak-check=full --errors-for-leak-kinds=definite --suppressions=$(abspath tests/valgrind.supp) $$t >/dev/null || { fail=1; echo "FAILED under valgrind: $$t"; }; \
 	 done; [ $$fail -eq 0 ] && echo "valgrind: no errors, no definite leaks"
 
+# libFuzzer targets of every parser: make fuzz [FUZZ_SECONDS=60], make fuzz-build
+include tests/fuzz/fuzz.mk
+
 # --------------------------------------------------------------- install
 install: all
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR)/skytrain \
@@ -175,6 +179,6 @@ uninstall:
 	rm -rf $(DESTDIR)$(INCDIR)/skytrain $(DESTDIR)$(DATADIR)
 
 clean:
-	rm -rf $(B)
+	rm -rf $(B) build-san build-fuzz
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d)
