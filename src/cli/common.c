@@ -207,8 +207,10 @@ static int check_writable_dir(const cli *c, const char *opt, const char *path)
     else if (slash == path) snprintf(dir, sizeof dir, "/");
     else snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
     struct stat st;
-    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+    if (stat(dir, &st) != 0)
         return cli_error(c, EXIT_RUNTIME, "%s %s: directory '%s' does not exist", opt, path, dir);
+    if (!S_ISDIR(st.st_mode))
+        return cli_error(c, EXIT_RUNTIME, "%s %s: '%s' is not a directory", opt, path, dir);
     if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
         return cli_error(c, EXIT_RUNTIME, "%s %s: it is a directory, not a file name", opt, path);
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) return 0; /* a device: written in place */
@@ -266,8 +268,8 @@ int cli_finish(cli *c, int argc, char **argv)
                          argv[optind], c->cmd);
     sky_error e;
     sky_error_clear(&e);
-    if (c->config && sky_config_load(c->config, &c->p, &e))
-        return cli_error(c, EXIT_USAGE, "%s", e.msg);
+    if (c->config && sky_config_load(c->config, &c->p, &e))   /* a bad file is bad input; memory is not */
+        return cli_error(c, e.code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s", e.msg);
     for (int i = 0; i < SKY_PARAM_COUNT; i++) {
         const char *a = c->param_arg[i];
         if (!a) continue;

@@ -563,7 +563,7 @@ static int profile_spectrum(const cli *c, const cli_excitation *x, sky_spectrum 
     sky_error e;
     sky_error_clear(&e);
     if (sky_spectrum_load_csv(tmp, 0, SKY_Q_CROSSLEVEL, s, &e))
-        rc = cli_error(c, EXIT_USAGE, "%s: its Welch PSD: %s", x->proffile, e.msg);
+        rc = cli_error(c, e.code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s: its Welch PSD: %s", x->proffile, e.msg);
     unlink(tmp);
 out:
     free(dz); free(bn); free(bg);
@@ -589,7 +589,7 @@ int cli_excitation_load(const cli *c, const cli_excitation *x, sky_spectrum **s,
         if ((rc = cli_find_spectrum(c, x->spec, x->quantity, s))) return rc;
     } else if (x->psdfile) {
         if (sky_spectrum_load_csv(x->psdfile, 0, (sky_quantity)x->quantity, s, &e))
-            return cli_error(c, EXIT_USAGE, "%s", e.msg);
+            return input_file_error(c, &e);
     } else if (x->proffile) {
         if ((rc = profile_spectrum(c, x, s))) return rc;
     }

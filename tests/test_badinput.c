@@ -1,0 +1,1056 @@
+/* The bad-input catalogue: every reader and value option of the skytrain
+ * program fed the inputs that break programs (empty files, a header only, CRLF
+ * line ends, a UTF-8 byte-order mark, thousands of columns, lines of
+ * megabytes, 1e400 and -nan, repeated or decreasing distances, uneven steps,
+ * missing units, an inverted band, a zero step, grids that overflow size_t)
+ * and the outputs that fail (a missing or read-only directory, a full disk, a
+ * pipe that closes).  For each: the exit status (2 bad input, 1 a failure
+ * while computing or writing, never a signal), the exact one-line message,
+ * and that nothing is left in the output directory, neither the output nor
+ * its hidden temporary ".NAME.XXXXXX".  Inputs that are accepted (CRLF, a BOM,
+ * wide files, long comment lines) must give the same output as the plain
+ * input.  docs/error-catalogue.md is this table as text.
+ *
+ * The read-only and full-disk cases mount small tmpfs file systems (root on
+ * Linux); where mounting is not permitted they are skipped.  Every mount is
+ * undone in the test's teardown, which cmocka runs even when the test fails. */
+#include "testutil.h"
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <time.h>
+
+static char g_dir[256];   /* /tmp/skytrain-badinput-XXXXXX       */
+static char g_in[300];    /* its in/: the input files            */
+static char g_out[300];   /* its out/: the output directory      */
+
+/* ---------------------------------------------------------------- helpers */
+
+/* s with every @IN@, @OUT@, @OUTFILE@ and @TOP@ replaced (malloc'd). */
+static char *subst(const char *s, const char *in, const char *outfile)
+{
+    const char *keys[4] = {"@IN@", "@OUTFILE@", "@OUT@", "@TOP@"};
+    const char *vals[4] = {in ? in : "", outfile ? outfile : "", g_out, tu_top()};
+    size_t cap = strlen(s) + 1;
+    for (const char *p = s; *p; p++)
+        if (*p == '@') cap += 1024;
+    char *r = malloc(cap), *w = r;
+    while (*s) {
+        int hit = 0;
+        for (int k = 0; k < 4 && !hit; k++) {
+            size_t kl = strlen(keys[k]);
+            if (strncmp(s, keys[k], kl) == 0) {
+                w += sprintf(w, "%s", vals[k]);
+                s += kl;
+                hit = 1;
+            }
+        }
+        if (!hit) *w++ = *s++;
+    }
+    *w = '\0';
+    return r;
+}
+
+/* The entries of a directory other than . and .., joined by spaces (malloc'd). */
+static char *dir_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) fail_msg("cannot open directory %s", dir);
+    char *r = calloc(1, 1);
+    size_t len = 0;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        size_t l = strlen(e->d_name);
+        r = realloc(r, len + l + 2);
+        if (len) r[len++] = ' ';
+        memcpy(r + len, e->d_name, l + 1);
+        len += l;
+    }
+    closedir(d);
+    return r;
+}
+
+static void empty_dir(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) return;
+    struct dirent *e;
+    char p[1024];
+    while ((e = readdir(d))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        unlink(p);
+    }
+    closedir(d);
+}
+
+static char *read_file(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 1 << 16, n = 0, got;
+    char *b = malloc(cap);
+    while ((got = fread(b + n, 1, cap - n - 1, f)) > 0) {
+        n += got;
+        if (cap - n < 2) b = realloc(b, cap *= 2);
+    }
+    b[n] = '\0';
+    fclose(f);
+    if (len) *len = n;
+    return b;
+}
+
+/* Run a shell command line (with @BIN@ for the program); stderr into *err
+ * (malloc'd); returns the exit status, or -1 - signal when killed by one. */
+static int run_sh(const char *line, char **err)
+{
+    char errfile[512];
+    snprintf(errfile, sizeof errfile, "%s/stderr.txt", g_dir);
+    size_t cl = strlen(line) + strlen(tu_bin()) + strlen(errfile) + 64;
+    char *cmd = malloc(cl), *w = cmd;
+    for (const char *p = line; *p;) {
+        if (strncmp(p, "@BIN@", 5) == 0) { w += sprintf(w, "%s", tu_bin()); p += 5; }
+        else *w++ = *p++;
+    }
+    sprintf(w, " >/dev/null 2>%s", errfile);
+    int st = system(cmd);
+    free(cmd);
+    *err = read_file(errfile, NULL);
+    if (!*err) *err = strdup("");
+    unlink(errfile);
+    if (st == -1) fail_msg("system() failed");
+    if (WIFSIGNALED(st)) return -1 - WTERMSIG(st);
+    /* the shell reports a child killed by signal N as 128 + N */
+    if (WEXITSTATUS(st) > 128) return -1 - (WEXITSTATUS(st) - 128);
+    return WEXITSTATUS(st);
+}
+
+/* stderr must be exactly the line want (newline-terminated). */
+static void expect_line(const char *what, const char *err, const char *want)
+{
+    size_t wl = strlen(want);
+    if (strncmp(err, want, wl) != 0 || err[wl] != '\n' || err[wl + 1] != '\0')
+        fail_msg("%s:\n  stderr   '%s'\n  expected '%s\\n'", what, err, want);
+}
+
+/* ------------------------------------------------------- generated inputs */
+
+enum { WIDE = 5000, MEGA = 4 << 20 };
+
+static void put_n(FILE *f, int ch, size_t n)
+{
+    for (size_t i = 0; i < n; i++) putc(ch, f);
+}
+
+/* a profile with WIDE signal columns, all the same signal */
+static void gen_profile_wide(FILE *f)
+{
+    fputs("x_m", f);
+    for (int j = 1; j <= WIDE; j++) fprintf(f, ",c%d_mm", j);
+    fputc('\n', f);
+    for (int r = 0; r < 8; r++) {
+        fprintf(f, "%g", 0.1 * r);
+        for (int j = 1; j <= WIDE; j++) fprintf(f, ",%d", (r * 5) % 7);
+        fputc('\n', f);
+    }
+}
+
+static void gen_profile_megaline(FILE *f)   /* a 4 MB field of digits */
+{
+    fputs("x_m,left_mm\n0,1\n0.1,", f);
+    put_n(f, '1', MEGA);
+    fputs("\n0.2,3\n0.3,1\n", f);
+}
+
+static const char profile_plain[] = "x_m,left_mm\n0,1\n0.1,2\n0.2,3\n0.3,1\n0.4,0\n0.5,2\n";
+
+static void gen_profile_megacomment(FILE *f)
+{
+    fputs("x_m,left_mm\n0,1\n0.1,2\n#", f);
+    put_n(f, 'c', MEGA);
+    fputs("\n0.2,3\n0.3,1\n0.4,0\n0.5,2\n", f);
+}
+
+static void gen_profile_meganumber(FILE *f)   /* 0.000…0002: 4 MB of zeros, a valid number */
+{
+    fputs("x_m,left_mm\n0,1\n0.1,0.", f);
+    put_n(f, '0', MEGA);
+    fputs("2\n0.2,3\n0.3,1\n0.4,0\n0.5,2\n", f);
+}
+
+static const char psd_plain[] = "n_cpm,psd\n0.01,1e-5\n0.1,1e-6\n1,1e-7\n";
+
+static void gen_psd_wide(FILE *f)   /* the first PSD column is psd_plain's */
+{
+    fputs("n_cpm,psd", f);
+    for (int j = 2; j <= WIDE; j++) fprintf(f, ",psd%d", j);
+    fputc('\n', f);
+    const char *rows[3][2] = {{"0.01", "1e-5"}, {"0.1", "1e-6"}, {"1", "1e-7"}};
+    for (int r = 0; r < 3; r++) {
+        fprintf(f, "%s,%s", rows[r][0], rows[r][1]);
+        for (int j = 2; j <= WIDE; j++) fprintf(f, ",%d", j);
+        fputc('\n', f);
+    }
+}
+
+static void gen_psd_megaline(FILE *f)
+{
+    fputs("n_cpm,psd\n0.01,1e-5\n0.1,", f);
+    put_n(f, '1', MEGA);
+    fputs("\n1,1e-7\n", f);
+}
+
+static void gen_psd_megacomment(FILE *f)
+{
+    fputs("n_cpm,psd\n0.01,1e-5\n#", f);
+    put_n(f, 'c', MEGA);
+    fputs("\n0.1,1e-6\n1,1e-7\n", f);
+}
+
+static const char spec_plain[] =
+    "name     = bad-sncf\n"
+    "quantity = crosslevel\n"
+    "formula  = sncf\n"
+    "variable = cycle/m\n"
+    "sided    = one\n"
+    "unit     = m\n"
+    "A        = 1.5e-4 m^2/(cycle/m)\n"
+    "n0       = 0.0489 1/m\n"
+    "band     = 2:40\n"
+    "source   = test input\n";
+
+static void gen_spec_meganote(FILE *f)
+{
+    fputs(spec_plain, f);
+    fputs("note     = ", f);
+    put_n(f, 'n', MEGA);
+    fputc('\n', f);
+}
+
+static void gen_spec_megacomment(FILE *f)
+{
+    fputs(spec_plain, f);
+    fputc('#', f);
+    put_n(f, 'c', MEGA);
+    fputc('\n', f);
+}
+
+static const char table_plain[] =
+    "name     = bad-table\n"
+    "quantity = crosslevel\n"
+    "formula  = table\n"
+    "variable = cycle/m\n"
+    "sided    = one\n"
+    "unit     = m\n"
+    "source   = test input\n"
+    "table:\n"
+    "0.01  1e-5\n"
+    "0.1   1e-6\n"
+    "1     1e-7\n";
+
+static void gen_ini_megacomment(FILE *f)
+{
+    fputs("[cabin]\nb = 0.1\n#", f);
+    put_n(f, 'c', MEGA);
+    fputs("\nlc = 2.5\n", f);
+}
+
+static void gen_ini_megavalue(FILE *f)
+{
+    fputs("[cabin]\nmass = ", f);
+    put_n(f, '5', MEGA);
+    fputc('\n', f);
+}
+
+/* accelerations: 6 s at 200 Hz; variant picks the defect */
+enum { A_PLAIN, A_CRLF, A_BOM, A_BIG, A_NAN, A_DUP, A_DEC, A_UNEVEN, A_WIDE, A_MEGA, A_MEGACOMMENT };
+
+static void gen_accel(FILE *f, int v)
+{
+    const char *eol = v == A_CRLF ? "\r\n" : "\n";
+    if (v == A_BOM) fputs("\xEF\xBB\xBF", f);
+    fprintf(f, "t_s,ay");
+    if (v == A_WIDE)
+        for (int j = 0; j < WIDE; j++) fputs(j == 0 ? ",ax,az" : j == 1 ? ",ay" : ",ay", f);
+    fputs(eol, f);
+    for (int i = 0; i < 1200; i++) {
+        double t = i / 200.0;
+        if (v == A_UNEVEN && i == 99) t += 0.0001;
+        if (v == A_DEC && i == 99) t = 0.1;
+        if (v == A_DUP && i == 99) t = 98 / 200.0;
+        if (v == A_BIG && i == 99) { fprintf(f, "%.6f,1e400%s", t, eol); continue; }
+        if (v == A_NAN && i == 99) { fprintf(f, "%.6f,-nan%s", t, eol); continue; }
+        if (v == A_MEGA && i == 99) {
+            fprintf(f, "%.6f,", t);
+            put_n(f, '1', MEGA);
+            fputs(eol, f);
+            continue;
+        }
+        if (v == A_MEGACOMMENT && i == 99) {
+            fputc('#', f);
+            put_n(f, 'c', MEGA);
+            fputs(eol, f);
+        }
+        fprintf(f, "%.6f,%.6f%s", t, sin(i / 10.0), eol);
+    }
+}
+#define GEN_ACCEL(V, fn) static void fn(FILE *f) { gen_accel(f, V); }
+GEN_ACCEL(A_PLAIN, gen_accel_plain)
+GEN_ACCEL(A_CRLF, gen_accel_crlf)
+GEN_ACCEL(A_BOM, gen_accel_bom)
+GEN_ACCEL(A_BIG, gen_accel_big)
+GEN_ACCEL(A_NAN, gen_accel_nan)
+GEN_ACCEL(A_DUP, gen_accel_dup)
+GEN_ACCEL(A_DEC, gen_accel_dec)
+GEN_ACCEL(A_UNEVEN, gen_accel_uneven)
+GEN_ACCEL(A_WIDE, gen_accel_wide)
+GEN_ACCEL(A_MEGA, gen_accel_mega)
+GEN_ACCEL(A_MEGACOMMENT, gen_accel_megacomment)
+
+/* ---------------------------------------------------------------- checks */
+
+/* psd of the wide profile: WIDE PSD columns, all equal in every row */
+static void check_wide_psd(const char *out)
+{
+    char *b = read_file(out, NULL);
+    assert_non_null(b);
+    size_t rows = 0;
+    for (char *line = b; *line; rows++) {
+        char *nl = strchr(line, '\n');
+        assert_non_null(nl);
+        *nl = '\0';
+        size_t nf = 1;
+        for (char *p = line; *p; p++) nf += *p == ',';
+        assert_int_equal(nf, WIDE + 1);
+        if (rows > 0) {
+            char *first = strchr(line, ',') + 1;
+            size_t fl = strcspn(first, ",");
+            for (char *p = first; (p = strchr(p, ',')); p++)
+                if (strncmp(p + 1, first, fl) != 0) fail_msg("row %zu: PSD columns differ", rows);
+        }
+        line = nl + 1;
+    }
+    assert_int_equal(rows, 1 + 4 / 2 + 1);   /* header, nperseg/2 + 1 bins */
+    free(b);
+}
+
+/* ----------------------------------------------------------- the catalogue */
+
+typedef struct bcase {
+    const char *name;    /* the case, also the input file's name         */
+    const char *ext;     /* the input's extension; NULL: no input file   */
+    const char *input;   /* its content, or NULL and gen writes it       */
+    void (*gen)(FILE *);
+    const char *args;    /* @IN@ input, @OUTFILE@ output, @OUT@ its dir  */
+    int status;          /* exit status                                  */
+    const char *msg;     /* the exact stderr line; NULL: none (accepted) */
+    /* accepted inputs: the same data written plainly (content or gen); the
+     * two outputs must be equal byte for byte.  check: more on the output. */
+    const char *plain;
+    void (*plain_gen)(FILE *);
+    void (*check)(const char *out);
+} bcase;
+
+#define PSD "psd @IN@ --nperseg 4 -o @OUTFILE@"
+#define RMS "rms --psd @IN@ --speeds 10:20:10 -o @OUTFILE@"
+#define SPEC "spectrum show @IN@ --points 3 -o @OUTFILE@"
+#define INI "params --json --config @IN@ -o @OUTFILE@"
+#define ACC "comfort @IN@ --json -o @OUTFILE@"
+#define TRACK "track --spectrum ore-low-vertical --length 100 --dx 0.1"
+
+static const bcase cases[] = {
+    /* ---- track profiles (psd; rms --profile and simulate --track read them the same way) */
+    {"profile-empty", ".csv", "", NULL, PSD, 2, "skytrain: psd: @IN@:1: empty file", 0, 0, 0},
+    {"profile-blank-lines", ".csv", "\n# only a comment\n\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:3: no header row (only blank or comment lines)", 0, 0, 0},
+    {"profile-header-only", ".csv", "x_m,left_mm\n", NULL, PSD, 2, "skytrain: psd: @IN@:1: header only: no data rows", 0, 0, 0},
+    {"profile-one-row", ".csv", "x_m,left_mm\n0,1\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:2: only one data row; need at least 2 to define the step", 0, 0, 0},
+    {"profile-crlf", ".csv", "x_m,left_mm\r\n0,1\r\n0.1,2\r\n0.2,3\r\n0.3,1\r\n0.4,0\r\n0.5,2\r\n", NULL, PSD, 0, NULL,
+     profile_plain, 0, 0},
+    {"profile-bom", ".csv", "\xEF\xBB\xBFx_m,left_mm\n0,1\n0.1,2\n0.2,3\n0.3,1\n0.4,0\n0.5,2\n", NULL, PSD, 0, NULL,
+     profile_plain, 0, 0},
+    {"profile-5000-columns", ".csv", NULL, gen_profile_wide, PSD, 0, NULL, 0, 0, check_wide_psd},
+    {"profile-4MB-field", ".csv", NULL, gen_profile_megaline, PSD, 2,
+     "skytrain: psd: @IN@:3: column 2 (left): '1111111111111111111111111111111111111111' overflows a double", 0, 0, 0},
+    {"profile-4MB-comment", ".csv", NULL, gen_profile_megacomment, PSD, 0, NULL, profile_plain, 0, 0},
+    {"profile-4MB-number", ".csv", NULL, gen_profile_meganumber, PSD, 0, NULL,
+     "x_m,left_mm\n0,1\n0.1,0\n0.2,3\n0.3,1\n0.4,0\n0.5,2\n", 0, 0},
+    {"profile-1e400", ".csv", "x_m,left_mm\n0,1\n0.1,1e400\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:3: column 2 (left): '1e400' overflows a double", 0, 0, 0},
+    {"profile-nan", ".csv", "x_m,left_mm\n0,1\n0.1,-nan\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:3: column 2 (left): '-nan' is not finite", 0, 0, 0},
+    {"profile-inf-distance", ".csv", "x_m,left_mm\n0,1\ninf,2\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:3: column 1 (distance): 'inf' is not finite", 0, 0, 0},
+    {"profile-not-a-number", ".csv", "x_m,left_mm\n0,1\n0.1,0x1p3\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:3: column 2 (left): '0x1p3' is not a number", 0, 0, 0},
+    {"profile-repeated-distance", ".csv", "x_m,left_mm\n0,1\n0.1,2\n0.1,3\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:4: distance 0.1 m repeats the previous row's", 0, 0, 0},
+    {"profile-decreasing-distance", ".csv", "x_m,left_mm\n0,1\n0.1,2\n0.05,3\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:4: distance decreases (0.05 m after 0.1 m)", 0, 0, 0},
+    {"profile-uneven-step", ".csv", "x_m,left_mm\n0,1\n0.1,2\n0.2,3\n0.31,3\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:5: non-uniform spacing: step 0.11 m differs from the first step 0.1 m by 0.1 of it "
+     "(more than 1e-06)", 0, 0, 0},
+    {"profile-no-unit", ".csv", "x_m,left\n0,1\n0.1,2\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:1: column 2 'left' has no unit (end the name in _m or _mm, or add [m], [mm], (m) or (mm))",
+     0, 0, 0},
+    {"profile-short-row", ".csv", "x_m,left_mm,right_mm\n0,1,2\n0.1,2\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:3: row has 2 fields, the header (line 1) has 3", 0, 0, 0},
+    {"profile-simulate-track", ".csv", "x_m,left_mm\n0,1\n0.1,2\n0.1,3\n", NULL,
+     "simulate --track @IN@ -o @OUTFILE@", 2, "skytrain: simulate: @IN@:4: distance 0.1 m repeats the previous row's",
+     0, 0, 0},
+    {"profile-rms-profile", ".csv", "x_m,left_mm\n0,1\n0.1,-nan\n", NULL,
+     "rms --profile @IN@ --speeds 10:20:10 -o @OUTFILE@", 2, "skytrain: rms: @IN@:3: column 2 (left): '-nan' is not finite",
+     0, 0, 0},
+    {"profile-missing", NULL, NULL, NULL, "psd @OUT@/missing.csv -o @OUTFILE@", 2,
+     "skytrain: psd: @OUT@/missing.csv: cannot open: No such file or directory", 0, 0, 0},
+
+    /* ---- tabulated PSDs as CSV (rms --psd, spectrum show X.csv, map --psd, track --spectrum X.csv) */
+    {"psd-empty", ".csv", "", NULL, RMS, 2, "skytrain: rms: @IN@:1: empty file", 0, 0, 0},
+    {"psd-header-only", ".csv", "n_cpm,psd\n", NULL, RMS, 2, "skytrain: rms: @IN@:1: table needs at least 2 rows (has 0)",
+     0, 0, 0},
+    {"psd-crlf", ".csv", "n_cpm,psd\r\n0.01,1e-5\r\n0.1,1e-6\r\n1,1e-7\r\n", NULL, RMS, 0, NULL, psd_plain, 0, 0},
+    {"psd-bom", ".csv", "\xEF\xBB\xBFn_cpm,psd\n0.01,1e-5\n0.1,1e-6\n1,1e-7\n", NULL, RMS, 0, NULL, psd_plain, 0, 0},
+    {"psd-5000-columns", ".csv", NULL, gen_psd_wide, RMS, 0, NULL, psd_plain, 0, 0},
+    {"psd-4MB-field", ".csv", NULL, gen_psd_megaline, RMS, 2,
+     "skytrain: rms: @IN@:3: bad number '1111111111111111111111111111111111111111' in column psd", 0, 0, 0},
+    {"psd-4MB-comment", ".csv", NULL, gen_psd_megacomment, RMS, 0, NULL, psd_plain, 0, 0},
+    {"psd-1e400", ".csv", "n_cpm,psd\n0.01,1e-5\n0.1,1e400\n", NULL, RMS, 2,
+     "skytrain: rms: @IN@:3: bad number '1e400' in column psd", 0, 0, 0},
+    {"psd-nan", ".csv", "n_cpm,psd\n0.01,1e-5\n0.1,-nan\n", NULL, RMS, 2,
+     "skytrain: rms: @IN@:3: bad number '-nan' in column psd", 0, 0, 0},
+    {"psd-repeated-n", ".csv", "n_cpm,psd\n0.01,1e-5\n0.01,1e-6\n", NULL, RMS, 2,
+     "skytrain: rms: @IN@:3: n not strictly increasing (0.01 after 0.01)", 0, 0, 0},
+    {"psd-decreasing-n", ".csv", "n_cpm,psd\n0.01,1e-5\n0.1,1e-6\n0.05,1e-6\n", NULL, RMS, 2,
+     "skytrain: rms: @IN@:4: n not strictly increasing (0.050000000000000003 after 0.10000000000000001)", 0, 0, 0},
+    {"psd-no-unit", ".csv", "freq,psd\n0.01,1e-5\n0.1,1e-6\n", NULL, RMS, 2,
+     "skytrain: rms: @IN@:1: header must start with n_cpm (cycles/m) or n_radpm (rad/m), got 'freq'", 0, 0, 0},
+    {"psd-zero", ".csv", "n_cpm,psd\n0.01,0\n0.1,1e-6\n", NULL, RMS, 2,
+     "skytrain: rms: @IN@:2: PSD must be > 0 for log-log interpolation (got 0)", 0, 0, 0},
+    {"psd-spectrum-show", ".csv", "n_cpm,psd\n0.01,1e-5\n0.1,-nan\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:3: bad number '-nan' in column psd", 0, 0, 0},
+
+    /* ---- .spec spectrum files (spectrum show, rms/map/track --spectrum FILE.spec) */
+    {"spec-empty", ".spec", "", NULL, SPEC, 2, "skytrain: spectrum: @IN@:1: empty file",
+     0, 0, 0},
+    {"spec-header-only", ".spec",
+     "name = t\nquantity = crosslevel\nformula = table\nvariable = cycle/m\nsided = one\nunit = m\nsource = s\ntable:\n",
+     NULL, SPEC, 2, "skytrain: spectrum: @IN@:8: table needs at least 2 rows (has 0)", 0, 0, 0},
+    {"spec-crlf", ".spec",
+     "name     = bad-sncf\r\nquantity = crosslevel\r\nformula  = sncf\r\nvariable = cycle/m\r\nsided    = one\r\n"
+     "unit     = m\r\nA        = 1.5e-4 m^2/(cycle/m)\r\nn0       = 0.0489 1/m\r\nband     = 2:40\r\n"
+     "source   = test input\r\n", NULL, SPEC, 0, NULL, spec_plain, 0, 0},
+    {"spec-bom", ".spec", "\xEF\xBB\xBFname     = bad-sncf\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:1: bad key '\xEF\xBB\xBFname' (letters, digits and '_')", 0, 0, 0},
+    {"spec-4MB-note", ".spec", NULL, gen_spec_meganote, SPEC, 0, NULL, spec_plain, 0, 0},
+    {"spec-4MB-comment", ".spec", NULL, gen_spec_megacomment, SPEC, 0, NULL, spec_plain, 0, 0},
+    {"spec-1e400", ".spec",
+     "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
+     "A = 1e400 m^2/(cycle/m)\nn0 = 0.0489 1/m\nband = 2:40\nsource = s\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:7: A: '1e400 m^2/(cycle/m)' is not a number", 0, 0, 0},
+    {"spec-nan", ".spec",
+     "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
+     "A = -nan m^2/(cycle/m)\nn0 = 0.0489 1/m\nband = 2:40\nsource = s\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:7: A: '-nan m^2/(cycle/m)' is not a number", 0, 0, 0},
+    {"spec-unit-missing", ".spec",
+     "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
+     "A = 1.5e-4\nn0 = 0.0489 1/m\nband = 2:40\nsource = s\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:7: A: unit '' does not fit; expected m^2/(cycle/m)", 0, 0, 0},
+    {"spec-band-inverted", ".spec",
+     "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
+     "A = 1.5e-4 m^2/(cycle/m)\nn0 = 0.0489 1/m\nband = 40:2\nsource = s\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:9: inverted band 40:2 (write the shorter wavelength first, in m)", 0, 0, 0},
+    {"spec-table-repeated-n", ".spec",
+     "name = t\nquantity = crosslevel\nformula = table\nvariable = cycle/m\nsided = one\nunit = m\nsource = s\n"
+     "table:\n0.01 1e-5\n0.01 1e-6\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:10: n not strictly increasing (0.01 after 0.01)", 0, 0, 0},
+    {"spec-table-decreasing-n", ".spec",
+     "name = t\nquantity = crosslevel\nformula = table\nvariable = cycle/m\nsided = one\nunit = m\nsource = s\n"
+     "table:\n0.5 1e-5\n0.25 1e-6\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:10: n not strictly increasing (0.25 after 0.5)", 0, 0, 0},
+    {"spec-table-1e400", ".spec",
+     "name = t\nquantity = crosslevel\nformula = table\nvariable = cycle/m\nsided = one\nunit = m\nsource = s\n"
+     "table:\n0.01 1e-5\n0.1 1e400\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:10: bad number in table row '0.1 1e400'", 0, 0, 0},
+    {"spec-table-crlf", ".spec",
+     "name     = bad-table\r\nquantity = crosslevel\r\nformula  = table\r\nvariable = cycle/m\r\nsided    = one\r\n"
+     "unit     = m\r\nsource   = test input\r\ntable:\r\n0.01  1e-5\r\n0.1   1e-6\r\n1     1e-7\r\n", NULL, SPEC, 0,
+     NULL, table_plain, 0, 0},
+    {"spec-rms", ".spec",
+     "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
+     "A = 1.5e-4 m^2/(cycle/m)\nn0 = 0.0489 1/m\nband = 40:2\nsource = s\n", NULL,
+     "rms --spectrum @IN@ --speeds 10:20:10 -o @OUTFILE@", 2,
+     "skytrain: rms: @IN@:9: inverted band 40:2 (write the shorter wavelength first, in m)", 0, 0, 0},
+
+    /* ---- INI configuration (--config, every command) */
+    {"ini-empty", ".ini", "", NULL, INI, 0, NULL, "mass = 5000\n", 0, 0},
+    {"ini-section-only", ".ini", "[cabin]\n", NULL, INI, 0, NULL, "", 0, 0},
+    {"ini-crlf", ".ini", "[cabin]\r\nb = 0.1\r\nlc = 2.5\r\n", NULL, INI, 0, NULL, "[cabin]\nb = 0.1\nlc = 2.5\n", 0, 0},
+    {"ini-bom", ".ini", "\xEF\xBB\xBF[cabin]\nb = 0.1\nlc = 2.5\n", NULL, INI, 0, NULL, "[cabin]\nb = 0.1\nlc = 2.5\n", 0,
+     0},
+    {"ini-4MB-comment", ".ini", NULL, gen_ini_megacomment, INI, 2, "skytrain: params: @IN@:3: line longer than 199 characters",
+     0, 0, 0},
+    {"ini-4MB-value", ".ini", NULL, gen_ini_megavalue, INI, 2, "skytrain: params: @IN@:2: line longer than 199 characters",
+     0, 0, 0},
+    {"ini-1e400", ".ini", "mass = 1e400\n", NULL, INI, 2, "skytrain: params: @IN@:1: mass: '1e400' is not a finite number",
+     0, 0, 0},
+    {"ini-nan", ".ini", "[cabin]\nmass = -nan\n", NULL, INI, 2,
+     "skytrain: params: @IN@:2: mass: '-nan' is not a finite number", 0, 0, 0},
+    {"ini-repeated-key", ".ini", "mass = 5000\nmass = 6000\n", NULL, INI, 2, "skytrain: params: @IN@:2: key 'mass' given twice",
+     0, 0, 0},
+    {"ini-unit", ".ini", "mass = 5000 kg\n", NULL, INI, 2, "skytrain: params: @IN@:1: mass: '5000 kg' is not a finite number",
+     0, 0, 0},
+    {"ini-speed-unit", ".ini", "speed = 50 mph\n", NULL, INI, 2,
+     "skytrain: params: @IN@:1: speed: '50 mph' is not a speed (km/h, or a number with suffix m/s)", 0, 0, 0},
+    {"ini-out-of-range", ".ini", "[cabin]\n; heavier\nmass = -5\n", NULL, INI, 2,
+     "skytrain: params: @IN@:3: mass (cabin mass m) must be > 0 kg (got -5)", 0, 0, 0},
+    {"ini-malformed", ".ini", "mass\n", NULL, INI, 2, "skytrain: params: @IN@:1: malformed line (expected key = value)", 0, 0,
+     0},
+    {"ini-section", ".ini", "[other]\nmass = 1\n", NULL, INI, 2,
+     "skytrain: params: @IN@:2: unknown section [other] (use [cabin] or none)", 0, 0, 0},
+    {"ini-directory", NULL, NULL, NULL, "params --config @OUT@ -o @OUTFILE@", 2,
+     "skytrain: params: config file '@OUT@' is not a regular file", 0, 0, 0},
+
+    /* ---- recorded accelerations (comfort) */
+    {"accel-empty", ".csv", "", NULL, ACC, 2, "skytrain: comfort: @IN@:1: empty file", 0, 0, 0},
+    {"accel-header-only", ".csv", "t_s,ay\n", NULL, ACC, 2,
+     "skytrain: comfort: @IN@:1: header only, no data rows; need at least 2 rows", 0, 0, 0},
+    {"accel-crlf", ".csv", NULL, gen_accel_crlf, ACC, 0, NULL, NULL, gen_accel_plain, 0},
+    {"accel-bom", ".csv", NULL, gen_accel_bom, ACC, 0, NULL, NULL, gen_accel_plain, 0},
+    {"accel-5000-columns", ".csv", NULL, gen_accel_wide, ACC, 2,
+     "skytrain: comfort: @IN@:1: column ay appears twice (columns 2 and 5)", 0, 0, 0},
+    {"accel-4MB-field", ".csv", NULL, gen_accel_mega, ACC, 2,
+     "skytrain: comfort: @IN@:101: column 2 (ay): '1111111111111111111111111111111111111111' overflows a double", 0, 0, 0},
+    {"accel-4MB-comment", ".csv", NULL, gen_accel_megacomment, ACC, 0, NULL, NULL, gen_accel_plain, 0},
+    {"accel-1e400", ".csv", NULL, gen_accel_big, ACC, 2, "skytrain: comfort: @IN@:101: column 2 (ay): '1e400' overflows a double",
+     0, 0, 0},
+    {"accel-nan", ".csv", NULL, gen_accel_nan, ACC, 2,
+     "skytrain: comfort: @IN@:101: column 2 (ay): '-nan' is not finite (NaN or infinite)", 0, 0, 0},
+    {"accel-repeated-time", ".csv", NULL, gen_accel_dup, ACC, 2,
+     "skytrain: comfort: @IN@:101: time 0.49 s repeats the previous row's 0.49 s", 0, 0, 0},
+    {"accel-decreasing-time", ".csv", NULL, gen_accel_dec, ACC, 2,
+     "skytrain: comfort: @IN@:101: time 0.1 s is before the previous row's 0.49 s", 0, 0, 0},
+    {"accel-uneven-step", ".csv", NULL, gen_accel_uneven, ACC, 2,
+     "skytrain: comfort: @IN@:101: irregular time step 0.0051 s: differs from the first step 0.005 s by 0.0001 s, "
+     "more than the print rounding allows (2e-06 s)", 0, 0, 0},
+    {"accel-no-unit", ".csv", "t_s,lateral\n0,1\n0.005,2\n", NULL, ACC, 2,
+     "skytrain: comfort: @IN@:1: column 2 'lateral' is not ax, ay or az (accelerations in m/s^2)", 0, 0, 0},
+    {"accel-too-short", ".csv", "t_s,ay\n0,1\n0.005,2\n", NULL, ACC, 2,
+     "skytrain: comfort: @IN@:3: only 0.01 s of data (2 samples at 200 Hz); EN 12299 needs at least one complete 5 s "
+     "window (1000 samples)", 0, 0, 0},
+    {"accel-fs-1e400", ".csv", NULL, gen_accel_plain, "comfort @IN@ --fs 1e400 -o @OUTFILE@", 2,
+     "skytrain: comfort: --fs: '1e400' is not a finite number", 0, 0, 0},
+    {"accel-missing", NULL, NULL, NULL, "comfort @OUT@/missing.csv -o @OUTFILE@", 1,
+     "skytrain: comfort: @OUT@/missing.csv: cannot open: No such file or directory", 0, 0, 0},
+
+    /* ---- values on the command line */
+    {"speeds-zero-step", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 10:20:0 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds: range '10:20:0' needs STEP > 0 (got 0)", 0, 0, 0},
+    {"speeds-negative-step", NULL, NULL, NULL, "map --spectrum ore-low-crosslevel --speeds 10:20:-5 -o @OUTFILE@", 2,
+     "skytrain: map: --speeds: range '10:20:-5' needs STEP > 0 (got -5)", 0, 0, 0},
+    {"speeds-reversed", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 20:10:1 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds: range '20:10:1' ends (10) before it starts (20)", 0, 0, 0},
+    {"speeds-no-step", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 10:20 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds: range '10:20' needs a STEP (FROM:TO:STEP)", 0, 0, 0},
+    {"speeds-1e400", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 1e400:2:1 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds: range '1e400:2:1' must be FROM:TO:STEP with finite numbers", 0, 0, 0},
+    {"speeds-nan", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds -nan:2:1 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds: range '-nan:2:1' must be FROM:TO:STEP with finite numbers", 0, 0, 0},
+    {"speeds-negative", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds -10:10:5 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds must be >= 0 km/h (got -10)", 0, 0, 0},
+    {"speeds-too-many", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 0:1e300:1e-300 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds: range '0:1e300:1e-300' has too many points (inf)", 0, 0, 0},
+    {"band-inverted", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --band 40:2 -o @OUTFILE@", 2,
+     "skytrain: rms: --band needs 0 < LMIN < LMAX (wavelengths in m; got 40:2)", 0, 0, 0},
+    {"band-1e400", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --band 1e400:2 -o @OUTFILE@", 2,
+     "skytrain: rms: --band: '1e400' is not a finite number", 0, 0, 0},
+    {"nmin-above-nmax", NULL, NULL, NULL, "spectrum show ore-low-vertical --nmin 1 --nmax 0.5 -o @OUTFILE@", 2,
+     "skytrain: spectrum: need 0 < --nmin < --nmax (got 1, 0.5 cycles/m)", 0, 0, 0},
+    {"mass-1e400", NULL, NULL, NULL, "params --mass 1e400 -o @OUTFILE@", 2,
+     "skytrain: params: --mass: '1e400' is not a finite number", 0, 0, 0},
+    {"mass-nan", NULL, NULL, NULL, "params --mass -nan -o @OUTFILE@", 2, "skytrain: params: --mass: '-nan' is not a finite number",
+     0, 0, 0},
+    {"mass-negative", NULL, NULL, NULL, "params --mass -5 -o @OUTFILE@", 2,
+     "skytrain: params: --mass -5: mass (cabin mass m) must be > 0 kg (got -5)", 0, 0, 0},
+    {"speed-unit", NULL, NULL, NULL, "params --speed 50mph -o @OUTFILE@", 2,
+     "skytrain: params: --speed: '50mph' is not a speed (km/h, or a number with suffix m/s)", 0, 0, 0},
+    {"vary-count-zero", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.1:0.5:0 -o @OUTFILE@", 2,
+     "skytrain: map: --vary: 'b=0.1:0.5:0': COUNT '0' must be between 1 and 1099511627776", 0, 0, 0},
+    {"vary-1e400", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=1e400:0.5:3 -o @OUTFILE@", 2,
+     "skytrain: map: --vary: 'b=1e400:0.5:3': '1e400' is not a finite number", 0, 0, 0},
+    {"vary-speed", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary speed=1:2:3 -o @OUTFILE@", 2,
+     "skytrain: map: --vary speed=1:2:3: the speeds are --speeds FROM:TO:STEP, not a --vary axis", 0, 0, 0},
+    {"vary-twice", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.1:0.5:3 --vary b=0.2:0.3:2 -o @OUTFILE@", 2,
+     "skytrain: map: --vary b=0.2:0.3:2: b is already varied by --vary b=0.1:0.5:3", 0, 0, 0},
+    {"grid-overflows-size_t", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 0:100:1 --vary b=0.1:0.5:1099511627776 --vary a=0.1:0.5:1099511627776 "
+     "--vary lc=1:2:1099511627776 --vary mass=1000:2000:1099511627776 -o @OUTFILE@", 2,
+     "skytrain: map: the grid has 1.48e+50 points; at most 1e10", 0, 0, 0},
+    {"vary-count-2^64", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:10:1 --vary b=0.1:0.5:18446744073709551616 -o @OUTFILE@", 2,
+     "skytrain: map: --vary: 'b=0.1:0.5:18446744073709551616': COUNT '18446744073709551616' is not a positive whole number",
+     0, 0, 0},
+    {"track-samples-overflow", NULL, NULL, NULL,
+     "track --spectrum ore-low-vertical --length 1e300 --dx 1e-300 -o @OUTFILE@", 2,
+     "skytrain: track: --length/--dx gives inf samples; at most 1e9", 0, 0, 0},
+    {"simulate-steps-overflow", NULL, NULL, NULL, "simulate --duration 1e300 --dt 1e-300 -o @OUTFILE@", 2,
+     "skytrain: simulate: --duration/--dt gives inf steps; at most 1e9", 0, 0, 0},
+    {"points-2^64", NULL, NULL, NULL, "spectrum show ore-low-vertical --points 18446744073709551617 -o @OUTFILE@", 2,
+     "skytrain: spectrum: --points: '18446744073709551617' is not a positive whole number", 0, 0, 0},
+    {"track-length-1e400", NULL, NULL, NULL, "track --spectrum ore-low-vertical --length 1e400 --dx 0.1 -o @OUTFILE@", 2,
+     "skytrain: track: --length: '1e400' is not a finite number", 0, 0, 0},
+
+    /* ---- outputs */
+    {"output-dir-missing", NULL, NULL, NULL, TRACK " -o @OUT@/no/such/t.csv", 1,
+     "skytrain: track: -o @OUT@/no/such/t.csv: directory '@OUT@/no/such' does not exist", 0, 0, 0},
+    {"output-parent-is-a-file", ".txt", "a file\n", NULL, TRACK " -o @IN@/t.csv", 1,
+     "skytrain: track: -o @IN@/t.csv: '@IN@' is not a directory", 0, 0, 0},
+    {"output-is-directory", NULL, NULL, NULL, TRACK " -o @OUT@", 1, "skytrain: track: -o @OUT@: it is a directory, not a file name",
+     0, 0, 0},
+    {"output-empty-name", NULL, NULL, NULL, TRACK " -o ''", 2, "skytrain: track: -o needs a file name (got '')", 0, 0, 0},
+    {"plot-dir-missing", NULL, NULL, NULL, "spectrum show ore-low-vertical --plot @OUT@/no/p.png -o @OUTFILE@", 1,
+     "skytrain: spectrum: --plot @OUT@/no/p.png: directory '@OUT@/no' does not exist", 0, 0, 0},
+    {"output-dev-full", NULL, NULL, NULL, TRACK " -o /dev/full", 1,
+     "skytrain: track: writing '/dev/full' failed: No space left on device", 0, 0, 0},
+    {"stdout-dev-full", NULL, NULL, NULL, TRACK " >/dev/full", 1,
+     "skytrain: track: write error on standard output: No space left on device", 0, 0, 0},
+    {"help-dev-full", NULL, NULL, NULL, "track --help >/dev/full", 1,
+     "skytrain: track: write error on standard output: No space left on device", 0, 0, 0},
+};
+#define NCASES (sizeof cases / sizeof cases[0])
+
+static void write_input(const char *path, const char *content, void (*gen)(FILE *))
+{
+    FILE *f = fopen(path, "wb");
+    if (!f) fail_msg("cannot write %s", path);
+    if (gen) gen(f);
+    else fputs(content, f);
+    if (fclose(f) != 0) fail_msg("cannot write %s", path);
+}
+
+/* One case; 0 when it behaves as catalogued, else 1 (the problem printed). */
+#define CFAIL(...)                                                         \
+    do {                                                                   \
+        fprintf(stderr, "[  CASE   ] %s: ", k->name);                      \
+        fprintf(stderr, __VA_ARGS__);                                      \
+        fputc('\n', stderr);                                               \
+        bad = 1;                                                           \
+        goto done;                                                         \
+    } while (0)
+
+static int run_case(const bcase *k)
+{
+    char in[512] = "", plain_in[512] = "", outfile[512], plain_out[512];
+    snprintf(outfile, sizeof outfile, "%s/%s.out", g_out, k->name);
+    snprintf(plain_out, sizeof plain_out, "%s/%s.plain.out", g_out, k->name);
+    if (k->ext) {
+        snprintf(in, sizeof in, "%s/%s%s", g_in, k->name, k->ext);
+        write_input(in, k->input, k->gen);
+    }
+    int bad = 0;
+    char *args = subst(k->args, in, outfile), *err = NULL, *out = NULL, *left = NULL, *want = NULL;
+    char *pargs = NULL, *perr = NULL, *a = NULL, *b = NULL;
+    int st = tu_run(args, &out, &err);
+    left = dir_entries(g_out);
+    if (st < 0) CFAIL("skytrain %s was killed by a signal; stderr: %s", args, err);
+    if (st != k->status) CFAIL("skytrain %s: exit %d, want %d; stderr: %s", args, st, k->status, err);
+    if (k->msg) {
+        want = subst(k->msg, in, outfile);
+        size_t wl = strlen(want);
+        if (strncmp(err, want, wl) != 0 || err[wl] != '\n' || err[wl + 1] != '\0')
+            CFAIL("skytrain %s:\n    stderr   '%s'\n    expected '%s\\n'", args, err, want);
+        if (*left) CFAIL("left in the output directory: %s", left);
+    } else {
+        if (*err) CFAIL("accepted, but stderr says: %s", err);
+        char want_left[1100];
+        snprintf(want_left, sizeof want_left, "%s.out", k->name);
+        if (strcmp(left, want_left) != 0) CFAIL("the output directory holds '%s', not '%s'", left, want_left);
+        if (k->check) k->check(outfile);
+        if (k->plain || k->plain_gen) {
+            snprintf(plain_in, sizeof plain_in, "%s/%s.plain%s", g_in, k->name, k->ext);
+            write_input(plain_in, k->plain, k->plain_gen);
+            pargs = subst(k->args, plain_in, plain_out);
+            if (tu_run(pargs, NULL, &perr) != 0) CFAIL("the plain input failed: %s", perr);
+            a = read_file(outfile, NULL);
+            b = read_file(plain_out, NULL);
+            /* comfort names the file in its output: compare what follows */
+            const char *pa = a, *pb = b;
+            if (a && b && strncmp(a, "{\"file\": ", 9) == 0) { pa = strchr(a, ','); pb = strchr(b, ','); }
+            if (!pa || !pb || strcmp(pa, pb) != 0)
+                CFAIL("output differs from the plain input's:\n%.300s\n---\n%.300s", a ? a : "", b ? b : "");
+        }
+    }
+done:
+    free(out); free(err); free(left); free(want); free(args);
+    free(pargs); free(perr); free(a); free(b);
+    empty_dir(g_out);
+    if (*in) unlink(in);
+    if (*plain_in) unlink(plain_in);
+    return bad;
+}
+
+static void catalogue(void **state)
+{
+    (void)state;
+    int failed = 0;
+    for (size_t i = 0; i < NCASES; i++) failed += run_case(&cases[i]);
+    if (failed) fail_msg("%d of %zu catalogue cases differ (above)", failed, NCASES);
+    printf("bad-input catalogue: %zu cases as catalogued\n", NCASES);
+}
+
+/* What a generated input holds, for the table. */
+static const char *gen_about(void (*gen)(FILE *))
+{
+    static const struct { void (*gen)(FILE *); const char *about; } a[] = {
+        {gen_profile_wide, "x_m and 5000 signal columns c1_mm..c5000_mm, 8 rows"},
+        {gen_profile_megaline, "row 3 holds a field of 4 MB of digits"},
+        {gen_profile_megacomment, "a comment line of 4 MB between rows"},
+        {gen_profile_meganumber, "0.000...0002 with 4 MB of zeros (underflows to 0)"},
+        {gen_psd_wide, "n_cpm and 5000 PSD columns"},
+        {gen_psd_megaline, "row 3 holds a field of 4 MB of digits"},
+        {gen_psd_megacomment, "a comment line of 4 MB between rows"},
+        {gen_spec_meganote, "a note of 4 MB"},
+        {gen_spec_megacomment, "a comment line of 4 MB"},
+        {gen_ini_megacomment, "a comment line of 4 MB (line 3)"},
+        {gen_ini_megavalue, "mass = 4 MB of digits (line 2)"},
+        {gen_accel_plain, "6 s of ay at 200 Hz"},
+        {gen_accel_crlf, "6 s of ay at 200 Hz, CRLF line ends"},
+        {gen_accel_bom, "6 s of ay at 200 Hz after a UTF-8 BOM"},
+        {gen_accel_big, "6 s at 200 Hz, ay = 1e400 on line 101"},
+        {gen_accel_nan, "6 s at 200 Hz, ay = -nan on line 101"},
+        {gen_accel_dup, "6 s at 200 Hz, line 101 repeats the time of line 100"},
+        {gen_accel_dec, "6 s at 200 Hz, line 101 goes back to t = 0.1 s"},
+        {gen_accel_uneven, "6 s at 200 Hz, line 101 is 0.1 ms late"},
+        {gen_accel_wide, "header t_s,ay,ax,az,ay,ay,... (5002 columns)"},
+        {gen_accel_mega, "6 s at 200 Hz, line 101 holds a field of 4 MB of digits"},
+        {gen_accel_megacomment, "6 s at 200 Hz with a comment line of 4 MB"},
+    };
+    for (size_t i = 0; i < sizeof a / sizeof a[0]; i++)
+        if (a[i].gen == gen) return a[i].about;
+    return "generated";
+}
+
+static void md_code(const char *s, size_t max)
+{
+    putchar('`');
+    size_t n = 0;
+    for (const char *p = s; *p && n < max; p++, n++) {
+        if (*p == '|') fputs("\\|", stdout);
+        else if (*p == '\n') fputs("\\n", stdout);
+        else if (*p == '\r') fputs("\\r", stdout);
+        else if (*p == '`') fputs("'", stdout);
+        else if ((unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB && (unsigned char)p[2] == 0xBF) {
+            fputs("<BOM>", stdout);
+            p += 2;
+        } else putchar(*p);
+    }
+    if (*s && n >= max && strlen(s) > max) fputs("...", stdout);
+    putchar('`');
+}
+
+/* The catalogue as the markdown table of docs/error-catalogue.md: run
+ * build/tests/test_badinput --markdown (any build tree). */
+static void print_markdown(void)
+{
+    snprintf(g_out, sizeof g_out, "out");
+    printf("| case | input | command | exit | message |\n|---|---|---|---|---|\n");
+    for (size_t i = 0; i < NCASES; i++) {
+        const bcase *k = &cases[i];
+        char in[300] = "", outfile[300];
+        if (k->ext) snprintf(in, sizeof in, "in/%s%s", k->name, k->ext);
+        snprintf(outfile, sizeof outfile, "out/%s.out", k->name);
+        char *args = subst(k->args, in, outfile);
+        char *msg = k->msg ? subst(k->msg, in, outfile) : NULL;
+        printf("| %s | ", k->name);
+        if (!k->ext) fputs("-", stdout);
+        else if (k->gen) fputs(gen_about(k->gen), stdout);
+        else if (!*k->input) fputs("(empty file)", stdout);
+        else md_code(k->input, 70);
+        fputs(" | ", stdout);
+        char cmd[2048];
+        snprintf(cmd, sizeof cmd, "skytrain %s", args);
+        md_code(cmd, 400);
+        printf(" | %d | ", k->status);
+        if (msg) md_code(msg, 400);
+        else if (k->check == check_wide_psd) fputs("accepted: 5000 PSD columns, all equal", stdout);
+        else fputs("accepted: the same output as the plain input", stdout);
+        printf(" |\n");
+        free(args);
+        free(msg);
+    }
+}
+
+/* ----------------------------------------------------- pipes that close */
+
+/* Run argv with stdout into a pipe (or, with fifo, writing FIFO itself);
+ * read `keep` bytes, close the reading end, wait.  Returns the wait status;
+ * stderr into *err. */
+static int run_pipe_closing(char *const argv[], const char *fifo, size_t keep, char **err)
+{
+    char errfile[512];
+    snprintf(errfile, sizeof errfile, "%s/pipe-stderr.txt", g_dir);
+    int p[2] = {-1, -1};
+    if (!fifo && pipe(p) != 0) fail_msg("pipe: %s", strerror(errno));
+    int rfd = -1;
+    if (fifo) {
+        if (mkfifo(fifo, 0600) != 0) fail_msg("mkfifo: %s", strerror(errno));
+        rfd = open(fifo, O_RDONLY | O_NONBLOCK);   /* so that the writer's open does not block */
+        if (rfd < 0) fail_msg("open fifo: %s", strerror(errno));
+    }
+    pid_t pid = fork();
+    if (pid < 0) fail_msg("fork: %s", strerror(errno));
+    if (pid == 0) {
+        int efd = open(errfile, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        dup2(efd, 2);
+        if (!fifo) { dup2(p[1], 1); close(p[0]); close(p[1]); }
+        else close(rfd);
+        signal(SIGPIPE, SIG_DFL);   /* as a shell starts it */
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    if (!fifo) { close(p[1]); rfd = p[0]; }
+    size_t got = 0;
+    char buf[4096];
+    time_t deadline = time(NULL) + 30;
+    while (got < keep && time(NULL) < deadline) {
+        struct pollfd pf = {rfd, POLLIN, 0};
+        if (poll(&pf, 1, 100) <= 0) continue;
+        ssize_t n = read(rfd, buf, keep - got < sizeof buf ? keep - got : sizeof buf);
+        if (n > 0) got += (size_t)n;
+        else if (n == 0 && !fifo) break;   /* the writer is gone */
+    }
+    close(rfd);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    if (fifo) unlink(fifo);
+    *err = read_file(errfile, NULL);
+    if (!*err) *err = strdup("");
+    unlink(errfile);
+    if (got < keep) fail_msg("read only %zu of %zu bytes from the pipe; stderr: %s", got, keep, *err);
+    return st;
+}
+
+static void pipe_closes(void **state)
+{
+    (void)state;
+    char *bin = strdup(tu_bin()), *err;
+    /* stdout into `head -c 100` */
+    char *track[] = {bin, "track", "--spectrum", "ore-low-vertical", "--length", "100000", "--dx", "0.1", NULL};
+    int st = run_pipe_closing(track, NULL, 100, &err);
+    if (WIFSIGNALED(st)) fail_msg("track | head: killed by signal %d", WTERMSIG(st));
+    assert_int_equal(WEXITSTATUS(st), 1);
+    expect_line("track | head", err, "skytrain: track: write error on standard output: Broken pipe");
+    free(err);
+    /* a long simulation stops at once instead of computing into the dead pipe */
+    char *sim[] = {bin, "simulate", "--duration", "1000", "--dt", "0.001", NULL};
+    time_t t0 = time(NULL);
+    st = run_pipe_closing(sim, NULL, 100, &err);
+    if (WIFSIGNALED(st)) fail_msg("simulate | head: killed by signal %d", WTERMSIG(st));
+    assert_int_equal(WEXITSTATUS(st), 1);
+    expect_line("simulate | head", err, "skytrain: simulate: write error on standard output: Broken pipe");
+    assert_true(time(NULL) - t0 < 20);
+    free(err);
+    /* -o FIFO, written in place: named in the message, nothing else left */
+    char fifo[512];
+    snprintf(fifo, sizeof fifo, "%s/fifo", g_out);
+    char *tf[] = {bin, "track", "--spectrum", "ore-low-vertical", "--length", "100000", "--dx", "0.1", "-o", fifo, NULL};
+    st = run_pipe_closing(tf, fifo, 100, &err);
+    if (WIFSIGNALED(st)) fail_msg("track -o FIFO: killed by signal %d", WTERMSIG(st));
+    assert_int_equal(WEXITSTATUS(st), 1);
+    char want[700];
+    snprintf(want, sizeof want, "skytrain: track: writing '%s' failed: Broken pipe", fifo);
+    expect_line("track -o FIFO", err, want);
+    free(err);
+    char *left = dir_entries(g_out);
+    assert_string_equal(left, "");
+    free(left);
+    free(bin);
+}
+
+/* ------------------------------------- out of memory: a runtime failure */
+
+static void memory_refused(void **state)
+{
+    (void)state;
+    /* 1e9 samples need ~44 GB: refused up front (status 1) instead of being
+     * killed by the kernel later; the address-space limit makes the message
+     * the same on every machine */
+    char line[1024], *err;
+    /* a sanitizer build reserves terabytes of address space: it cannot run so */
+    if (run_sh("ulimit -v 500000 && @BIN@ --version", &err) != 0) {
+        fprintf(stderr, "the program does not start under ulimit -v 500000 (a sanitizer build?): skipped\n");
+        free(err);
+        skip();
+    }
+    free(err);
+    snprintf(line, sizeof line, "ulimit -v 500000 && @BIN@ track --spectrum ore-low-vertical --length 1e8 --dx 0.1 -o %s/t.csv",
+             g_out);
+    int st = run_sh(line, &err);
+    assert_int_equal(st, 1);
+    expect_line("track 1e9 samples", err,
+                "skytrain: track: out of memory: a track of 1000000000 samples needs about 44 GB, more than the 0.512 GB "
+                "available");
+    free(err);
+    char *left = dir_entries(g_out);
+    assert_string_equal(left, "");
+    free(left);
+}
+
+/* ----------------------------------------------------- mounted file systems */
+
+static char g_mnt[400];
+static int g_mounted;
+
+static int mnt_teardown(void **state)
+{
+    (void)state;
+    if (g_mounted) {
+        if (umount2(g_mnt, MNT_DETACH) != 0) fprintf(stderr, "umount %s: %s\n", g_mnt, strerror(errno));
+        g_mounted = 0;
+    }
+    rmdir(g_mnt);
+    empty_dir(g_out);
+    return 0;
+}
+
+/* A tmpfs at g_mnt with the given options; skips the test when mounting is
+ * not permitted (not root, a container without CAP_SYS_ADMIN). */
+static void mount_tmpfs(const char *name, unsigned long flags, const char *opts)
+{
+    snprintf(g_mnt, sizeof g_mnt, "%s/%s", g_dir, name);
+    if (mkdir(g_mnt, 0755) != 0 && errno != EEXIST) fail_msg("mkdir %s: %s", g_mnt, strerror(errno));
+    if (mount("tmpfs", g_mnt, "tmpfs", flags, opts) != 0) {
+        fprintf(stderr, "mount -t tmpfs -o %s%s %s: %s: skipped (mounting is not permitted here)\n",
+                flags & MS_RDONLY ? "ro," : "", opts, g_mnt, strerror(errno));
+        skip();
+    }
+    g_mounted = 1;
+}
+
+static void read_only_directory(void **state)
+{
+    (void)state;
+    mount_tmpfs("ro", MS_RDONLY, "size=64k");
+    char args[1024], want[1024], *err = NULL;
+    snprintf(args, sizeof args, TRACK " -o %s/t.csv", g_mnt);
+    int st = tu_run(args, NULL, &err);
+    assert_int_equal(st, 1);
+    snprintf(want, sizeof want, "skytrain: track: -o %s/t.csv: directory '%s' is not writable", g_mnt, g_mnt);
+    expect_line("read-only -o", err, want);
+    free(err);
+    snprintf(args, sizeof args, "spectrum show ore-low-vertical --plot %s/p.png -o %s/s.csv", g_mnt, g_out);
+    st = tu_run(args, NULL, &err);
+    assert_int_equal(st, 1);
+    snprintf(want, sizeof want, "skytrain: spectrum: --plot %s/p.png: directory '%s' is not writable", g_mnt, g_mnt);
+    expect_line("read-only --plot", err, want);
+    free(err);
+    char *left = dir_entries(g_mnt), *left2 = dir_entries(g_out);
+    assert_string_equal(left, "");
+    assert_string_equal(left2, "");   /* checked before anything is computed or written */
+    free(left);
+    free(left2);
+}
+
+static void disk_fills(void **state)
+{
+    (void)state;
+    mount_tmpfs("small", 0, "size=64k");
+    char args[1024], want[1024], path[600], *err = NULL;
+    /* a new file: nothing left */
+    snprintf(args, sizeof args, "track --spectrum ore-low-vertical --length 1000 --dx 0.1 -o %s/t.csv", g_mnt);
+    int st = tu_run(args, NULL, &err);
+    assert_int_equal(st, 1);
+    snprintf(want, sizeof want, "skytrain: track: writing '%s/t.csv' failed: No space left on device", g_mnt);
+    expect_line("tmpfs full", err, want);
+    free(err);
+    char *left = dir_entries(g_mnt);
+    assert_string_equal(left, "");
+    free(left);
+    /* an existing file is kept as it was */
+    snprintf(path, sizeof path, "%s/t.csv", g_mnt);
+    write_input(path, "old contents\n", NULL);
+    st = tu_run(args, NULL, &err);
+    assert_int_equal(st, 1);
+    expect_line("tmpfs full, old file", err, want);
+    free(err);
+    left = dir_entries(g_mnt);
+    assert_string_equal(left, "t.csv");
+    free(left);
+    char *old = read_file(path, NULL);
+    assert_string_equal(old, "old contents\n");
+    free(old);
+    unlink(path);
+    /* a figure (PLplot writes the temporary file by name) */
+    snprintf(path, sizeof path, "%s/filler", g_mnt);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    put_n(f, 'x', 48 << 10);
+    assert_int_equal(fclose(f), 0);
+    snprintf(args, sizeof args, "spectrum show ore-low-vertical --points 50 --plot %s/p.png -o %s/s.csv", g_mnt, g_out);
+    st = tu_run(args, NULL, &err);
+    assert_int_equal(st, 1);
+    snprintf(want, sizeof want,
+             "skytrain: spectrum: writing '%s/p.png' failed: the pngcairo output is incomplete (disk full or file size "
+             "limit?)", g_mnt);
+    expect_line("tmpfs full, figure", err, want);
+    free(err);
+    left = dir_entries(g_mnt);
+    assert_string_equal(left, "filler");
+    free(left);
+    unlink(path);
+    empty_dir(g_out);   /* the table itself was written before the figure */
+}
+
+/* ---------------------------------------------------------------- driver */
+
+static int group_setup(void **state)
+{
+    (void)state;
+    snprintf(g_dir, sizeof g_dir, "/tmp/skytrain-badinput-XXXXXX");
+    if (!mkdtemp(g_dir)) return -1;
+    snprintf(g_in, sizeof g_in, "%s/in", g_dir);
+    snprintf(g_out, sizeof g_out, "%s/out", g_dir);
+    if (mkdir(g_in, 0755) || mkdir(g_out, 0755)) return -1;
+    char spectra[1024];
+    snprintf(spectra, sizeof spectra, "%s/spectra", tu_top());
+    setenv("SKYTRAIN_SPECTRA", spectra, 1);
+    return 0;
+}
+
+static int group_teardown(void **state)
+{
+    (void)state;
+    if (g_mounted) umount2(g_mnt, MNT_DETACH);
+    empty_dir(g_in);
+    empty_dir(g_out);
+    rmdir(g_in);
+    rmdir(g_out);
+    rmdir(g_mnt);
+    rmdir(g_dir);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 1 && strcmp(argv[1], "--markdown") == 0) {
+        print_markdown();
+        return 0;
+    }
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(catalogue),
+        cmocka_unit_test(pipe_closes),
+        cmocka_unit_test(memory_refused),
+        cmocka_unit_test_teardown(read_only_directory, mnt_teardown),
+        cmocka_unit_test_teardown(disk_fills, mnt_teardown),
+    };
+    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+}
