@@ -151,12 +151,16 @@ int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err)
     pr->width = width;
     for (size_t c = 0; c < width; c++) {
         char *name = sky_csv_unquote(pr->fields[c]);
-        char base[256];
-        unit u = name_unit(name, base, sizeof base);
+        size_t basecap = strlen(name) + 2;   /* the whole name: "a [m] b" becomes "a b" */
+        char *base = sky_malloc(basecap);
+        if (!base) goto nomem;
+        unit u = name_unit(name, base, basecap);
         if (c == 0) {                       /* distance: m unless it says mm */
             pr->scale[0] = u == UNIT_MM ? 1000.0 : 1.0;
+            sky_free(base);
             continue;
         }
+        pr->names[c - 1] = base;            /* owned by the reader from here on */
         if (u == UNIT_NONE) {
             rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu '%.60s' has no unit "
                           "(end the name in _m or _mm, or add [m], [mm], (m) or (mm))", path, r->lineno, c + 1, name);
@@ -174,7 +178,6 @@ int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err)
                 goto fail;
             }
         pr->scale[c] = u == UNIT_MM ? 1000.0 : 1.0;
-        if (!(pr->names[c - 1] = sky_strdup(base))) goto nomem;
     }
     *out = pr;
     return SKY_OK;

@@ -382,25 +382,51 @@ static int push_row(parser *P, double x, double y, size_t line)
     return 0;
 }
 
-/* Move the m >= 2 table rows into s as n = x/ndiv [cycles/m] and
- * G = gscale·S [m²/(cycle/m)] with the log-log slopes between them.  The
- * rows were checked as written (> 0, x increasing); what the conversion can
- * still break is refused here, naming the row: n or G beyond a double,
- * two x that give the same n, a slope that is not finite. */
+/* The log-log slope between (n0, G0) and (n1, G1), all > 0 and finite. */
+static double log_slope(double n0, double G0, double n1, double G1)
+{
+    double q = log(G1 / G0) / log(n1 / n0);
+    if (!isfinite(q))   /* a ratio beyond a double: the logarithms apart */
+        q = (log(G1) - log(G0)) / (log(n1) - log(n0));
+    return q;
+}
+
+/* Check what the conversion n = x/ndiv [cycles/m], G = gscale·y
+ * [m²/(cycle/m)] can break in a row that passed check_row as written (after
+ * the row xp, yp when has_prev): n or G beyond a double, two x that give the
+ * same n, a log-log slope that is not finite.  0 or the error, naming line. */
+static int check_converted(parser *P, size_t line, int has_prev, double xp, double yp, double x, double y,
+                           double ndiv, double gscale)
+{
+    double n = x / ndiv, G = y * gscale;
+    if (!(n > 0)) return perr(P, line, SKY_EPARSE, "n %g is too small: %g cycle/m after conversion", x, n);
+    if (!(isfinite(G) && G > 0))
+        return perr(P, line, SKY_EPARSE,
+                    "PSD %g is beyond the range of a double after conversion to m^2/(cycle/m) (%g)", y, G);
+    if (!has_prev) return SKY_OK;
+    double np = xp / ndiv, Gp = yp * gscale;
+    if (!(n > np))
+        return perr(P, line, SKY_EPARSE,
+                    "n %.17g gives the same %.17g cycle/m as the previous row after conversion", x, n);
+    if (!isfinite(log_slope(np, Gp, n, G)))
+        return perr(P, line, SKY_EPARSE,
+                    "log-log slope from the previous row is not finite (n %.17g to %.17g cycle/m, PSD %g to %g)",
+                    np, n, Gp, G);
+    return SKY_OK;
+}
+
+/* Move the m >= 2 table rows into s, converted, with the log-log slopes
+ * between them (check_converted on every row first). */
 static int table_convert(parser *P, sky_spectrum *s, double ndiv, double gscale)
 {
     for (size_t i = 0; i < P->m; i++) {
-        double x = P->n[i], y = P->S[i], n = x / ndiv, G = y * gscale;
-        if (!(n > 0))
-            return perr(P, P->row_line[i], SKY_EPARSE, "n %g is too small: %g cycle/m after conversion", x, n);
-        if (i && !(n > P->n[i - 1]))
-            return perr(P, P->row_line[i], SKY_EPARSE,
-                        "n %.17g gives the same %.17g cycle/m as the previous row after conversion", x, n);
-        if (!(isfinite(G) && G > 0))
-            return perr(P, P->row_line[i], SKY_EPARSE,
-                        "PSD %g is beyond the range of a double after conversion to m^2/(cycle/m) (%g)", y, G);
-        P->n[i] = n;
-        P->S[i] = G;
+        int rc = check_converted(P, P->row_line[i], i > 0, i ? P->n[i - 1] : 0, i ? P->S[i - 1] : 0, P->n[i],
+                                 P->S[i], ndiv, gscale);
+        if (rc) return rc;
+    }
+    for (size_t i = 0; i < P->m; i++) {
+        P->n[i] /= ndiv;
+        P->S[i] *= gscale;
     }
     s->m = P->m;
     s->n = P->n;
@@ -408,16 +434,7 @@ static int table_convert(parser *P, sky_spectrum *s, double ndiv, double gscale)
     P->n = P->S = NULL;
     s->slope = sky_malloc((s->m - 1) * sizeof *s->slope);
     if (!s->slope) return perr(P, P->row_line[s->m - 1], SKY_ENOMEM, "out of memory");
-    for (size_t i = 0; i + 1 < s->m; i++) {
-        double q = log(s->G[i + 1] / s->G[i]) / log(s->n[i + 1] / s->n[i]);
-        if (!isfinite(q))   /* a ratio beyond a double: the logarithms apart */
-            q = (log(s->G[i + 1]) - log(s->G[i])) / (log(s->n[i + 1]) - log(s->n[i]));
-        if (!isfinite(q))
-            return perr(P, P->row_line[i + 1], SKY_EPARSE,
-                        "log-log slope from the previous row is not finite (n %.17g to %.17g cycle/m, "
-                        "PSD %g to %g)", s->n[i], s->n[i + 1], s->G[i], s->G[i + 1]);
-        s->slope[i] = q;
-    }
+    for (size_t i = 0; i + 1 < s->m; i++) s->slope[i] = log_slope(s->n[i], s->G[i], s->n[i + 1], s->G[i + 1]);
     return SKY_OK;
 }
 
@@ -705,8 +722,8 @@ static int build(parser *P, sky_spectrum *s)
             double g = analytic(s, at[i]);
             if (isnan(g) || (i < 4 && !isfinite(g)))
                 return perr(P, eform->line, SKY_EPARSE,
-                            "formula %s with these constants gives G = %g at n = %g cycle/m (a constant is "
-                            "too large or too small)", F->name, g, at[i]);
+                            "formula %s with these constants gives G = %s at n = %g cycle/m (a constant is "
+                            "too large or too small)", F->name, isnan(g) ? "NaN" : "inf", at[i]);
         }
     }
     s->name = dupstr(ename->value);
@@ -822,6 +839,10 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
         }
         if (P.m == 0 && x == 0.0) continue; /* the DC bin of a Welch estimate (skytrain psd) */
         if ((rc = check_row(&P, r.lineno, P.n, P.m, x, y, "n"))) break;
+        /* the conversion's checks here too, so that an error names the first bad row */
+        if ((rc = check_converted(&P, r.lineno, P.m > 0, P.m ? P.n[P.m - 1] : 0, P.m ? P.S[P.m - 1] : 0, x, y,
+                                  ndiv, gscale)))
+            break;
         if (push_row(&P, x, y, r.lineno)) rc = perr(&P, r.lineno, SKY_ENOMEM, "out of memory");
     }
     if (!rc && len == -2) rc = sky_csv_read_error(&r, P.err);

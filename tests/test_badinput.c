@@ -545,7 +545,7 @@ static const bcase cases[] = {
      "window (1000 samples)", 0, 0, 0},
     {"accel-fs-1e400", ".csv", NULL, gen_accel_plain, "comfort @IN@ --fs 1e400 -o @OUTFILE@", 2,
      "skytrain: comfort: --fs: '1e400' is not a finite number", 0, 0, 0},
-    {"accel-missing", NULL, NULL, NULL, "comfort @OUT@/missing.csv -o @OUTFILE@", 1,
+    {"accel-missing", NULL, NULL, NULL, "comfort @OUT@/missing.csv -o @OUTFILE@", 2,
      "skytrain: comfort: @OUT@/missing.csv: cannot open: No such file or directory", 0, 0, 0},
 
     /* ---- values on the command line */
@@ -1039,6 +1039,41 @@ static int group_teardown(void **state)
     return 0;
 }
 
+/* docs/error-catalogue.md carries the table as this program prints it, so
+ * the catalogue in the docs cannot drift from what is tested. */
+static void doc_matches(void **state)
+{
+    (void)state;
+    char self[1024], cmd[1100];
+    ssize_t sl = readlink("/proc/self/exe", self, sizeof self - 1);
+    assert_true(sl > 0);
+    self[sl] = '\0';
+    snprintf(cmd, sizeof cmd, "'%s' --markdown", self);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t cap = 1 << 20, len = 0, got;
+    char *table = malloc(cap);
+    while ((got = fread(table + len, 1, cap - len - 1, p)) > 0) {
+        len += got;
+        if (cap - len < 2) table = realloc(table, cap *= 2);
+    }
+    table[len] = '\0';
+    assert_int_equal(pclose(p), 0);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/docs/error-catalogue.md", tu_top());
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char *doc = malloc(cap);
+    size_t dl = fread(doc, 1, cap - 1, f);
+    doc[dl] = '\0';
+    fclose(f);
+    if (!strstr(doc, table))
+        fail_msg("docs/error-catalogue.md does not hold the catalogue as `test_badinput --markdown` prints it; "
+                 "paste that output into its table");
+    free(table);
+    free(doc);
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "--markdown") == 0) {
@@ -1047,6 +1082,7 @@ int main(int argc, char **argv)
     }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(catalogue),
+        cmocka_unit_test(doc_matches),
         cmocka_unit_test(pipe_closes),
         cmocka_unit_test(memory_refused),
         cmocka_unit_test_teardown(read_only_directory, mnt_teardown),

@@ -519,7 +519,7 @@ static void comfort_command_usage(void **state)
     tu_run_fails("comfort", 2, "needs an ACCEL.csv");
     tu_run_fails("comfort a.csv --fs 0", 2, "--fs must be > 0 Hz");
     tu_run_fails("comfort a.csv --fs x", 2, "--fs");
-    tu_run_fails("comfort /nonexistent/a.csv", 1, "cannot open");
+    tu_run_fails("comfort /nonexistent/a.csv", 2, "cannot open");   /* bad input, as for every reader */
     char *out = tu_run_ok("comfort --help");
     assert_non_null(strstr(out, "Example:"));
     assert_non_null(strstr(out, "m/s^2"));

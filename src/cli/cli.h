@@ -59,6 +59,10 @@ int cli_error(const cli *c, int status, const char *fmt, ...)
 /* --plot FILE: a known extension and a writable directory; 0 or an exit status. */
 int cli_check_plot_path(const cli *c, const char *path);
 /* Report a library error: status 2 for input/parameter errors, 1 otherwise. */
+/* An input file (profile, spectrum, acceleration record) that cannot be
+ * opened, read or parsed is bad input: exit 2; only running out of memory is a
+ * runtime failure: exit 1. */
+int cli_input_error(const cli *c, const sky_error *e);
 int cli_lib_error(const cli *c, const sky_error *e);
 int cli_status_for(int code);
 

@@ -268,7 +268,7 @@ int cmd_comfort(int argc, char **argv)
     sky_comfort_report *r;
     sky_error e;
     sky_error_clear(&e);
-    if (sky_comfort_file(path, fs, &r, &e)) return cli_lib_error(&c, &e);
+    if (sky_comfort_file(path, fs, &r, &e)) return cli_input_error(&c, &e);
     sky_atomic_file *f;
     if (!(rc = cli_open_output(&c, &f))) {
         FILE *o = sky_atomic_stream(f);

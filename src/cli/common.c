@@ -80,6 +80,11 @@ int cli_status_for(int code)
     }
 }
 
+int cli_input_error(const cli *c, const sky_error *e)
+{
+    return cli_error(c, e->code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s", e->msg[0] ? e->msg : sky_strerror(e->code));
+}
+
 int cli_lib_error(const cli *c, const sky_error *e)
 {
     return cli_error(c, cli_status_for(e->code), "%s", e->msg[0] ? e->msg : sky_strerror(e->code));
@@ -383,6 +388,7 @@ int cli_plot(const cli *c, const char *path, const sky_plot_panel *panels, size_
 
 void cli_csv_num(FILE *f, double v)
 {
+    if (v == 0) v = 0.0;   /* no "-0" */
     if (isnan(v)) fputs("nan", f);
     else if (isinf(v)) fputs(v > 0 ? "inf" : "-inf", f);
     else fprintf(f, "%.12g", v);
@@ -391,5 +397,5 @@ void cli_csv_num(FILE *f, double v)
 void cli_json_num(FILE *f, double v)
 {
     if (!isfinite(v)) fputs("null", f);
-    else fprintf(f, "%.15g", v);
+    else fprintf(f, "%.15g", v == 0 ? 0.0 : v);
 }

@@ -36,13 +36,6 @@ size_t cli_spectra_dirs(const char **dirs)
     return n;
 }
 
-/* An input file (profile, spectrum) that cannot be opened or parsed is an
- * input error (2); only running out of memory is a runtime failure (1). */
-static int input_file_error(const cli *c, const sky_error *e)
-{
-    return cli_error(c, e->code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s", e->msg);
-}
-
 /* A spectrum by name (searched in the spectra directories), by path (.spec), or
  * a tabulated PSD as CSV (.csv) holding the given quantity. */
 int cli_find_spectrum(const cli *c, const char *name, int quantity, sky_spectrum **s)
@@ -60,7 +53,7 @@ int cli_find_spectrum(const cli *c, const char *name, int quantity, sky_spectrum
         size_t nd = cli_spectra_dirs(dirs);
         rc = sky_spectrum_find(name, dirs, nd, s, &e);
     }
-    if (rc) return input_file_error(c, &e);
+    if (rc) return cli_input_error(c, &e);
     return 0;
 }
 
@@ -130,7 +123,7 @@ static int read_profile(const cli *c, const char *path, sky_profile **prof)
 {
     sky_error e;
     sky_error_clear(&e);
-    if (sky_profile_read(path, prof, &e)) return input_file_error(c, &e);
+    if (sky_profile_read(path, prof, &e)) return cli_input_error(c, &e);
     return 0;
 }
 
@@ -180,7 +173,7 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky
     if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_lib_error(c, &e);
     if (sky_profile_open(path, prof, &e)) {
         sky_welch_plan_destroy(plan);
-        return input_file_error(c, &e);
+        return cli_input_error(c, &e);
     }
     size_t nc = sky_profile_reader_ncols(*prof), n = 0;
     *nf = sky_welch_nfreq(plan);
@@ -201,7 +194,7 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky
         for (size_t j = 0; !bad_read && !bad_push && j < nc; j++)
             bad_push = sky_welch_push(est[j], col[j], got, &e) != SKY_OK;
         if (shown && (bad_read || bad_push || got == 0)) fputs("\r\033[K", stderr);   /* clear the count */
-        if (bad_read || bad_push) { rc = bad_read ? input_file_error(c, &e) : cli_lib_error(c, &e); goto out; }
+        if (bad_read || bad_push) { rc = bad_read ? cli_input_error(c, &e) : cli_lib_error(c, &e); goto out; }
         if (got == 0) break;
         n += got;
         if (tty && n - shown >= 1000000) {
@@ -589,7 +582,7 @@ int cli_excitation_load(const cli *c, const cli_excitation *x, sky_spectrum **s,
         if ((rc = cli_find_spectrum(c, x->spec, x->quantity, s))) return rc;
     } else if (x->psdfile) {
         if (sky_spectrum_load_csv(x->psdfile, 0, (sky_quantity)x->quantity, s, &e))
-            return input_file_error(c, &e);
+            return cli_input_error(c, &e);
     } else if (x->proffile) {
         if ((rc = profile_spectrum(c, x, s))) return rc;
     }

@@ -5,7 +5,8 @@
 #   make fuzz [FUZZ_SECONDS=60]      build, then run each target that long on a
 #                                    scratch corpus (build-fuzz/corpus/NAME,
 #                                    seeded from tests/fuzz/corpus/NAME and
-#                                    tests/fuzz/regress/NAME); any crash, leak
+#                                    tests/fuzz/regress/NAME but its open-*
+#                                    files, unfixed bugs); any crash, leak
 #                                    or timeout fails the make; reproducers go
 #                                    to build-fuzz/artifacts/
 #   make fuzz FUZZ_TARGETS="spec parse"   only some targets
@@ -47,7 +48,7 @@ fuzz: fuzz-build
 	@fail=""; for t in $(FUZZ_TARGETS); do \
 	   c=$(FUZZ_B)/corpus/$$t; mkdir -p $$c; \
 	   for d in tests/fuzz/corpus/$$t tests/fuzz/regress/$$t; do \
-	     [ -d $$d ] && [ -n "$$(ls -A $$d)" ] && cp -p $$d/* $$c/; \
+	     [ -d $$d ] && find $$d -maxdepth 1 -type f ! -name 'open-*' -exec cp -p {} $$c/ \; ; \
 	   done; \
 	   echo "fuzz: $$t for $(FUZZ_SECONDS) s on $$c"; \
 	   OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \

@@ -1,0 +1,11 @@
+name=x
+quantity=vertical
+formula=ore-vertical
+variable=rad/m
+sided=one
+unit=m
+A_v=1e-6 m^2 rad/m
+Omega_c=1e200 rad/m
+Omega_r=0.02 rad/m
+band=1:80
+source=s
