@@ -7,12 +7,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "internal.h"
 
 int sky_csv_open(sky_csv_reader *r, const char *path)
 {
     *r = (sky_csv_reader){0};
     r->path = path;
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {   /* fopen would succeed, every read fail */
+        errno = EISDIR;
+        return -1;
+    }
     r->f = fopen(path, "r");
     return r->f ? 0 : -1;
 }

@@ -63,10 +63,7 @@ static int is_class_param(int i) { return i == P_MASS || i == P_INERTIA || i == 
 
 double sky_map_axis_value(const sky_map_axis *ax, size_t i)
 {
-    if (ax->count <= 1) return ax->from;
-    if (i + 1 >= ax->count) return ax->to;
-    double h = (ax->to - ax->from) / (double)(ax->count - 1);
-    return ax->from + (double)i * h;
+    return sky_linspace_at(ax->from, ax->to, ax->count, i);
 }
 
 int sky_map_axis_parse(const char *text, sky_map_axis *ax, sky_error *err)

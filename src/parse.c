@@ -144,13 +144,20 @@ double sky_range_value(const sky_range *r, size_t k)
     return r->from + (double)k * r->step;
 }
 
+double sky_linspace_at(double a, double b, size_t n, size_t k)
+{
+    if (n <= 1 || k == 0) return a;
+    if (k + 1 >= n) return b;
+    double h = (b - a) / (double)(n - 1);
+    if (isfinite(h)) return a + (double)k * h;
+    /* b − a overflows (ends near ±DBL_MAX): the same in halves, scaled back exactly */
+    h = (0.5 * b - 0.5 * a) / (double)(n - 1);
+    return 2.0 * (0.5 * a + (double)k * h);
+}
+
 void sky_linspace(double a, double b, size_t n, double *out)
 {
-    if (n == 0) return;
-    if (n == 1) { out[0] = a; return; }
-    double h = (b - a) / (double)(n - 1);
-    for (size_t k = 0; k < n; k++) out[k] = a + (double)k * h;
-    out[n - 1] = b;
+    for (size_t k = 0; k < n; k++) out[k] = sky_linspace_at(a, b, n, k);
 }
 
 void sky_logspace(double a, double b, size_t n, double *out)

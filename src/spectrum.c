@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include "internal.h"
 #include "skytrain/spectrum.h"
@@ -224,23 +225,35 @@ static char *trim(char *s)
 
 /* One finite decimal number at *p (after blanks): no hex, inf or nan.  On
  * success *p points past it; a letter, digit or '.' right after it (as in
- * "0.75m" or "1.2.3") makes it not a number. */
+ * "0.75m" or "1.2.3") makes it not a number.  Returns SKY_CSV_NUMBER (0),
+ * SKY_CSV_NOT_FINITE (nan, inf), SKY_CSV_OVERFLOW (1e400) or
+ * SKY_CSV_NOT_NUMBER, as the CSV readers' sky_csv_number; an underflow is
+ * strtod's zero or subnormal. */
 static int number(const char **p, double *out)
 {
     const char *s = *p;
     while (*s == ' ' || *s == '\t') s++;
     const char *t = s;
     if (*t == '+' || *t == '-') t++;
-    if (!(isdigit((unsigned char)*t) || (*t == '.' && isdigit((unsigned char)t[1])))) return -1;
-    if (t[0] == '0' && (t[1] == 'x' || t[1] == 'X')) return -1;
+    if (strncasecmp(t, "nan", 3) == 0 || strncasecmp(t, "inf", 3) == 0) return SKY_CSV_NOT_FINITE;
+    if (!(isdigit((unsigned char)*t) || (*t == '.' && isdigit((unsigned char)t[1])))) return SKY_CSV_NOT_NUMBER;
+    if (t[0] == '0' && (t[1] == 'x' || t[1] == 'X')) return SKY_CSV_NOT_NUMBER;
     char *end;
     errno = 0;
     double v = strtod(s, &end);
-    if (end == s || errno == ERANGE || !isfinite(v)) return -1;
-    if (isalnum((unsigned char)*end) || *end == '.' || *end == '_') return -1;
+    if (end == s) return SKY_CSV_NOT_NUMBER;
+    if (isalnum((unsigned char)*end) || *end == '.' || *end == '_') return SKY_CSV_NOT_NUMBER;
+    if (!isfinite(v)) return SKY_CSV_OVERFLOW;   /* digits only, so ERANGE */
     *out = v;
     *p = end;
-    return 0;
+    return SKY_CSV_NUMBER;
+}
+
+/* What is wrong with a value number() refused, for messages. */
+static const char *number_problem(int code)
+{
+    return code == SKY_CSV_NOT_FINITE ? "is not finite" : code == SKY_CSV_OVERFLOW ? "overflows a double"
+                                                                                   : "is not a number";
 }
 
 /* Canonical spelling of a unit: blanks, '*' and '·' dropped, '²'/'³' as ^2/^3,
@@ -446,7 +459,7 @@ static int check_row(parser *P, size_t line, const double *n, size_t m, double x
     if (!(y > 0.0))
         return perr(P, line, SKY_EPARSE, "PSD must be > 0 for log-log interpolation (got %g)", y);
     if (m && !(x > n[m - 1]))
-        return perr(P, line, SKY_EPARSE, "%s not strictly increasing (%.17g after %.17g)", nname, x,
+        return perr(P, line, SKY_EPARSE, "%s not strictly increasing (%.15g after %.15g)", nname, x,
                     n[m - 1]);
     return SKY_OK;
 }
@@ -455,10 +468,12 @@ static int table_row(parser *P, char *s)
 {
     const char *p = s;
     double x, y;
-    if (number(&p, &x)) return perr(P, P->lines, SKY_EPARSE, "bad number in table row '%.80s'", s);
+    int bad = number(&p, &x);
+    if (bad) return perr(P, P->lines, SKY_EPARSE, "table row '%.80s': n %s", s, number_problem(bad));
     while (*p == ' ' || *p == '\t') p++;
     if (*p == ',') p++;
-    if (number(&p, &y)) return perr(P, P->lines, SKY_EPARSE, "bad number in table row '%.80s'", s);
+    if ((bad = number(&p, &y)))
+        return perr(P, P->lines, SKY_EPARSE, "table row '%.80s': the PSD %s", s, number_problem(bad));
     while (*p == ' ' || *p == '\t') p++;
     if (*p) return perr(P, P->lines, SKY_EPARSE, "table row must be two numbers (n PSD): '%.80s'", s);
     int rc = check_row(P, P->lines, P->n, P->m, x, y, "n");
@@ -520,6 +535,7 @@ static int read_spec(parser *P, FILE *f)
             break;
         }
         P->lines++;
+        if (P->lines == 1 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0) memmove(buf, buf + 3, strlen(buf + 3) + 1);   /* UTF-8 BOM */
         char *hash = strchr(buf, '#');
         if (hash) *hash = '\0';
         char *s = trim(buf);
@@ -590,23 +606,26 @@ static int parse_constant(parser *P, const entry *e, int kind, const char *L, in
 {
     const char *p = e->value;
     double v, f;
-    if (number(&p, &v))
-        return perr(P, e->line, SKY_EPARSE, "%s: '%.60s' is not a number", e->key, e->value);
+    int bad = number(&p, &v);
+    if (bad) return perr(P, e->line, SKY_EPARSE, "%s: '%.60s' %s", e->key, e->value, number_problem(bad));
     for (;;) {
         while (*p == ' ' || *p == '\t') p++;
         if (*p != '*') break;
         p++;
-        if (number(&p, &f))
-            return perr(P, e->line, SKY_EPARSE, "%s: '%.60s' is not a number or product of numbers",
-                        e->key, e->value);
+        if ((bad = number(&p, &f)))
+            return perr(P, e->line, SKY_EPARSE, "%s: '%.60s' %s", e->key, e->value,
+                        bad == SKY_CSV_NOT_NUMBER ? "is not a number or product of numbers" : number_problem(bad));
         v *= f;
     }
     if (!isfinite(v) || !(v > 0.0))
         return perr(P, e->line, SKY_EPARSE, "%s must be > 0 (got %g)", e->key, v);
     char canon[64], expect[64];
-    if (unit_canon(p, canon, sizeof canon) || !unit_ok(kind, L, var, canon, expect, sizeof expect))
+    if (unit_canon(p, canon, sizeof canon) || !unit_ok(kind, L, var, canon, expect, sizeof expect)) {
+        while (*p == ' ' || *p == '\t') p++;
+        if (!*p) return perr(P, e->line, SKY_EPARSE, "%s: no unit; expected %s", e->key, expect);
         return perr(P, e->line, SKY_EPARSE, "%s: unit '%.40s' does not fit; expected %s", e->key, p,
                     expect);
+    }
     *out = v;
     return SKY_OK;
 }
@@ -737,6 +756,9 @@ int sky_spectrum_load(const char *path, sky_spectrum **out, sky_error *err)
     if (!out) return sky_fail(err, SKY_EINVAL, "NULL output pointer");
     *out = NULL;
     if (!path) return sky_fail(err, SKY_EINVAL, "NULL spectrum file name");
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+        return sky_fail(err, SKY_EIO, "cannot open spectrum file '%s': %s", path, strerror(EISDIR));
     FILE *f = fopen(path, "r");
     if (!f) return sky_fail(err, SKY_EIO, "cannot open spectrum file '%s': %s", path, strerror(errno));
     parser P = {0};
@@ -761,9 +783,10 @@ int sky_spectrum_load(const char *path, sky_spectrum **out, sky_error *err)
 static int field_number(const char *f, double *v)
 {
     const char *p = f;
-    if (number(&p, v)) return -1;
+    int bad = number(&p, v);
+    if (bad) return bad;
     while (*p == ' ' || *p == '\t') p++;
-    return *p ? -1 : 0;
+    return *p ? SKY_CSV_NOT_NUMBER : SKY_CSV_NUMBER;
 }
 
 int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity,
@@ -829,12 +852,13 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
             break;
         }
         double x, y;
-        if (field_number(field[0], &x)) {
-            rc = perr(&P, r.lineno, SKY_EPARSE, "bad number '%.40s' for n", field[0]);
+        int bad;
+        if ((bad = field_number(field[0], &x))) {
+            rc = perr(&P, r.lineno, SKY_EPARSE, "n: '%.40s' %s", field[0], number_problem(bad));
             break;
         }
-        if (field_number(field[col], &y)) {
-            rc = perr(&P, r.lineno, SKY_EPARSE, "bad number '%.40s' in column %s", field[col], colname);
+        if ((bad = field_number(field[col], &y))) {
+            rc = perr(&P, r.lineno, SKY_EPARSE, "column %s: '%.40s' %s", colname, field[col], number_problem(bad));
             break;
         }
         if (P.m == 0 && x == 0.0) continue; /* the DC bin of a Welch estimate (skytrain psd) */

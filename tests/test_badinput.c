@@ -418,22 +418,22 @@ static const bcase cases[] = {
     {"psd-bom", ".csv", "\xEF\xBB\xBFn_cpm,psd\n0.01,1e-5\n0.1,1e-6\n1,1e-7\n", NULL, RMS, 0, NULL, psd_plain, 0, 0},
     {"psd-5000-columns", ".csv", NULL, gen_psd_wide, RMS, 0, NULL, psd_plain, 0, 0},
     {"psd-4MB-field", ".csv", NULL, gen_psd_megaline, RMS, 2,
-     "skytrain: rms: @IN@:3: bad number '1111111111111111111111111111111111111111' in column psd", 0, 0, 0},
+     "skytrain: rms: @IN@:3: column psd: '1111111111111111111111111111111111111111' overflows a double", 0, 0, 0},
     {"psd-4MB-comment", ".csv", NULL, gen_psd_megacomment, RMS, 0, NULL, psd_plain, 0, 0},
     {"psd-1e400", ".csv", "n_cpm,psd\n0.01,1e-5\n0.1,1e400\n", NULL, RMS, 2,
-     "skytrain: rms: @IN@:3: bad number '1e400' in column psd", 0, 0, 0},
+     "skytrain: rms: @IN@:3: column psd: '1e400' overflows a double", 0, 0, 0},
     {"psd-nan", ".csv", "n_cpm,psd\n0.01,1e-5\n0.1,-nan\n", NULL, RMS, 2,
-     "skytrain: rms: @IN@:3: bad number '-nan' in column psd", 0, 0, 0},
+     "skytrain: rms: @IN@:3: column psd: '-nan' is not finite", 0, 0, 0},
     {"psd-repeated-n", ".csv", "n_cpm,psd\n0.01,1e-5\n0.01,1e-6\n", NULL, RMS, 2,
      "skytrain: rms: @IN@:3: n not strictly increasing (0.01 after 0.01)", 0, 0, 0},
     {"psd-decreasing-n", ".csv", "n_cpm,psd\n0.01,1e-5\n0.1,1e-6\n0.05,1e-6\n", NULL, RMS, 2,
-     "skytrain: rms: @IN@:4: n not strictly increasing (0.050000000000000003 after 0.10000000000000001)", 0, 0, 0},
+     "skytrain: rms: @IN@:4: n not strictly increasing (0.05 after 0.1)", 0, 0, 0},
     {"psd-no-unit", ".csv", "freq,psd\n0.01,1e-5\n0.1,1e-6\n", NULL, RMS, 2,
      "skytrain: rms: @IN@:1: header must start with n_cpm (cycles/m) or n_radpm (rad/m), got 'freq'", 0, 0, 0},
     {"psd-zero", ".csv", "n_cpm,psd\n0.01,0\n0.1,1e-6\n", NULL, RMS, 2,
      "skytrain: rms: @IN@:2: PSD must be > 0 for log-log interpolation (got 0)", 0, 0, 0},
     {"psd-spectrum-show", ".csv", "n_cpm,psd\n0.01,1e-5\n0.1,-nan\n", NULL, SPEC, 2,
-     "skytrain: spectrum: @IN@:3: bad number '-nan' in column psd", 0, 0, 0},
+     "skytrain: spectrum: @IN@:3: column psd: '-nan' is not finite", 0, 0, 0},
 
     /* ---- .spec spectrum files (spectrum show, rms/map/track --spectrum FILE.spec) */
     {"spec-empty", ".spec", "", NULL, SPEC, 2, "skytrain: spectrum: @IN@:1: empty file",
@@ -445,22 +445,24 @@ static const bcase cases[] = {
      "name     = bad-sncf\r\nquantity = crosslevel\r\nformula  = sncf\r\nvariable = cycle/m\r\nsided    = one\r\n"
      "unit     = m\r\nA        = 1.5e-4 m^2/(cycle/m)\r\nn0       = 0.0489 1/m\r\nband     = 2:40\r\n"
      "source   = test input\r\n", NULL, SPEC, 0, NULL, spec_plain, 0, 0},
-    {"spec-bom", ".spec", "\xEF\xBB\xBFname     = bad-sncf\n", NULL, SPEC, 2,
-     "skytrain: spectrum: @IN@:1: bad key '\xEF\xBB\xBFname' (letters, digits and '_')", 0, 0, 0},
+    {"spec-bom", ".spec",
+     "\xEF\xBB\xBFname     = bad-sncf\nquantity = crosslevel\nformula  = sncf\nvariable = cycle/m\nsided    = one\n"
+     "unit     = m\nA        = 1.5e-4 m^2/(cycle/m)\nn0       = 0.0489 1/m\nband     = 2:40\n"
+     "source   = test input\n", NULL, SPEC, 0, NULL, spec_plain, 0, 0},
     {"spec-4MB-note", ".spec", NULL, gen_spec_meganote, SPEC, 0, NULL, spec_plain, 0, 0},
     {"spec-4MB-comment", ".spec", NULL, gen_spec_megacomment, SPEC, 0, NULL, spec_plain, 0, 0},
     {"spec-1e400", ".spec",
      "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
      "A = 1e400 m^2/(cycle/m)\nn0 = 0.0489 1/m\nband = 2:40\nsource = s\n", NULL, SPEC, 2,
-     "skytrain: spectrum: @IN@:7: A: '1e400 m^2/(cycle/m)' is not a number", 0, 0, 0},
+     "skytrain: spectrum: @IN@:7: A: '1e400 m^2/(cycle/m)' overflows a double", 0, 0, 0},
     {"spec-nan", ".spec",
      "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
      "A = -nan m^2/(cycle/m)\nn0 = 0.0489 1/m\nband = 2:40\nsource = s\n", NULL, SPEC, 2,
-     "skytrain: spectrum: @IN@:7: A: '-nan m^2/(cycle/m)' is not a number", 0, 0, 0},
+     "skytrain: spectrum: @IN@:7: A: '-nan m^2/(cycle/m)' is not finite", 0, 0, 0},
     {"spec-unit-missing", ".spec",
      "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
      "A = 1.5e-4\nn0 = 0.0489 1/m\nband = 2:40\nsource = s\n", NULL, SPEC, 2,
-     "skytrain: spectrum: @IN@:7: A: unit '' does not fit; expected m^2/(cycle/m)", 0, 0, 0},
+     "skytrain: spectrum: @IN@:7: A: no unit; expected m^2/(cycle/m)", 0, 0, 0},
     {"spec-band-inverted", ".spec",
      "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
      "A = 1.5e-4 m^2/(cycle/m)\nn0 = 0.0489 1/m\nband = 40:2\nsource = s\n", NULL, SPEC, 2,
@@ -476,7 +478,7 @@ static const bcase cases[] = {
     {"spec-table-1e400", ".spec",
      "name = t\nquantity = crosslevel\nformula = table\nvariable = cycle/m\nsided = one\nunit = m\nsource = s\n"
      "table:\n0.01 1e-5\n0.1 1e400\n", NULL, SPEC, 2,
-     "skytrain: spectrum: @IN@:10: bad number in table row '0.1 1e400'", 0, 0, 0},
+     "skytrain: spectrum: @IN@:10: table row '0.1 1e400': the PSD overflows a double", 0, 0, 0},
     {"spec-table-crlf", ".spec",
      "name     = bad-table\r\nquantity = crosslevel\r\nformula  = table\r\nvariable = cycle/m\r\nsided    = one\r\n"
      "unit     = m\r\nsource   = test input\r\ntable:\r\n0.01  1e-5\r\n0.1   1e-6\r\n1     1e-7\r\n", NULL, SPEC, 0,

@@ -182,10 +182,10 @@ static void malformed(void **state)
     assert_non_null(strstr(e.msg, "/nonexistent/dir/track.csv"));
     assert_non_null(strstr(e.msg, "cannot open"));
     assert_int_equal(sky_profile_read(NULL, &p, &e), SKY_EINVAL);
-    /* a directory opens but cannot be read */
+    /* a directory is refused at open (fopen would take it, every read fail) */
     assert_int_equal(sky_profile_read("/", &p, &e), SKY_EIO);
     assert_null(p);
-    assert_non_null(strstr(e.msg, "/:1: read error"));
+    assert_string_equal(e.msg, "/: cannot open: Is a directory");
     /* a NUL byte inside a row */
     char path[] = "/tmp/skytrain-test-nulXXXXXX";
     int fd = mkstemp(path);

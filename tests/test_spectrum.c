@@ -570,9 +570,9 @@ static void csv_errors(void **state)
         unlink(dc);
         free(dc);
     }
-    expect_reject_csv("n_cpm,G\n0.1,1e-4\n\n# gap\n0.2,abc\n", 0, P, 5, "bad number");
-    expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.2,nan\n", 0, P, 3, "bad number");
-    expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.2,\n", 0, P, 3, "bad number");
+    expect_reject_csv("n_cpm,G\n0.1,1e-4\n\n# gap\n0.2,abc\n", 0, P, 5, "column G: 'abc' is not a number");
+    expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.2,nan\n", 0, P, 3, "column G: 'nan' is not finite");
+    expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.2,\n", 0, P, 3, "column G: '' is not a number");
     expect_reject_csv("n_cpm,G,H\n0.1,1e-4,1\n0.2\n", 2, P, 3, "field");
     expect_reject_csv("n_cpm,G\n0.1,1e-4\n", 0, P, 2, "at least 2 rows");
     expect_reject_csv("# only a comment\n", 0, P, 1, "no header");
@@ -632,7 +632,7 @@ static void malformed_files(void **state)
         {base_ore, 3, "formula = ore-wiggly", 3, "unknown formula 'ore-wiggly'"},
         {base_ore, 9, "# Omega_r left out", 3, "needs constant Omega_r"},
         {base_ore, 7, "A_v = 1.08x-6 m^2 rad/m", 7, "not a number"},
-        {base_ore, 7, "A_v = nan m^2 rad/m", 7, "not a number"},
+        {base_ore, 7, "A_v = nan m^2 rad/m", 7, "is not finite"},
         {base_ore, 7, "A_v = 0x1p-20 m^2 rad/m", 7, "not a number"},
         {base_ore, 7, "A_v = 1.080e-6 * m^2 rad/m", 7, "not a number"},
         {base_ore, 10, "band = 80:0.5", 10, "inverted band"},
@@ -664,10 +664,10 @@ static void malformed_files(void **state)
         {base_table, 10, "0.1 -1e-5", 10, "PSD must be > 0"},
         {base_table, 10, "0.1 0", 10, "PSD must be > 0"},
         {base_table, 9, "0 1e-3", 9, "n must be > 0"},
-        {base_table, 10, "0.1 abc", 10, "bad number"},
+        {base_table, 10, "0.1 abc", 10, "the PSD is not a number"},
         {base_table, 10, "0.1 1e-5 7", 10, "two numbers"},
-        {base_table, 10, "0.1", 10, "bad number"},
-        {base_table, 10, "band = 1:2", 10, "bad number"},
+        {base_table, 10, "0.1", 10, "the PSD is not a number"},
+        {base_table, 10, "band = 1:2", 10, "n is not a number"},
         {base_table, 7, "source = test\nA_v = 1 m^2 rad/m", 8, "unknown key 'A_v'"},
         {base_table, 7, "source = t\nband = 0.5:80", 8, "beyond the table"},
     };

@@ -39,8 +39,11 @@ int sky_parse_range(const char *s, sky_range *r, sky_error *err);
 /* The k-th value; the last one is exactly r->to when the range ends on it. */
 double sky_range_value(const sky_range *r, size_t k);
 
-/* n points from a to b, both ends exactly included (n >= 2; n = 1 gives a). */
+/* n points from a to b, both ends exactly included (n >= 2; n = 1 gives a);
+ * finite for any finite a, b, even when b − a overflows a double. */
 void sky_linspace(double a, double b, size_t n, double *out);
+/* The k-th of those points (k < n), the same bits. */
+double sky_linspace_at(double a, double b, size_t n, size_t k);
 /* n points logarithmically spaced from a to b (> 0), both ends exact. */
 void sky_logspace(double a, double b, size_t n, double *out);
 

@@ -90,11 +90,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FUZZ_CHECK(sky_param_name(ax.param) != NULL);
             FUZZ_CHECK(ax.count >= 1 && ax.count <= ((size_t)1 << 40));
             FUZZ_CHECK(isfinite(ax.from) && isfinite(ax.to));
-            /* (value 0 and the interior ones are NaN when TO - FROM overflows: reported,
-             * map.c is not the fuzzing work's; the ends are exact anyway) */
-            if (ax.count <= 1 || isfinite(ax.to - ax.from))
-                FUZZ_CHECK(sky_map_axis_value(&ax, 0) == ax.from);
+            /* the ends exact, every value finite and between them (also when
+             * TO - FROM overflows a double) */
+            FUZZ_CHECK(sky_map_axis_value(&ax, 0) == ax.from);
             if (ax.count > 1) FUZZ_CHECK(sky_map_axis_value(&ax, ax.count - 1) == ax.to);
+            double lo = fmin(ax.from, ax.to), hi = fmax(ax.from, ax.to);
+            for (size_t i = 0; i < ax.count && i < 64; i++) {
+                double v = sky_map_axis_value(&ax, i);
+                FUZZ_CHECK(isfinite(v) && v >= lo && v <= hi);
+            }
         } else {
             fuzz_parse_fail(rc, &e);
         }
