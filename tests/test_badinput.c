@@ -89,22 +89,6 @@ static void empty_dir(const char *dir)
     closedir(d);
 }
 
-static char *read_file(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 1 << 16, n = 0, got;
-    char *b = malloc(cap);
-    while ((got = fread(b + n, 1, cap - n - 1, f)) > 0) {
-        n += got;
-        if (cap - n < 2) b = realloc(b, cap *= 2);
-    }
-    b[n] = '\0';
-    fclose(f);
-    if (len) *len = n;
-    return b;
-}
-
 /* Run a shell command line (with @BIN@ for the program); stderr into *err
  * (malloc'd); returns the exit status, or -1 - signal when killed by one. */
 static int run_sh(const char *line, char **err)
@@ -120,7 +104,7 @@ static int run_sh(const char *line, char **err)
     sprintf(w, " >/dev/null 2>%s", errfile);
     int st = system(cmd);
     free(cmd);
-    *err = read_file(errfile, NULL);
+    *err = tu_read_file(errfile, NULL);
     if (!*err) *err = strdup("");
     unlink(errfile);
     if (st == -1) fail_msg("system() failed");
@@ -317,7 +301,7 @@ GEN_ACCEL(A_MEGACOMMENT, gen_accel_megacomment)
 /* psd of the wide profile: WIDE PSD columns, all equal in every row */
 static void check_wide_psd(const char *out)
 {
-    char *b = read_file(out, NULL);
+    char *b = tu_read_file(out, NULL);
     assert_non_null(b);
     size_t rows = 0;
     for (char *line = b; *line; rows++) {
@@ -682,8 +666,8 @@ static int run_case(const bcase *k)
             write_input(plain_in, k->plain, k->plain_gen);
             pargs = subst(k->args, plain_in, plain_out);
             if (tu_run(pargs, NULL, &perr) != 0) CFAIL("the plain input failed: %s", perr);
-            a = read_file(outfile, NULL);
-            b = read_file(plain_out, NULL);
+            a = tu_read_file(outfile, NULL);
+            b = tu_read_file(plain_out, NULL);
             /* comfort names the file in its output: compare what follows */
             const char *pa = a, *pb = b;
             if (a && b && strncmp(a, "{\"file\": ", 9) == 0) { pa = strchr(a, ','); pb = strchr(b, ','); }
@@ -834,7 +818,7 @@ static int run_pipe_closing(char *const argv[], const char *fifo, size_t keep, c
     int st = 0;
     waitpid(pid, &st, 0);
     if (fifo) unlink(fifo);
-    *err = read_file(errfile, NULL);
+    *err = tu_read_file(errfile, NULL);
     if (!*err) *err = strdup("");
     unlink(errfile);
     if (got < keep) fail_msg("read only %zu of %zu bytes from the pipe; stderr: %s", got, keep, *err);
@@ -987,7 +971,7 @@ static void disk_fills(void **state)
     left = dir_entries(g_mnt);
     assert_string_equal(left, "t.csv");
     free(left);
-    char *old = read_file(path, NULL);
+    char *old = tu_read_file(path, NULL);
     assert_string_equal(old, "old contents\n");
     free(old);
     unlink(path);

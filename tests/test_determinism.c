@@ -24,16 +24,8 @@ static int teardown(void **state)
 
 static char *slurp(const char *path, size_t *len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) fail_msg("cannot open %s", path);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    if (fread(b, 1, (size_t)n, f) != (size_t)n) fail_msg("short read of %s", path);
-    fclose(f);
-    b[n] = '\0';
-    *len = (size_t)n;
+    char *b = tu_read_file(path, len);
+    if (!b) fail_msg("cannot open %s", path);
     return b;
 }
 

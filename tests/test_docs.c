@@ -12,16 +12,9 @@ static char scratch[] = "/tmp/skytrain-docs-XXXXXX";
 
 static char *slurp(const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) fail_msg("cannot open %s", path);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    if (fread(s, 1, (size_t)n, f) != (size_t)n) fail_msg("short read of %s", path);
-    s[n] = '\0';
-    fclose(f);
-    return s;
+    char *b = tu_read_file(path, NULL);
+    if (!b) fail_msg("cannot open %s", path);
+    return b;
 }
 
 static char *run_sh(const char *cmd)

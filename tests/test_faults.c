@@ -429,21 +429,6 @@ static int run_plot(void *ctx, sky_error *e)
     return sky_plot_write(out_png, &pan, 1, e);
 }
 
-__attribute__((unused)) static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 1 << 16, len = 0, got;
-    char *buf = malloc(cap);
-    while ((got = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += got;
-        if (cap - len < 2) buf = realloc(buf, cap *= 2);
-    }
-    buf[len] = '\0';
-    fclose(f);
-    return buf;
-}
-
 static int exists(const char *path) { struct stat st; return stat(path, &st) == 0; }
 static int out_written(void *ctx) { (void)ctx; return exists(out_csv) && dir_entries(outdir) == 1; }
 static int png_written(void *ctx) { (void)ctx; return exists(out_png) && dir_entries(outdir) == 1; }
@@ -476,7 +461,7 @@ static void sweep_cli(const char *name, const char *args)
     snprintf(log, sizeof log, "%s/fault.log", tmpdir);
     snprintf(cmd, sizeof cmd, "%s -o %s", args, out);
     assert_int_equal(tu_run(cmd, NULL, NULL), 0);
-    char *ref = slurp(out);
+    char *ref = tu_read_file(out, NULL);
     assert_non_null(ref);
     unlink(out);
     setenv("SKY_FAULT_LOG", log, 1);
@@ -499,7 +484,7 @@ static void sweep_cli(const char *name, const char *args)
         if (st == -1) { free(ref); fail_msg("%s: k=%ld: killed by a signal; stderr: %s", name, k, msg); }
         if (fired < 0) { free(ref); fail_msg("%s: k=%ld: no fault log (exit %d): %s", name, k, st, msg); }
         if (st == 0) {
-            char *got = slurp(out);
+            char *got = tu_read_file(out, NULL);
             int same = got && strcmp(got, ref) == 0;
             free(got);
             unlink(out);

@@ -91,6 +91,24 @@ static inline double tu_json_number(const char *json, const char *key)
     return strtod(p + strlen(pat), NULL);
 }
 
+/* The whole file as a NUL-terminated malloc'd string (it may hold NULs:
+ * *len, when not NULL, is its length); NULL when it cannot be opened. */
+__attribute__((unused)) static char *tu_read_file(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 1 << 16, n = 0, got;
+    char *b = malloc(cap);
+    while ((got = fread(b + n, 1, cap - n - 1, f)) > 0) {
+        n += got;
+        if (cap - n < 2) b = realloc(b, cap *= 2);
+    }
+    b[n] = '\0';
+    fclose(f);
+    if (len) *len = n;
+    return b;
+}
+
 #endif
 
 /* ---- reference data files (tests/data/NAME.txt): '#' comments, whitespace tokens */
