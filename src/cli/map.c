@@ -21,6 +21,7 @@ static const char map_help[] =
     "speed_kmh, each varied parameter (NAME with its unit), rms_acc (m/s^2), rms_acc_wd\n"
     "(m/s^2, Wd-weighted), wz (Sperling, -), with --weighting rms_acc_w (m/s^2), and with\n"
     "--periodic periodic_amp (m/s^2, the amplitude of the harmonic's CG acceleration).\n"
+    "An undamped point (damping 0) whose resonance lies in the band is inf.\n"
     "\n"
     "  --speeds F:T:S     speeds in km/h, both ends included (required)\n"
     "  --vary N=F:T:C     vary parameter N (mass inertia lc a b damping wavelength amplitude\n"

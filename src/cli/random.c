@@ -459,6 +459,8 @@ static const char rms_help[] =
     "angle), rms_y (m, CG lateral displacement y_c), rms_acc_wd (m/s^2, Wd-weighted\n"
     "lateral acceleration, EN 12299), wz (Sperling's lateral ride index, -), and with\n"
     "--weighting rms_acc_w (m/s^2); one row per speed.  docs/comfort.md explains them.\n"
+    "Undamped (--damping 0) with the resonance in the band, the values are inf: the\n"
+    "integral diverges (docs/model.md, Edge cases).\n"
     "\n"
     "  --spectrum NAME    a standard spectrum (skytrain spectrum list), a .spec file,\n"
     "                     or a tabulated PSD (.csv, like --psd)\n"
