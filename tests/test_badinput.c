@@ -388,7 +388,7 @@ static const bcase cases[] = {
     {"profile-simulate-track", ".csv", "x_m,left_mm\n0,1\n0.1,2\n0.1,3\n", NULL,
      "simulate --track @IN@ -o @OUTFILE@", 2, "skytrain: simulate: @IN@:4: distance 0.1 m repeats the previous row's",
      0, 0, 0},
-    {"profile-rms-profile", ".csv", "x_m,left_mm\n0,1\n0.1,-nan\n", NULL,
+    {"profile-rms-profile", ".csv", "x_m,left_mm,right_mm\n0,1,1\n0.1,-nan,1\n", NULL,
      "rms --profile @IN@ --speeds 10:20:10 -o @OUTFILE@", 2, "skytrain: rms: @IN@:3: column 2 (left): '-nan' is not finite",
      0, 0, 0},
     {"profile-missing", NULL, NULL, NULL, "psd @OUT@/missing.csv -o @OUTFILE@", 2,

@@ -166,9 +166,10 @@ static void test_set_fs(void **state)
     free(x);
 }
 
-/* Run `skytrain psd /dev/stdin ...` with n rows written into its stdin by
- * this process; returns the exit status, its peak RSS in KiB in *rss_kb. */
-static int psd_from_pipe(long n, const char *out, long *rss_kb)
+/* Run skytrain with argv (argv[0] "skytrain") with n rows written into its
+ * stdin by this process; returns the exit status, its peak RSS in KiB in
+ * *rss_kb. */
+static int run_from_pipe(char *const argv[], long n, long *rss_kb)
 {
     int fd[2];
     assert_int_equal(pipe(fd), 0);
@@ -180,7 +181,7 @@ static int psd_from_pipe(long n, const char *out, long *rss_kb)
         close(fd[1]);
         int null = open("/dev/null", O_WRONLY);
         dup2(null, 2);
-        execl(tu_bin(), "skytrain", "psd", "/dev/stdin", "--nperseg", "1024", "-o", out, (char *)NULL);
+        execv(tu_bin(), argv);
         _exit(127);
     }
     close(fd[0]);
@@ -193,6 +194,12 @@ static int psd_from_pipe(long n, const char *out, long *rss_kb)
     assert_int_equal(wait4(pid, &st, 0, &ru), pid);
     *rss_kb = ru.ru_maxrss;
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static int psd_from_pipe(long n, const char *out, long *rss_kb)
+{
+    char *argv[] = {"skytrain", "psd", "/dev/stdin", "--nperseg", "1024", "-o", (char *)out, NULL};
+    return run_from_pipe(argv, n, rss_kb);
 }
 
 /* The same bytes through a pipe as from a file; memory independent of the
@@ -225,6 +232,36 @@ static void test_psd_pipe(void **state)
     assert_true(rss_big < rss_small + 8 * 1024);  /* 20× the rows, (almost) the same memory */
 }
 
+/* rms --profile streams too: the cross-level PSD of a pipe, the same bytes
+ * as from the file, in memory independent of the length. */
+static void test_rms_profile_pipe(void **state)
+{
+    (void)state;
+    char path[128], out1[128], out2[128], cmd[512];
+    snprintf(path, sizeof path, "%s/r.csv", dir);
+    snprintf(out1, sizeof out1, "%s/rms-file.csv", dir);
+    snprintf(out2, sizeof out2, "%s/rms-pipe.csv", dir);
+    long n = 200000;
+    FILE *f = fopen(path, "w");
+    fputs("x_m,left_mm,right [mm]\n", f);
+    for (long i = 0; i < n; i++) row(f, i);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "rms --profile %s --nperseg 1024 --speeds 20:60:20 -o %s", path, out1);
+    assert_int_equal(tu_run(cmd, NULL, NULL), 0);
+    char *argv[] = {"skytrain", "rms", "--profile", "/dev/stdin", "--nperseg", "1024", "--speeds", "20:60:20",
+                    "-o", out2, NULL};
+    long rss_small, rss_big;
+    assert_int_equal(run_from_pipe(argv, n, &rss_small), 0);
+    snprintf(cmd, sizeof cmd, "cmp -s %s %s", out1, out2);
+    assert_int_equal(system(cmd), 0);
+    if (getenv("SKYTRAIN_UNDER_VALGRIND")) return;
+    assert_int_equal(run_from_pipe(argv, 4000000, &rss_big), 0);
+    print_message("  rms --profile peak RSS: %ld KiB for %ld rows, %ld KiB for 4e6 rows\n", rss_small, n, rss_big);
+    if (UNDER_ASAN) return;
+    assert_true(rss_big < 32 * 1024);
+    assert_true(rss_big < rss_small + 8 * 1024);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -232,6 +269,7 @@ int main(void)
         cmocka_unit_test(test_errors_same),
         cmocka_unit_test(test_set_fs),
         cmocka_unit_test(test_psd_pipe),
+        cmocka_unit_test(test_rms_profile_pipe),
     };
     return cmocka_run_group_tests_name("stream", tests, setup, teardown);
 }

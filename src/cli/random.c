@@ -127,41 +127,15 @@ static int read_profile(const cli *c, const char *path, sky_profile **prof)
     return 0;
 }
 
-/* Welch PSD of one column; psd and freq malloc'd, nf bins. */
-static int welch_column(const cli *c, const welch_opts *w, const double *x, size_t n, double fs,
-                        double **freq, double **psd, size_t *nf)
-{
-    sky_welch_config cfg = w->cfg;
-    cfg.fs = fs;
-    if (!w->have_noverlap) cfg.noverlap = cfg.nperseg / 2;
-    sky_welch_plan *plan;
-    sky_error e;
-    sky_error_clear(&e);
-    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_lib_error(c, &e);
-    *nf = sky_welch_nfreq(plan);
-    *freq = malloc(*nf * sizeof **freq);
-    *psd = malloc(*nf * sizeof **psd);
-    sky_welch *est = NULL;
-    int rc = 0;
-    if (!*freq || !*psd) rc = cli_error(c, EXIT_RUNTIME, "out of memory");
-    else if (sky_welch_create(plan, &est, &e) || sky_welch_push(est, x, n, &e) ||
-             sky_welch_result(est, *psd, &e))
-        rc = cli_lib_error(c, &e);
-    else
-        sky_welch_freqs(plan, *freq);
-    sky_welch_destroy(est);
-    sky_welch_plan_destroy(plan);
-    if (rc) { free(*freq); free(*psd); *freq = *psd = NULL; }
-    return rc;
-}
-
-/* Welch PSD of every column of a profile file, streamed in blocks: memory
- * O(columns × (block + nperseg)) whatever the length.  The plan starts with
- * fs = 1 and gets fs = 1/dx at the end, when the step is known.  On success
- * *prof is the (finished) reader for the column names, psd[ncols][nf] and
- * freq[nf] malloc'd. */
-static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky_profile_reader **prof,
-                        double **freq, double ***psd, size_t *nf)
+/* Welch PSD of a profile file, streamed in blocks: memory O(columns ×
+ * (block + nperseg)) whatever the length.  Every signal column (crosslevel
+ * 0), or the one series Δz = the "crosslevel" column or "left" − "right"
+ * (crosslevel 1).  The plan starts with fs = 1 and gets fs = 1/dx at the
+ * end, when the step is known (the same bits as a plan made with it).  On
+ * success *prof is the finished reader (for the column names), psd[*nseries]
+ * of nf bins and freq[nf] malloc'd. */
+static int welch_stream(const cli *c, const welch_opts *w, const char *path, int crosslevel,
+                        sky_profile_reader **prof, double **freq, double ***psd, size_t *nseries, size_t *nf)
 {
     enum { BLOCK = 65536 };
     sky_welch_config cfg = w->cfg;
@@ -175,30 +149,46 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky
         sky_welch_plan_destroy(plan);
         return cli_input_error(c, &e);
     }
-    size_t nc = sky_profile_reader_ncols(*prof), n = 0;
+    size_t nc = sky_profile_reader_ncols(*prof), ns = crosslevel ? 1 : nc, n = 0;
+    long cl = -1, il = -1, ir = -1;   /* the columns of Δz */
+    for (size_t j = 0; crosslevel && j < nc; j++) {
+        const char *name = sky_profile_reader_name(*prof, j);
+        if (strcmp(name, "crosslevel") == 0) cl = (long)j;
+        if (strcmp(name, "left") == 0) il = (long)j;
+        if (strcmp(name, "right") == 0) ir = (long)j;
+    }
     *nf = sky_welch_nfreq(plan);
-    sky_welch **est = calloc(nc, sizeof *est);
-    double **col = calloc(nc, sizeof *col), *buf = malloc(nc * (size_t)BLOCK * sizeof *buf);
-    *psd = calloc(nc, sizeof **psd);
+    *nseries = ns;
+    sky_welch **est = calloc(ns, sizeof *est);
+    double **col = calloc(nc, sizeof *col), *buf = malloc((nc + 1) * (size_t)BLOCK * sizeof *buf);
+    double *dz = buf ? buf + nc * (size_t)BLOCK : NULL;
+    *psd = calloc(ns, sizeof **psd);
     *freq = malloc(*nf * sizeof **freq);
     int rc = 0;
-    if (!est || !col || !buf || !*psd || !*freq) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
-    for (size_t j = 0; j < nc; j++) {
-        col[j] = buf + j * (size_t)BLOCK;
-        if (sky_welch_create(plan, &est[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
+    if (crosslevel && cl < 0 && (il < 0 || ir < 0)) {
+        rc = cli_error(c, EXIT_USAGE, "%s: needs a 'crosslevel' column or 'left' and 'right' columns", path);
+        goto out;
     }
+    if (!est || !col || !buf || !*psd || !*freq) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
+    for (size_t j = 0; j < nc; j++) col[j] = buf + j * (size_t)BLOCK;
+    for (size_t j = 0; j < ns; j++)
+        if (sky_welch_create(plan, &est[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
     int tty = isatty(2);   /* a running count of rows, only on a terminal */
     size_t shown = 0;
     for (size_t got;;) {
         int bad_read = sky_profile_next(*prof, col, BLOCK, &got, &e) != SKY_OK, bad_push = 0;
-        for (size_t j = 0; !bad_read && !bad_push && j < nc; j++)
+        if (!bad_read && crosslevel) {
+            for (size_t k = 0; k < got; k++) dz[k] = cl >= 0 ? col[cl][k] : col[il][k] - col[ir][k];
+            bad_push = sky_welch_push(est[0], dz, got, &e) != SKY_OK;
+        }
+        for (size_t j = 0; !crosslevel && !bad_read && !bad_push && j < nc; j++)
             bad_push = sky_welch_push(est[j], col[j], got, &e) != SKY_OK;
         if (shown && (bad_read || bad_push || got == 0)) fputs("\r\033[K", stderr);   /* clear the count */
         if (bad_read || bad_push) { rc = bad_read ? cli_input_error(c, &e) : cli_lib_error(c, &e); goto out; }
         if (got == 0) break;
         n += got;
         if (tty && n - shown >= 1000000) {
-            fprintf(stderr, "\rskytrain psd: %.1f million rows read", (double)n / 1e6);
+            fprintf(stderr, "\rskytrain %s: %.1f million rows of %s read", c->cmd, (double)n / 1e6, path);
             shown = n;
         }
     }
@@ -211,18 +201,18 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, sky
     }
     if (sky_welch_plan_set_fs(plan, 1.0 / dx, &e)) { rc = cli_lib_error(c, &e); goto out; }
     sky_welch_freqs(plan, *freq);
-    for (size_t j = 0; j < nc; j++) {
+    for (size_t j = 0; j < ns; j++) {
         if (!((*psd)[j] = malloc(*nf * sizeof ***psd))) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
         if (sky_welch_result(est[j], (*psd)[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
     }
 out:
-    for (size_t j = 0; est && j < nc; j++) sky_welch_destroy(est[j]);
+    for (size_t j = 0; est && j < ns; j++) sky_welch_destroy(est[j]);
     free(est);
     free(col);
     free(buf);
     sky_welch_plan_destroy(plan);
     if (rc) {
-        for (size_t j = 0; *psd && j < nc; j++) free((*psd)[j]);
+        for (size_t j = 0; *psd && j < ns; j++) free((*psd)[j]);
         free(*psd);
         free(*freq);
         *psd = NULL;
@@ -412,8 +402,7 @@ int cmd_psd(int argc, char **argv)
     sky_profile_reader *prof = NULL;
     size_t nf = 0, nc = 0;
     double *freq = NULL, **psd = NULL;
-    if ((rc = welch_stream(&c, &w, path, &prof, &freq, &psd, &nf))) return rc;
-    nc = sky_profile_reader_ncols(prof);
+    if ((rc = welch_stream(&c, &w, path, 0, &prof, &freq, &psd, &nc, &nf))) return rc;
     sky_atomic_file *f;
     if (!rc && !(rc = cli_open_output(&c, &f))) {
         FILE *o = sky_atomic_stream(f);
@@ -524,36 +513,24 @@ int cli_excitation_option(const cli *c, int opt, const char *arg, cli_excitation
 }
 
 /* A measured profile as a tabulated cross-level spectrum: Δz (the crosslevel
- * column, or left − right), its Welch PSD, the positive bins above n = 0 as a
- * table (log-log interpolation between bins, no extrapolation), written to a
- * temporary CSV and read back with sky_spectrum_load_csv. */
+ * column, or left − right), its Welch PSD (streamed, so of any length), the
+ * positive bins above n = 0 as a table (log-log interpolation between bins,
+ * no extrapolation), written to a temporary CSV and read back with
+ * sky_spectrum_load_csv. */
 static int profile_spectrum(const cli *c, const cli_excitation *x, sky_spectrum **s)
 {
-    sky_profile *prof;
-    int rc = read_profile(c, x->proffile, &prof);
+    sky_profile_reader *prof;
+    double *bn = NULL, **bg = NULL;
+    size_t nb = 0, ns = 0;
+    int rc = welch_stream(c, &x->welch, x->proffile, 1, &prof, &bn, &bg, &ns, &nb);
     if (rc) return rc;
-    int cl = sky_profile_column(prof, "crosslevel"), il = sky_profile_column(prof, "left"),
-        ir = sky_profile_column(prof, "right");
-    double *dz = NULL, *bn = NULL, *bg = NULL;
-    size_t nb = 0;
     char tmp[] = "/tmp/skytrain-psd-XXXXXX";
-    int fd = -1;
-    if (cl < 0 && (il < 0 || ir < 0)) {
-        rc = cli_error(c, EXIT_USAGE, "%s: needs a 'crosslevel' column or 'left' and 'right' columns", x->proffile);
-        goto out;
-    }
-    dz = malloc(prof->n * sizeof *dz);
-    if (!dz) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
-    for (size_t k = 0; k < prof->n; k++)
-        dz[k] = cl >= 0 ? prof->data[(size_t)cl * prof->n + k]
-                        : prof->data[(size_t)il * prof->n + k] - prof->data[(size_t)ir * prof->n + k];
-    if ((rc = welch_column(c, &x->welch, dz, prof->n, 1.0 / prof->dx, &bn, &bg, &nb))) goto out;
-    fd = mkstemp(tmp);
+    int fd = mkstemp(tmp);
     FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!f) { rc = cli_error(c, EXIT_RUNTIME, "cannot create a temporary file in /tmp"); goto out; }
     fputs("n_cpm,psd\n", f);
     for (size_t k = 1; k < nb; k++)
-        if (bg[k] > 0) fprintf(f, "%.17g,%.17g\n", bn[k], bg[k]);
+        if (bg[0][k] > 0) fprintf(f, "%.17g,%.17g\n", bn[k], bg[0][k]);
     fclose(f);
     sky_error e;
     sky_error_clear(&e);
@@ -561,8 +538,10 @@ static int profile_spectrum(const cli *c, const cli_excitation *x, sky_spectrum 
         rc = cli_error(c, e.code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s: its Welch PSD: %s", x->proffile, e.msg);
     unlink(tmp);
 out:
-    free(dz); free(bn); free(bg);
-    sky_profile_destroy(prof);
+    free(bn);
+    free(bg[0]);
+    free(bg);
+    sky_profile_close(prof);
     return rc;
 }
 
