@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "internal.h"
 #include "skytrain/comfort.h"
 
@@ -380,6 +381,12 @@ int sky_accel_open(const char *path, double fs, sky_accel_reader **out, sky_erro
     double *vals = NULL;
     if (sky_csv_open(&r->csv, r->path)) {
         rc = sky_fail(err, SKY_EIO, "%s: cannot open: %s", path, strerror(errno));
+        goto fail;
+    }
+    struct stat st;
+    if (fstat(fileno(r->csv.f), &st) == 0 && !S_ISREG(st.st_mode)) {   /* a pipe cannot be read twice */
+        rc = sky_fail(err, SKY_EINVAL, "%s: not a regular file (a pipe?): the record is read twice, so save it "
+                      "to a file first", path);
         goto fail;
     }
     if ((rc = parse_header(r, err))) goto fail;

@@ -80,6 +80,9 @@ int sky_csv_header(sky_csv_reader *r, sky_error *err)
                         r->lineno ? "no header row (only blank or comment lines)" : "empty file");
     if (strlen(r->line) != (size_t)len)
         return sky_fail(err, SKY_EPARSE, "%s:%zu: header contains a NUL byte", r->path, r->lineno);
+    if (strchr(r->line, '\r'))
+        return sky_fail(err, SKY_EPARSE, "%s:%zu: CR-only line ends (old Mac format); save the file with LF or "
+                        "CRLF line ends", r->path, r->lineno);
     r->header_line = r->lineno;
     return SKY_OK;
 }

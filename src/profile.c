@@ -109,6 +109,7 @@ void sky_profile_close(sky_profile_reader *pr)
 }
 
 size_t sky_profile_reader_ncols(const sky_profile_reader *pr) { return pr->width - 1; }
+size_t sky_profile_reader_header_line(const sky_profile_reader *pr) { return pr->r.header_line; }
 const char *sky_profile_reader_name(const sky_profile_reader *pr, size_t c)
 {
     return c + 1 < pr->width ? pr->names[c] : NULL;

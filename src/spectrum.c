@@ -608,6 +608,8 @@ static int parse_constant(parser *P, const entry *e, int kind, const char *L, in
     double v, f;
     int bad = number(&p, &v);
     if (bad) return perr(P, e->line, SKY_EPARSE, "%s: '%.60s' %s", e->key, e->value, number_problem(bad));
+    if (*p == ',' && isdigit((unsigned char)p[1]))
+        return perr(P, e->line, SKY_EPARSE, "%s: '%.60s': a decimal comma? numbers take a point", e->key, e->value);
     for (;;) {
         while (*p == ' ' || *p == '\t') p++;
         if (*p != '*') break;
@@ -779,6 +781,19 @@ int sky_spectrum_load(const char *path, sky_spectrum **out, sky_error *err)
 }
 
 /* ------------------------------------------------------------------- CSV */
+/* Does the column name carry the unit token tok ("mm", "cm"): tok not
+ * inside a word (psd_mm2, G [mm^2/(cycle/m)], but not "summer")? */
+static int unit_token(const char *name, const char *tok)
+{
+    size_t tl = strlen(tok);
+    for (const char *at = strstr(name, tok); at; at = strstr(at + 1, tok)) {
+        int before = at > name && isalpha((unsigned char)at[-1]);
+        int after = isalpha((unsigned char)at[tl]);
+        if (!before && !after) return 1;
+    }
+    return 0;
+}
+
 /* A whole CSV field as one number. */
 static int field_number(const char *f, double *v)
 {
@@ -842,8 +857,8 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
             if (!*field[col]) { rc = perr(&P, r.lineno, SKY_EPARSE, "PSD column %zu has no name", col); break; }
             colname = dupstr(field[col]);
             if (!colname) { rc = perr(&P, r.lineno, SKY_ENOMEM, "out of memory"); break; }
-            /* per cycle/m or per rad/m: G = 2π S for rad/m; mm² → m² */
-            gscale = ndiv * (strstr(colname, "mm") ? 1e-6 : 1.0);
+            /* per cycle/m or per rad/m: G = 2π S for rad/m; mm² → m², cm² → m² */
+            gscale = ndiv * (unit_token(colname, "mm") ? 1e-6 : unit_token(colname, "cm") ? 1e-4 : 1.0);
             continue;
         }
         if (nf <= col) {

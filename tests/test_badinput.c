@@ -367,6 +367,11 @@ static const bcase cases[] = {
      "x_m,left_mm\n0,1\n0.1,0\n0.2,3\n0.3,1\n0.4,0\n0.5,2\n", 0, 0},
     {"profile-1e400", ".csv", "x_m,left_mm\n0,1\n0.1,1e400\n", NULL, PSD, 2,
      "skytrain: psd: @IN@:3: column 2 (left): '1e400' overflows a double", 0, 0, 0},
+    {"profile-cr-only", ".csv", "x_m,left_mm\r0,1\r0.1,2\r0.2,3\r", NULL, PSD, 2,
+     "skytrain: psd: @IN@:1: CR-only line ends (old Mac format); save the file with LF or CRLF line ends", 0, 0, 0},
+    {"profile-rms-no-right", ".csv", "x_m,left_mm\n0,1\n0.1,2\n0.2,3\n", NULL,
+     "rms --profile @IN@ --speeds 10:20:10 -o @OUTFILE@", 2,
+     "skytrain: rms: @IN@:1: needs a 'crosslevel' column or 'left' and 'right' columns", 0, 0, 0},
     {"profile-nan", ".csv", "x_m,left_mm\n0,1\n0.1,-nan\n", NULL, PSD, 2,
      "skytrain: psd: @IN@:3: column 2 (left): '-nan' is not finite", 0, 0, 0},
     {"profile-inf-distance", ".csv", "x_m,left_mm\n0,1\ninf,2\n", NULL, PSD, 2,
@@ -447,6 +452,10 @@ static const bcase cases[] = {
      "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
      "A = 1.5e-4\nn0 = 0.0489 1/m\nband = 2:40\nsource = s\n", NULL, SPEC, 2,
      "skytrain: spectrum: @IN@:7: A: no unit; expected m^2/(cycle/m)", 0, 0, 0},
+    {"spec-decimal-comma", ".spec",
+     "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
+     "A = 1.5e-4 m^2/(cycle/m)\nn0 = 0,0489 1/m\nband = 2:40\nsource = s\n", NULL, SPEC, 2,
+     "skytrain: spectrum: @IN@:8: n0: '0,0489 1/m': a decimal comma? numbers take a point", 0, 0, 0},
     {"spec-band-inverted", ".spec",
      "name = t\nquantity = crosslevel\nformula = sncf\nvariable = cycle/m\nsided = one\nunit = m\n"
      "A = 1.5e-4 m^2/(cycle/m)\nn0 = 0.0489 1/m\nband = 40:2\nsource = s\n", NULL, SPEC, 2,
@@ -533,6 +542,9 @@ static const bcase cases[] = {
      "skytrain: comfort: --fs: '1e400' is not a finite number", 0, 0, 0},
     {"accel-missing", NULL, NULL, NULL, "comfort @OUT@/missing.csv -o @OUTFILE@", 2,
      "skytrain: comfort: @OUT@/missing.csv: cannot open: No such file or directory", 0, 0, 0},
+    {"accel-not-regular", NULL, NULL, NULL, "comfort /dev/null -o @OUTFILE@", 2,
+     "skytrain: comfort: /dev/null: not a regular file (a pipe?): the record is read twice, so save it to a file "
+     "first", 0, 0, 0},
 
     /* ---- values on the command line */
     {"speeds-zero-step", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 10:20:0 -o @OUTFILE@", 2,

@@ -547,6 +547,30 @@ static void csv_tables(void **state)
     sky_spectrum_destroy(s);
 }
 
+/* The PSD column's unit: mm or cm as a unit token scales (×1e-6, ×1e-4),
+ * the same letters inside a word do not ("summer", "dummy"). */
+static void csv_unit_tokens(void **state)
+{
+    (void)state;
+    static const struct { const char *name; double scale; } cols[] = {
+        {"psd", 1.0}, {"psd_mm2", 1e-6}, {"G [mm^2/(cycle/m)]", 1e-6}, {"psd_cm2", 1e-4},
+        {"psd_summer", 1.0}, {"dummy", 1.0}, {"mm", 1e-6},
+    };
+    for (size_t i = 0; i < sizeof cols / sizeof cols[0]; i++) {
+        char text[256];
+        snprintf(text, sizeof text, "n_cpm,%s\n0.01,1e-5\n0.1,1e-6\n1,1e-7\n", cols[i].name);
+        char *path = tu_write_temp(text, ".csv");
+        sky_spectrum *s;
+        sky_error e;
+        if (sky_spectrum_load_csv(path, 0, SKY_Q_CROSSLEVEL, &s, &e)) fail_msg("%s: %s", cols[i].name, e.msg);
+        /* at a table row the value is the row's, exactly scaled */
+        assert_close(sky_spectrum_eval(s, 0.1), 1e-6 * cols[i].scale, 4 * EPS, 0);
+        sky_spectrum_destroy(s);
+        unlink(path);
+        free(path);
+    }
+}
+
 static void csv_errors(void **state)
 {
     (void)state;
@@ -845,6 +869,7 @@ int main(void)
         cmocka_unit_test(example_table),
         cmocka_unit_test(table_long_rows),
         cmocka_unit_test(csv_tables),
+        cmocka_unit_test(csv_unit_tokens),
         cmocka_unit_test(csv_errors),
         cmocka_unit_test(malformed_files),
         cmocka_unit_test(find_and_list),

@@ -40,6 +40,8 @@ int sky_profile_read(const char *path, sky_profile **out, sky_error *err);
 typedef struct sky_profile_reader sky_profile_reader;
 int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err);
 size_t sky_profile_reader_ncols(const sky_profile_reader *r);
+/* The line number of the header row (for messages about the columns). */
+size_t sky_profile_reader_header_line(const sky_profile_reader *r);
 /* Name of signal column c (without its unit), NULL if c is out of range. */
 const char *sky_profile_reader_name(const sky_profile_reader *r, size_t c);
 int sky_profile_next(sky_profile_reader *r, double *const *cols, size_t max, size_t *got, sky_error *err);

@@ -39,8 +39,9 @@ int sky_spectrum_load(const char *path, sky_spectrum **out, sky_error *err);
 /* Load a tabulated PSD as CSV (e.g. from a measurement report or from
  * `skytrain psd`): a header row whose first field is n_cpm (cycles/m) or
  * n_radpm (rad/m) and whose second names the PSD column, one-sided, in
- * m²/(cycle/m) resp. m²/(rad/m), or in mm² units when the header field
- * contains "mm"; then rows of two positive numbers with n strictly
+ * m²/(cycle/m) resp. m²/(rad/m), or in mm² (cm²) units when the header
+ * field carries "mm" ("cm") as a unit, not inside a word ("psd_mm2",
+ * "G [mm^2/(cycle/m)]"; "summer" is no unit); then rows of two positive numbers with n strictly
  * increasing (a first row with n = 0, the DC bin of a Welch estimate, is
  * skipped) (further columns are ignored unless `column` > 0 selects one:
  * column 1 is the first PSD column).  `quantity` is the quantity the

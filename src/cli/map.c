@@ -23,7 +23,7 @@ static const char map_help[] =
     "--periodic periodic_amp (m/s^2, the amplitude of the harmonic's CG acceleration).\n"
     "An undamped point (damping 0) whose resonance lies in the band is inf.\n"
     "\n"
-    "  --speeds F:T:S     speeds in km/h, both ends included (required)\n"
+    "  --speeds F:T:S     speeds in km/h from F by S up to T (T included when on the step) (required)\n"
     "  --vary N=F:T:C     vary parameter N (mass inertia lc a b damping wavelength amplitude\n"
     "                     gravity) over C values from F to T, both ends; up to 4 times\n"
     "  --threads N        worker threads (results are the same for any N)  [all cores]\n"

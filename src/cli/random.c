@@ -138,8 +138,15 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, int
                         sky_profile_reader **prof, double **freq, double ***psd, size_t *nseries, size_t *nf)
 {
     enum { BLOCK = 65536 };
+    if (strcmp(path, "-") == 0) path = "/dev/stdin";
     sky_welch_config cfg = w->cfg;
     cfg.fs = 1.0;
+    /* the window, plan arrays and each estimator's segment, spectrum and
+     * sums: about 64 bytes a point per series, and one more set for the plan */
+    char what[96];
+    snprintf(what, sizeof what, "a Welch segment of %zu points", cfg.nperseg);
+    int mrc = cli_check_memory(c, 64.0 * (double)cfg.nperseg * (double)(crosslevel ? 2 : 3), what);
+    if (mrc) return mrc;
     if (!w->have_noverlap) cfg.noverlap = cfg.nperseg / 2;
     sky_error e;
     sky_error_clear(&e);
@@ -166,7 +173,8 @@ static int welch_stream(const cli *c, const welch_opts *w, const char *path, int
     *freq = malloc(*nf * sizeof **freq);
     int rc = 0;
     if (crosslevel && cl < 0 && (il < 0 || ir < 0)) {
-        rc = cli_error(c, EXIT_USAGE, "%s: needs a 'crosslevel' column or 'left' and 'right' columns", path);
+        rc = cli_error(c, EXIT_USAGE, "%s:%zu: needs a 'crosslevel' column or 'left' and 'right' columns", path,
+                       sky_profile_reader_header_line(*prof));
         goto out;
     }
     if (!est || !col || !buf || !*psd || !*freq) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
@@ -462,7 +470,8 @@ static const char rms_help[] =
     "  --band LMIN:LMAX   wavelength band in m                   [the spectrum's own]\n"
     "  --periodic         add the paper's harmonic (--wavelength, --amplitude) as a line\n"
     "  --periodic-only    the harmonic alone: |H(Omega)| y0/sqrt(2)\n"
-    "  --speeds F:T:S     speeds in km/h, both ends included     [5:100:5]\n"
+    "  --speeds F:T:S     speeds in km/h from F by S up to T     [5:100:5]\n"
+    "                     (T included when it lies on the step)\n"
     "  --axle-spacing M   axle distance L_a in a bogie; 0 = off  [2]\n"
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
     "  --weighting W      wb, wc, wd, wk or none: adds the column rms_acc_w\n"
