@@ -384,7 +384,7 @@ int sky_accel_open(const char *path, double fs, sky_accel_reader **out, sky_erro
         goto fail;
     }
     struct stat st;
-    if (fstat(fileno(r->csv.f), &st) == 0 && !S_ISREG(st.st_mode)) {   /* a pipe cannot be read twice */
+    if (stat(r->path, &st) == 0 && !S_ISREG(st.st_mode)) {   /* a pipe cannot be read twice */
         rc = sky_fail(err, SKY_EINVAL, "%s: not a regular file (a pipe?): the record is read twice, so save it "
                       "to a file first", path);
         goto fail;
