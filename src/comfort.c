@@ -373,10 +373,8 @@ int sky_accel_open(const char *path, double fs, sky_accel_reader **out, sky_erro
                         "column (got %g)", fs);
     sky_accel_reader *r = sky_calloc(1, sizeof *r);
     if (!r) return sky_fail(err, SKY_ENOMEM, "%s: out of memory", path);
-    size_t pl = strlen(path) + 1;
-    r->path = sky_malloc(pl);
+    r->path = sky_strdup(path);
     if (!r->path) { sky_free(r); return sky_fail(err, SKY_ENOMEM, "%s: out of memory", path); }
-    memcpy(r->path, path, pl);
     int rc;
     double *vals = NULL;
     if (sky_csv_open(&r->csv, r->path)) {

@@ -82,7 +82,7 @@ static int handler(void *user, const char *section, const char *name, const char
         c->failed = 1;
         return 0;
     }
-    c->seen[idx] = 1;
+    c->seen[idx] = c->lines;   /* >= 1: given, on this line */
     int rc = (idx == sky_param_index("speed"))
                  ? sky_parse_speed(value, sky_param_field(c->p, idx), &e)
                  : sky_parse_double(value, sky_param_field(c->p, idx), &e);
@@ -94,7 +94,7 @@ static int handler(void *user, const char *section, const char *name, const char
     return 1;
 }
 
-int sky_config_load(const char *path, sky_params *p, sky_error *err)
+int sky_config_load_lines(const char *path, sky_params *p, int line_of[SKY_PARAM_COUNT], sky_error *err)
 {
     struct stat st;
     if (stat(path, &st) != 0) return sky_fail(err, SKY_EIO, "cannot open config file '%s': %s", path, strerror(errno));
@@ -123,5 +123,11 @@ int sky_config_load(const char *path, sky_params *p, sky_error *err)
     if (line > 0) return sky_fail(err, SKY_EPARSE, "%s:%d: malformed line (expected key = value)", path, line);
     if (line < 0) return sky_fail(err, SKY_ENOMEM, "out of memory reading '%s'", path);
     *p = tmp;
+    if (line_of) memcpy(line_of, c.seen, sizeof c.seen);
     return SKY_OK;
+}
+
+int sky_config_load(const char *path, sky_params *p, sky_error *err)
+{
+    return sky_config_load_lines(path, p, NULL, err);
 }

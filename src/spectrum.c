@@ -206,14 +206,6 @@ void sky_spectrum_destroy(sky_spectrum *s)
 }
 
 /* ------------------------------------------------------- parsing helpers */
-static char *dupstr(const char *s)
-{
-    size_t len = strlen(s) + 1;
-    char *d = sky_malloc(len);
-    if (d) memcpy(d, s, len);
-    return d;
-}
-
 static char *trim(char *s)
 {
     while (*s == ' ' || *s == '\t' || *s == '\r' || *s == '\n') s++;
@@ -509,8 +501,8 @@ static int key_line(parser *P, char *s)
         P->cap = nc;
     }
     entry *e = &P->e[P->ne];
-    e->key = dupstr(key);
-    e->value = dupstr(value);
+    e->key = sky_strdup(key);
+    e->value = sky_strdup(value);
     e->line = P->lines;
     if (!e->key || !e->value) {
         sky_free(e->key);
@@ -522,32 +514,22 @@ static int key_line(parser *P, char *s)
 }
 
 /* Read the whole file into entries and table rows. */
-static int read_spec(parser *P, FILE *f)
+static int read_spec(parser *P, sky_csv_reader *r)
 {
-    char *buf = NULL;
-    size_t cap = 0;
     int rc = SKY_OK;
-    for (;;) {
-        if (sky_fault_hit()) { errno = ENOMEM; rc = perr(P, P->lines + 1, SKY_ENOMEM, "out of memory reading the line"); break; }
-        errno = 0;
-        if (getline(&buf, &cap, f) < 0) {
-            if (errno == ENOMEM) rc = perr(P, P->lines + 1, SKY_ENOMEM, "out of memory reading the line");
-            break;
-        }
-        P->lines++;
-        if (P->lines == 1 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0) memmove(buf, buf + 3, strlen(buf + 3) + 1);   /* UTF-8 BOM */
-        char *hash = strchr(buf, '#');
+    long len;
+    while ((len = sky_csv_next(r)) >= 0) {   /* the CSV readers' lines: any length, CRLF, BOM */
+        P->lines = r->lineno;
+        char *hash = strchr(r->line, '#');
         if (hash) *hash = '\0';
-        char *s = trim(buf);
+        char *s = trim(r->line);
         if (!*s) continue;
         if (P->table_line) rc = table_row(P, s);
         else if (strcmp(s, "table:") == 0) P->table_line = P->lines;
         else rc = key_line(P, s);
-        if (rc) break;
+        if (rc) return rc;
     }
-    if (!rc && ferror(f)) rc = perr(P, P->lines, SKY_EIO, "read error");
-    free(buf);   /* getline's buffer comes from malloc */
-    return rc;
+    return len == -2 ? sky_csv_read_error(r, P->err) : SKY_OK;
 }
 
 static const entry *find_key(const parser *P, const char *key)
@@ -747,8 +729,8 @@ static int build(parser *P, sky_spectrum *s)
                             "too large or too small)", F->name, isnan(g) ? "NaN" : "inf", at[i]);
         }
     }
-    s->name = dupstr(ename->value);
-    s->source = dupstr(esrc->value);
+    s->name = sky_strdup(ename->value);
+    s->source = sky_strdup(esrc->value);
     if (!s->name || !s->source) return perr(P, P->lines, SKY_ENOMEM, "out of memory");
     return SKY_OK;
 }
@@ -758,16 +740,17 @@ int sky_spectrum_load(const char *path, sky_spectrum **out, sky_error *err)
     if (!out) return sky_fail(err, SKY_EINVAL, "NULL output pointer");
     *out = NULL;
     if (!path) return sky_fail(err, SKY_EINVAL, "NULL spectrum file name");
-    struct stat st;
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
-        return sky_fail(err, SKY_EIO, "cannot open spectrum file '%s': %s", path, strerror(EISDIR));
-    FILE *f = fopen(path, "r");
-    if (!f) return sky_fail(err, SKY_EIO, "cannot open spectrum file '%s': %s", path, strerror(errno));
+    sky_csv_reader r;
+    if (sky_csv_open(&r, path)) {
+        int e = errno;
+        sky_csv_close(&r);
+        return sky_fail(err, SKY_EIO, "cannot open spectrum file '%s': %s", path, strerror(e));
+    }
     parser P = {0};
     P.path = path;
     P.err = err;
-    int rc = read_spec(&P, f);
-    fclose(f);
+    int rc = read_spec(&P, &r);
+    sky_csv_close(&r);
     sky_spectrum *s = NULL;
     if (!rc) {
         s = sky_calloc(1, sizeof *s);
@@ -855,7 +838,7 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
                 break;
             }
             if (!*field[col]) { rc = perr(&P, r.lineno, SKY_EPARSE, "PSD column %zu has no name", col); break; }
-            colname = dupstr(field[col]);
+            colname = sky_strdup(field[col]);
             if (!colname) { rc = perr(&P, r.lineno, SKY_ENOMEM, "out of memory"); break; }
             /* per cycle/m or per rad/m: G = 2π S for rad/m; mm² → m², cm² → m² */
             gscale = ndiv * (unit_token(colname, "mm") ? 1e-6 : unit_token(colname, "cm") ? 1e-4 : 1.0);

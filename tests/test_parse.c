@@ -103,6 +103,14 @@ static void config_file(void **state)
     sky_params p = sky_params_default();
     assert_int_equal(sky_config_load(path, &p, NULL), SKY_OK);
     assert_true(p.b == 0.1 && p.lc == 2.5 && p.speed == 10.0 && p.mass == 5000);
+    /* the lines that set each parameter (b on 3, lc on 4, speed on 5), 0 for the rest */
+    int line_of[SKY_PARAM_COUNT];
+    sky_params q = sky_params_default();
+    assert_int_equal(sky_config_load_lines(path, &q, line_of, NULL), SKY_OK);
+    for (int i = 0; i < SKY_PARAM_COUNT; i++) {
+        int want = i == sky_param_index("b") ? 3 : i == sky_param_index("lc") ? 4 : i == sky_param_index("speed") ? 5 : 0;
+        assert_int_equal(line_of[i], want);
+    }
     unlink(path);
     free(path);
     const struct { const char *text; const char *want; } bad[] = {

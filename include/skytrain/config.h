@@ -19,6 +19,10 @@ extern "C" {
  * unknown key or section, a malformed line or a bad value.  Physical
  * validity is left to sky_params_validate. */
 int sky_config_load(const char *path, sky_params *p, sky_error *err);
+/* The same, and line_of[i] receives the line that set parameter i (its
+ * sky_param_index), 0 where the file does not set it: for saying where a
+ * value that sky_params_validate refuses came from. */
+int sky_config_load_lines(const char *path, sky_params *p, int line_of[SKY_PARAM_COUNT], sky_error *err);
 
 #ifdef __cplusplus
 }

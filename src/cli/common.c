@@ -232,33 +232,6 @@ int cli_check_plot_path(const cli *c, const char *path)
     return check_writable_dir(c, "--plot", path);
 }
 
-/* The line of a config file that sets parameter idx (0: not found).  A light
- * reading of the INI syntax libinih accepts (comments ';' and '#', sections,
- * "key = value" or "key: value", an optional UTF-8 byte-order mark), used only
- * to say where a value that parsed but is out of range came from. */
-static long config_key_line(const char *path, int idx)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) return 0;
-    char *buf = NULL;
-    size_t cap = 0;
-    long lineno = 0, found = 0;
-    while (!found && getline(&buf, &cap, f) >= 0) {
-        char *s = buf;
-        if (++lineno == 1 && strncmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3;
-        while (*s == ' ' || *s == '\t') s++;
-        if (*s == ';' || *s == '#' || *s == '[') continue;
-        size_t k = strcspn(s, "=:");
-        if (!s[k]) continue;
-        while (k && (s[k - 1] == ' ' || s[k - 1] == '\t')) k--;
-        s[k] = '\0';
-        if (sky_param_index(s) == idx) found = lineno;
-    }
-    free(buf);
-    fclose(f);
-    return found;
-}
-
 int cli_finish(cli *c, int argc, char **argv)
 {
     /* output paths first, so that nothing is computed or written for a bad one */
@@ -273,7 +246,8 @@ int cli_finish(cli *c, int argc, char **argv)
                          argv[optind], c->cmd);
     sky_error e;
     sky_error_clear(&e);
-    if (c->config && sky_config_load(c->config, &c->p, &e))   /* a bad file is bad input; memory is not */
+    int config_line[SKY_PARAM_COUNT] = {0};   /* where the file set each parameter */
+    if (c->config && sky_config_load_lines(c->config, &c->p, config_line, &e))   /* a bad file is bad input; memory is not */
         return cli_error(c, e.code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s", e.msg);
     for (int i = 0; i < SKY_PARAM_COUNT; i++) {
         const char *a = c->param_arg[i];
@@ -296,8 +270,7 @@ int cli_finish(cli *c, int argc, char **argv)
         if (bad >= 0 && c->param_arg[bad])
             return cli_error(c, EXIT_USAGE, "--%s %s: %s", sky_param_name(bad), c->param_arg[bad], e.msg);
         if (bad >= 0 && c->config) {
-            long line = config_key_line(c->config, bad);
-            if (line > 0) return cli_error(c, EXIT_USAGE, "%s:%ld: %s", c->config, line, e.msg);
+            if (config_line[bad] > 0) return cli_error(c, EXIT_USAGE, "%s:%d: %s", c->config, config_line[bad], e.msg);
             return cli_error(c, EXIT_USAGE, "%s: %s", c->config, e.msg);
         }
         return cli_error(c, EXIT_USAGE, "%s", e.msg);
