@@ -20,6 +20,7 @@
  * Errors: SKY_EIO when the file cannot be opened or read, SKY_EPARSE for
  * everything else, each as "FILE:LINE: what" (the first error only).
  */
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -32,35 +33,95 @@
 /* Relative tolerance on the step (print rounding of x). */
 #define STEP_RTOL 1e-6
 
-/* The unit a header name carries, and into base the name without it. */
-typedef enum unit { UNIT_NONE, UNIT_M, UNIT_MM } unit;
+/* ------------------------------------------------------------ units
+ * A header name carries its unit in brackets ("x [km]", "acc (m/s^2)"),
+ * anywhere in the name, or as a suffix "_TOKEN" with a token of the table
+ * below ("x_km", "t_s", "beta_rad").  Units are matched without regard to
+ * case. */
+typedef enum unit_kind { UNIT_NONE, UNIT_LENGTH, UNIT_TIME, UNIT_OTHER } unit_kind;
 
-static unit name_unit(char *name, char *base, size_t basecap)
+typedef struct unit_info {
+    unit_kind kind;
+    double mul, div;      /* value in base units (m, s) = v·mul or v/div    */
+    char text[24];        /* the unit as written (UNIT_OTHER), or "m" / "s" */
+} unit_info;
+
+static const struct { const char *tok; unit_kind kind; double mul, div; } known_units[] = {
+    {"m", UNIT_LENGTH, 1, 1},    {"mm", UNIT_LENGTH, 1, 1000}, {"cm", UNIT_LENGTH, 1, 100},
+    {"km", UNIT_LENGTH, 1000, 1}, {"ft", UNIT_LENGTH, 0.3048, 1},
+    {"s", UNIT_TIME, 1, 1},      {"ms", UNIT_TIME, 1, 1000},
+};
+/* Suffix tokens that name a unit which is not converted (series mode). */
+static const char *const other_suffixes[] = {"rad", "mrad", "deg", "hz"};
+
+static int ieq(const char *a, size_t na, const char *b)
 {
-    static const struct { const char *tok; unit u; } brackets[] = {
-        {"[mm]", UNIT_MM}, {"[m]", UNIT_M}, {"(mm)", UNIT_MM}, {"(m)", UNIT_M},
-    };
-    size_t len = strlen(name);
-    for (size_t i = 0; i < sizeof brackets / sizeof brackets[0]; i++) {
-        char *at = strstr(name, brackets[i].tok);
-        if (!at) continue;
+    size_t nb = strlen(b);
+    if (na != nb) return 0;
+    for (size_t i = 0; i < na; i++)
+        if (tolower((unsigned char)a[i]) != tolower((unsigned char)b[i])) return 0;
+    return 1;
+}
+
+/* Classify the unit text u[0..n). */
+static void classify_unit(const char *u, size_t n, unit_info *ui)
+{
+    for (size_t i = 0; i < sizeof known_units / sizeof known_units[0]; i++)
+        if (ieq(u, n, known_units[i].tok)) {
+            ui->kind = known_units[i].kind;
+            ui->mul = known_units[i].mul;
+            ui->div = known_units[i].div;
+            snprintf(ui->text, sizeof ui->text, "%s", ui->kind == UNIT_LENGTH ? "m" : "s");
+            return;
+        }
+    ui->kind = UNIT_OTHER;
+    ui->mul = ui->div = 1;
+    snprintf(ui->text, sizeof ui->text, "%.*s", (int)(n < sizeof ui->text ? n : sizeof ui->text - 1), u);
+}
+
+/* The unit a header name carries into *ui, and into base the name without
+ * it; *written gets the unit as written (for messages). */
+static void name_unit(char *name, char *base, size_t basecap, unit_info *ui, char *written, size_t wcap)
+{
+    *ui = (unit_info){UNIT_NONE, 1, 1, ""};
+    written[0] = '\0';
+    static const char open[] = "[(", close[] = "])";
+    for (int b = 0; b < 2; b++) {
+        char *at = strchr(name, open[b]), *end = at ? strchr(at + 1, close[b]) : NULL;
+        if (!end) continue;
+        size_t ul;
+        const char *u = sky_csv_trim(at + 1, (size_t)(end - at - 1), &ul);
         size_t pl, sl;
         const char *pre = sky_csv_trim(name, (size_t)(at - name), &pl);
-        char *after = at + strlen(brackets[i].tok);
-        const char *suf = sky_csv_trim(after, strlen(after), &sl);
+        const char *suf = sky_csv_trim(end + 1, strlen(end + 1), &sl);
         snprintf(base, basecap, "%.*s%s%.*s", (int)pl, pre, pl && sl ? " " : "", (int)sl, suf);
-        return brackets[i].u;
+        snprintf(written, wcap, "%.*s", (int)ul, u);
+        if (ul) classify_unit(u, ul, ui);
+        return;
     }
-    if (len >= 3 && strcmp(name + len - 3, "_mm") == 0) {
-        snprintf(base, basecap, "%.*s", (int)(len - 3), name);
-        return UNIT_MM;
-    }
-    if (len >= 2 && strcmp(name + len - 2, "_m") == 0) {
-        snprintf(base, basecap, "%.*s", (int)(len - 2), name);
-        return UNIT_M;
+    const char *us = strrchr(name, '_');
+    if (us) {
+        size_t ul = strlen(us + 1);
+        int known = 0;
+        for (size_t i = 0; i < sizeof known_units / sizeof known_units[0] && !known; i++)
+            known = ieq(us + 1, ul, known_units[i].tok);
+        for (size_t i = 0; i < sizeof other_suffixes / sizeof other_suffixes[0] && !known; i++)
+            known = ieq(us + 1, ul, other_suffixes[i]);
+        if (known) {
+            snprintf(base, basecap, "%.*s", (int)(us - name), name);
+            snprintf(written, wcap, "%s", us + 1);
+            classify_unit(us + 1, ul, ui);
+            return;
+        }
     }
     snprintf(base, basecap, "%s", name);
-    return UNIT_NONE;
+}
+
+/* A name that means time without a unit ("t", "time"): seconds. */
+static int time_name(const char *base)
+{
+    size_t n = strlen(base);
+    return ieq(base, n, "t") || ieq(base, n, "time");
 }
 
 void sky_profile_destroy(sky_profile *p)
@@ -88,7 +149,9 @@ struct sky_profile_reader {
     size_t width;         /* fields per row: distance + ncols             */
     char **names;         /* ncols names without their unit               */
     char **fields;        /* width split fields of the current row        */
-    double *scale;        /* per field: 1 (m) or 1000 (mm, a divisor)     */
+    double *mul, *div;    /* per field: value = v·mul or v/div (unit_info) */
+    char **units;         /* per signal column: its unit after conversion  */
+    sky_profile_axis axis;      /* what the first column is                     */
     size_t n;             /* rows read                                    */
     double first, prev, step;
     size_t last_row_line;
@@ -101,8 +164,12 @@ void sky_profile_close(sky_profile_reader *pr)
     if (pr->names)
         for (size_t c = 0; c + 1 < pr->width; c++) sky_free(pr->names[c]);
     sky_free(pr->names);
+    if (pr->units)
+        for (size_t c = 0; c + 1 < pr->width; c++) sky_free(pr->units[c]);
+    sky_free(pr->units);
     sky_free(pr->fields);
-    sky_free(pr->scale);
+    sky_free(pr->mul);
+    sky_free(pr->div);
     sky_csv_close(&pr->r);
     sky_free(pr->path);
     sky_free(pr);
@@ -115,6 +182,12 @@ const char *sky_profile_reader_name(const sky_profile_reader *pr, size_t c)
     return c + 1 < pr->width ? pr->names[c] : NULL;
 }
 
+sky_profile_axis sky_profile_reader_axis(const sky_profile_reader *pr) { return pr->axis; }
+const char *sky_profile_reader_unit(const sky_profile_reader *pr, size_t c)
+{
+    return c + 1 < pr->width ? pr->units[c] : NULL;
+}
+
 void sky_profile_reader_step(const sky_profile_reader *pr, double *x0, double *dx, size_t *n)
 {
     if (x0) *x0 = pr->n ? pr->first : 0.0;
@@ -122,7 +195,7 @@ void sky_profile_reader_step(const sky_profile_reader *pr, double *x0, double *d
     if (n) *n = pr->n;
 }
 
-int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err)
+static int open_reader(const char *path, int series, sky_profile_reader **out, sky_error *err)
 {
     if (!out) return sky_fail(err, SKY_EINVAL, "no place for the profile reader");
     *out = NULL;
@@ -139,8 +212,9 @@ int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err)
     if ((rc = sky_csv_header(r, err))) goto fail;
     size_t width = sky_csv_count_fields(r->line);
     pr->fields = sky_malloc(width * sizeof *pr->fields);
-    pr->scale = sky_malloc(width * sizeof *pr->scale);
-    if (!pr->fields || !pr->scale) goto nomem;
+    pr->mul = sky_malloc(width * sizeof *pr->mul);
+    pr->div = sky_malloc(width * sizeof *pr->div);
+    if (!pr->fields || !pr->mul || !pr->div) goto nomem;
     sky_csv_split(r->line, pr->fields, width);
     if (width < 2) {
         rc = sky_fail(err, SKY_EPARSE, "%s:%zu: header '%.60s' has no signal column "
@@ -148,23 +222,45 @@ int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err)
         goto fail;
     }
     pr->names = sky_calloc(width - 1, sizeof *pr->names);
-    if (!pr->names) goto nomem;
+    pr->units = sky_calloc(width - 1, sizeof *pr->units);
+    if (!pr->names || !pr->units) goto nomem;
     pr->width = width;
     for (size_t c = 0; c < width; c++) {
         char *name = sky_csv_unquote(pr->fields[c]);
         size_t basecap = strlen(name) + 2;   /* the whole name: "a [m] b" becomes "a b" */
-        char *base = sky_malloc(basecap);
+        char *base = sky_malloc(basecap), written[64];
         if (!base) goto nomem;
-        unit u = name_unit(name, base, basecap);
-        if (c == 0) {                       /* distance: m unless it says mm */
-            pr->scale[0] = u == UNIT_MM ? 1000.0 : 1.0;
+        unit_info u;
+        name_unit(name, base, basecap, &u, written, sizeof written);
+        if (c == 0) {                       /* distance (or time, in series mode) */
+            int is_time = u.kind == UNIT_TIME || (u.kind == UNIT_NONE && time_name(base));
             sky_free(base);
+            if (is_time && !series) {
+                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column 1 '%.60s' is a time, not a distance; a profile "
+                              "runs over the distance x (m, km, cm, mm, ft): convert with x = v·t for the speed v",
+                              path, r->lineno, name);
+                goto fail;
+            }
+            if (u.kind == UNIT_OTHER) {
+                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column 1 '%.60s': '%s' is not a unit of distance "
+                              "(m, km, cm, mm, ft)%s", path, r->lineno, name, written,
+                              series ? " or time (s, ms)" : "");
+                goto fail;
+            }
+            pr->axis = is_time ? SKY_AXIS_TIME : SKY_AXIS_DISTANCE;
+            pr->mul[0] = u.mul;
+            pr->div[0] = u.div;
             continue;
         }
         pr->names[c - 1] = base;            /* owned by the reader from here on */
-        if (u == UNIT_NONE) {
+        if (!series && u.kind == UNIT_NONE) {
             rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu '%.60s' has no unit "
                           "(end the name in _m or _mm, or add [m], [mm], (m) or (mm))", path, r->lineno, c + 1, name);
+            goto fail;
+        }
+        if (!series && u.kind != UNIT_LENGTH) {
+            rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu '%.60s': '%s' is not a unit of length "
+                          "(m, km, cm, mm, ft)", path, r->lineno, c + 1, name, written);
             goto fail;
         }
         if (base[0] == '\0') {
@@ -178,7 +274,11 @@ int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err)
                               path, r->lineno, base, d + 2, c + 1);
                 goto fail;
             }
-        pr->scale[c] = u == UNIT_MM ? 1000.0 : 1.0;
+        /* lengths in m; in series mode, any other unit is kept as it is */
+        int convert = u.kind == UNIT_LENGTH;
+        pr->mul[c] = convert ? u.mul : 1.0;
+        pr->div[c] = convert ? u.div : 1.0;
+        if (!(pr->units[c - 1] = sky_strdup(convert ? "m" : u.text))) goto nomem;
     }
     *out = pr;
     return SKY_OK;
@@ -189,8 +289,21 @@ fail:
     return rc;
 }
 
+int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err)
+{
+    return open_reader(path, 0, out, err);
+}
+
+int sky_profile_open_series(const char *path, sky_profile_reader **out, sky_error *err)
+{
+    return open_reader(path, 1, out, err);
+}
+
 /* Parse the split row in pr->fields into row[0..width) (in m) and check
  * the distance against the rows before. */
+#define AXIS_WORD(pr) ((pr)->axis == SKY_AXIS_TIME ? "time" : "distance")
+#define AXIS_UNIT(pr) ((pr)->axis == SKY_AXIS_TIME ? "s" : "m")
+
 static int parse_row(sky_profile_reader *pr, double *row, sky_error *err)
 {
     const char *path = pr->path;
@@ -198,7 +311,7 @@ static int parse_row(sky_profile_reader *pr, double *row, sky_error *err)
     for (size_t c = 0; c < pr->width; c++) {
         double v;
         int bad = sky_csv_number(pr->fields[c], &v);
-        const char *col = c == 0 ? "distance" : pr->names[c - 1];
+        const char *col = c == 0 ? AXIS_WORD(pr) : pr->names[c - 1];
         if (bad == SKY_CSV_NOT_NUMBER)
             return sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu (%s): '%.40s' is not a number", path, line, c + 1,
                             col, pr->fields[c]);
@@ -208,7 +321,7 @@ static int parse_row(sky_profile_reader *pr, double *row, sky_error *err)
         if (bad == SKY_CSV_OVERFLOW)
             return sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu (%s): '%.40s' overflows a double", path, line,
                             c + 1, col, pr->fields[c]);
-        row[c] = pr->scale[c] == 1.0 ? v : v / pr->scale[c];
+        row[c] = pr->div[c] != 1.0 ? v / pr->div[c] : pr->mul[c] != 1.0 ? v * pr->mul[c] : v;
     }
     double x = row[0];
     if (pr->n == 0) {
@@ -216,19 +329,20 @@ static int parse_row(sky_profile_reader *pr, double *row, sky_error *err)
     } else {
         double prev = pr->prev;
         if (x == prev)
-            return sky_fail(err, SKY_EPARSE, "%s:%zu: distance %.15g m repeats the previous row's", path, line, x);
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: %s %.15g %s repeats the previous row's", path, line,
+                            AXIS_WORD(pr), x, AXIS_UNIT(pr));
         if (x < prev)
-            return sky_fail(err, SKY_EPARSE, "%s:%zu: distance decreases (%.15g m after %.15g m)", path, line, x,
-                            prev);
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: %s decreases (%.15g %s after %.15g %s)", path, line,
+                            AXIS_WORD(pr), x, AXIS_UNIT(pr), prev, AXIS_UNIT(pr));
         if (!isfinite(x - pr->first))   /* then the step (x_last − x_0)/(n − 1) would be infinite */
-            return sky_fail(err, SKY_EPARSE, "%s:%zu: distance span %.15g m to %.15g m overflows a double", path,
-                            line, pr->first, x);
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: %s span %.15g %s to %.15g %s overflows a double", path,
+                            line, AXIS_WORD(pr), pr->first, AXIS_UNIT(pr), x, AXIS_UNIT(pr));
         double d = x - prev;
         if (pr->n == 1) {
             pr->step = d;
         } else if (fabs(d - pr->step) > STEP_RTOL * pr->step) {
-            return sky_fail(err, SKY_EPARSE, "%s:%zu: non-uniform spacing: step %.12g m differs from the first "
-                            "step %.12g m by %.3g of it (more than %g)", path, line, d, pr->step,
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: non-uniform spacing: step %.12g %s differs from the first "
+                            "step %.12g %s by %.3g of it (more than %g)", path, line, d, AXIS_UNIT(pr), pr->step, AXIS_UNIT(pr),
                             fabs(d - pr->step) / pr->step, STEP_RTOL);
         }
     }

@@ -172,6 +172,124 @@ static void spacing_tolerance(void **state)
     free(big);
 }
 
+/* Open `text` as a reader (series mode or not) or fail the test. */
+static sky_profile_reader *open_ok(const char *text, int series, char **path_out)
+{
+    char *path = tu_write_temp(text, ".csv");
+    sky_profile_reader *r = NULL;
+    sky_error e;
+    sky_error_clear(&e);
+    int rc = series ? sky_profile_open_series(path, &r, &e) : sky_profile_open(path, &r, &e);
+    if (rc != SKY_OK) fail_msg("open failed (%d): %s", rc, e.msg);
+    if (path_out) *path_out = path;
+    else { unlink(path); free(path); }
+    return r;
+}
+
+/* Distance units: the factors are exact (km ×1000, cm /100, mm /1000, ft
+ * ×0.3048 exactly by definition of the international foot), applied once
+ * to the decimal value, so the comparison is exact. */
+static void distance_units(void **state)
+{
+    (void)state;
+    static const struct { const char *hdr; double mul, div; } cases[] = {
+        {"x [km],a_m", 1000, 1}, {"x (km),a_m", 1000, 1}, {"x_km,a_m", 1000, 1}, {"distance_m,a_m", 1, 1},
+        {"x,a_m", 1, 1},         {"x [cm],a_m", 1, 100},  {"X_MM,a_m", 1, 1000},  {"x [ft],a_m", 0.3048, 1},
+        {"x_ft,a_m", 0.3048, 1}, {"x [KM],a_m", 1000, 1},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[256];
+        snprintf(text, sizeof text, "%s\n0.5,1\n0.75,2\n1,3\n", cases[i].hdr);
+        sky_profile *p = read_ok(text);
+        double m = cases[i].mul, d = cases[i].div;
+        double x0 = d != 1 ? 0.5 / d : 0.5 * m, x2 = d != 1 ? 1.0 / d : 1.0 * m;
+        if (!(p->x0 == x0)) fail_msg("%s: x0 %.17g, expected %.17g", cases[i].hdr, p->x0, x0);
+        assert_true(p->dx == (x2 - x0) / 2);   /* the stored step (x_last − x_0)/(n − 1) */
+        assert_string_equal(p->names[0], "a");
+        sky_profile_destroy(p);
+    }
+    /* signal columns in every length unit, converted to m */
+    sky_profile *p = read_ok("x_m,a_km,b [cm],c (ft),d_mm,e [m]\n0,1.5,2.5,3.5,4.5,5.5\n1,1,1,1,1,1\n");
+    assert_int_equal(p->ncols, 5);
+    assert_true(p->data[0] == 1.5 * 1000 && p->data[2] == 2.5 / 100 && p->data[4] == 3.5 * 0.3048);
+    assert_true(p->data[6] == 4.5 / 1000 && p->data[8] == 5.5);
+    assert_string_equal(p->names[1], "b");
+    assert_string_equal(p->names[2], "c");
+    sky_profile_destroy(p);
+    sky_profile_reader *r = open_ok("x [km],a_cm,b [mm]\n0,1\n1,2\n", 0, NULL);
+    assert_int_equal(sky_profile_reader_axis(r), SKY_AXIS_DISTANCE);
+    assert_string_equal(sky_profile_reader_unit(r, 0), "m");
+    assert_string_equal(sky_profile_reader_unit(r, 1), "m");
+    assert_null(sky_profile_reader_unit(r, 2));
+    sky_profile_close(r);
+}
+
+/* A time column: refused as a distance, read (in s) in series mode, where
+ * signal columns of any unit are kept as written. */
+static void time_and_series(void **state)
+{
+    (void)state;
+    expect_error("t_s,a_mm\n0,1\n1,2\n", SKY_EPARSE, 1, "column 1 't_s' is a time, not a distance");
+    expect_error("# c\ntime [s],a_mm\n0,1\n1,2\n", SKY_EPARSE, 2, "column 1 'time [s]' is a time, not a distance");
+    expect_error("t,a_mm\n0,1\n1,2\n", SKY_EPARSE, 1, "'t' is a time");
+    expect_error("Time_ms,a_mm\n0,1\n1,2\n", SKY_EPARSE, 1, "'Time_ms' is a time");
+    expect_error("x [deg],a_mm\n0,1\n1,2\n", SKY_EPARSE, 1, "column 1 'x [deg]': 'deg' is not a unit of distance");
+    expect_error("x_m,a [m/s^2]\n0,1\n1,2\n", SKY_EPARSE, 1, "column 2 'a [m/s^2]': 'm/s^2' is not a unit of length");
+    expect_error("x_m,beta_rad\n0,1\n1,2\n", SKY_EPARSE, 1, "'beta_rad': 'rad' is not a unit of length");
+
+    /* time in ms, converted to s (/1000 exactly once) */
+    sky_profile_reader *r = open_ok("time_ms,acc [m/s^2],ay,beta_rad,left_mm,Right [km]\n"
+                                    "10,0.5,1,2,3,4\n20,1.5,2,3,4,5\n30,2.5,3,4,5,6\n", 1, NULL);
+    assert_int_equal(sky_profile_reader_axis(r), SKY_AXIS_TIME);
+    assert_int_equal(sky_profile_reader_ncols(r), 5);
+    static const char *names[] = {"acc", "ay", "beta", "left", "Right"};
+    static const char *units[] = {"m/s^2", "", "rad", "m", "m"};
+    for (size_t c = 0; c < 5; c++) {
+        assert_string_equal(sky_profile_reader_name(r, c), names[c]);
+        assert_string_equal(sky_profile_reader_unit(r, c), units[c]);
+    }
+    double v[5][4], *cols[5] = {v[0], v[1], v[2], v[3], v[4]};
+    size_t got;
+    sky_error e;
+    assert_int_equal(sky_profile_next(r, cols, 4, &got, &e), SKY_OK);
+    assert_int_equal(got, 3);
+    assert_true(v[0][0] == 0.5 && v[1][1] == 2 && v[2][2] == 4);   /* unconverted */
+    assert_true(v[3][0] == 3.0 / 1000 && v[4][2] == 6.0 * 1000);   /* lengths in m */
+    double x0, dx;
+    sky_profile_reader_step(r, &x0, &dx, NULL);
+    assert_true(x0 == 10.0 / 1000 && dx == (30.0 / 1000 - 10.0 / 1000) / 2);
+    sky_profile_close(r);
+
+    /* "t" alone is seconds; a distance first column works in series mode too */
+    r = open_ok("t,ay\n0,1\n0.5,2\n", 1, NULL);
+    assert_int_equal(sky_profile_reader_axis(r), SKY_AXIS_TIME);
+    sky_profile_close(r);
+    r = open_ok("x [km],ay\n0,1\n0.5,2\n", 1, NULL);
+    assert_int_equal(sky_profile_reader_axis(r), SKY_AXIS_DISTANCE);
+    assert_string_equal(sky_profile_reader_unit(r, 0), "");
+    sky_profile_close(r);
+
+    /* series-mode refusals name the file and line, in the time's words */
+    char *path = tu_write_temp("t_s,ay\n0,1\n1,2\n0.5,3\n", ".csv");
+    sky_error_clear(&e);
+    assert_int_equal(sky_profile_open_series(path, &r, &e), SKY_OK);
+    assert_int_equal(sky_profile_next(r, cols, 4, &got, &e), SKY_EPARSE);
+    char want[300];
+    snprintf(want, sizeof want, "%s:4: time decreases (0.5 s after 1 s)", path);
+    assert_string_equal(e.msg, want);
+    sky_profile_close(r);
+    unlink(path);
+    free(path);
+    path = tu_write_temp("t [h],ay\n0,1\n", ".csv");
+    assert_int_equal(sky_profile_open_series(path, &r, &e), SKY_EPARSE);
+    assert_null(r);
+    snprintf(want, sizeof want, "%s:1: column 1 't [h]': 'h' is not a unit of distance (m, km, cm, mm, ft) or "
+             "time (s, ms)", path);
+    assert_string_equal(e.msg, want);
+    unlink(path);
+    free(path);
+}
+
 static void malformed(void **state)
 {
     (void)state;
@@ -204,7 +322,7 @@ static void malformed(void **state)
     expect_error("x_m,left_mm\n", SKY_EPARSE, 1, "no data rows");
     expect_error("# c\nx_m,left_mm\r\n# trailing\r\n\r\n", SKY_EPARSE, 2, "no data rows");
     expect_error("x_m,left,right_mm\n0,1,2\n1,2,3\n", SKY_EPARSE, 1, "'left' has no unit");
-    expect_error("\xEF\xBB\xBFx_m,left_mm,right [cm]\n0,1,2\n", SKY_EPARSE, 1, "'right [cm]' has no unit");
+    expect_error("\xEF\xBB\xBFx_m,left_mm,right [in]\n0,1,2\n", SKY_EPARSE, 1, "'right [in]': 'in' is not a unit of length");
     expect_error("x_m,_mm\n0,1\n1,1\n", SKY_EPARSE, 1, "no name");
     expect_error("x_m,left_mm,left [m]\n0,1,2\n1,2,3\n", SKY_EPARSE, 1, "'left' appears twice");
     expect_error("x_m\n0\n1\n", SKY_EPARSE, 1, "no signal column");
@@ -242,6 +360,8 @@ int main(void)
         cmocka_unit_test(crlf_bom_comments),
         cmocka_unit_test(long_lines),
         cmocka_unit_test(spacing_tolerance),
+        cmocka_unit_test(distance_units),
+        cmocka_unit_test(time_and_series),
         cmocka_unit_test(malformed),
     };
     return cmocka_run_group_tests_name("profile", tests, NULL, NULL);

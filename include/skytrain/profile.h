@@ -1,8 +1,9 @@
 /* skytrain — measured or synthesised track profiles as CSV.
  *
- * Format: a header row; the first column is the distance x in m; then one or
- * more signal columns whose header names the unit: a name ending in "_m" or
- * "_mm", or containing "[m]", "[mm]", "(m)" or "(mm)".  Values are stored in
+ * Format (docs/profiles.md): a header row; the first column is the distance
+ * x, in m unless its name gives a unit (m, km, cm, mm, ft: "x [km]", "x (km)",
+ * "x_km", "distance_m"); then one or more signal columns whose header names a
+ * length unit the same ways ("left_mm", "right [m]").  Values are stored in
  * m.  The distance must increase with a uniform step (to 1e-6 of the step,
  * relative: print rounding); blank lines and lines starting with '#' are
  * skipped.  Every error names the file and line.
@@ -39,6 +40,24 @@ int sky_profile_read(const char *path, sky_profile **out, sky_error *err);
  * reader only reports the end.  The same messages as sky_profile_read. */
 typedef struct sky_profile_reader sky_profile_reader;
 int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err);
+
+/* What the first column of a file is (sky_axis is taken: comfort.h). */
+typedef enum sky_profile_axis { SKY_AXIS_DISTANCE = 0, SKY_AXIS_TIME = 1 } sky_profile_axis;
+
+/* Series mode, for measured signals (cross-spectra, transfer-function
+ * estimates): as sky_profile_open, but the first column may also be a time
+ * (a unit s or ms, or the name "t" or "time" alone: s), converted to s, and
+ * a signal column need not be a length: a length unit (m, km, cm, mm, ft) is
+ * converted to m, any other unit ("acc [m/s^2]", "beta_rad") or none ("ay")
+ * is kept as it is.  sky_profile_open refuses a time column ("column 1 't_s'
+ * is a time, not a distance") and a signal column without a length unit. */
+int sky_profile_open_series(const char *path, sky_profile_reader **out, sky_error *err);
+/* SKY_AXIS_DISTANCE (x in m) or SKY_AXIS_TIME (t in s). */
+sky_profile_axis sky_profile_reader_axis(const sky_profile_reader *r);
+/* The unit of signal column c after conversion: "m" for a length, the unit
+ * as written otherwise ("m/s^2", "rad"), "" for none; NULL if c is out of
+ * range. */
+const char *sky_profile_reader_unit(const sky_profile_reader *r, size_t c);
 size_t sky_profile_reader_ncols(const sky_profile_reader *r);
 /* The line number of the header row (for messages about the columns). */
 size_t sky_profile_reader_header_line(const sky_profile_reader *r);
