@@ -62,6 +62,7 @@
  */
 #define _POSIX_C_SOURCE 200809L   /* sysconf */
 #include <fftw3.h>
+#include <complex.h>   /* after fftw3.h: fftw_complex stays double[2] */
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
@@ -428,10 +429,9 @@ static void workspace_free(workspace *ws)
     ws->mem = NULL;
 }
 
-/* The periodogram of one whole segment seg[0..nperseg) without its scale:
- * detrend, window into ws->in, transform into ws->spec, and |X[k]|² into
- * dst (add = 0) or added to dst (add = 1). */
-static void periodogram(const sky_welch_plan *p, workspace *ws, const double *seg, double *dst, int add)
+/* One whole segment seg[0..nperseg): detrend, window into ws->in and
+ * transform into ws->spec. */
+static void transform(const sky_welch_plan *p, workspace *ws, const double *seg)
 {
     size_t n = p->cfg.nperseg;
     double *in = ws->in;
@@ -453,9 +453,40 @@ static void periodogram(const sky_welch_plan *p, workspace *ws, const double *se
     }
     }
     fftw_execute_dft_r2c(p->fft, in, ws->spec);
+}
+
+/* The periodogram of one whole segment without its scale: transform, and
+ * |X[k]|² into dst (add = 0) or added to dst (add = 1). */
+static void periodogram(const sky_welch_plan *p, workspace *ws, const double *seg, double *dst, int add)
+{
+    transform(p, ws, seg);
     const double *X = (const double *)ws->spec;   /* fftw_complex is double[2] */
     if (add) power_add(dst, X, p->nfreq);
     else power_set(dst, X, p->nfreq);
+}
+
+/* The cross periodogram of a pair from its two transforms X, Y (as left by
+ * transform), unscaled, into q (4 rows of nf: |X|², |Y|², Re and Im of
+ * conj(X)·Y, scipy's csd convention), set (add = 0) or added (add = 1). */
+static void cross_power(double *restrict q, const double *restrict X, const double *restrict Y, size_t nf,
+                        int add)
+{
+    double *restrict xx = q, *restrict yy = q + nf, *restrict re = q + 2 * nf, *restrict im = q + 3 * nf;
+    for (size_t k = 0; k < nf; k++) {
+        double a = X[2 * k], b = X[2 * k + 1], c = Y[2 * k], d = Y[2 * k + 1];
+        double pxx = a * a + b * b, pyy = c * c + d * d, r = a * c + b * d, i = a * d - b * c;
+        if (add) {
+            xx[k] += pxx;
+            yy[k] += pyy;
+            re[k] += r;
+            im[k] += i;
+        } else {
+            xx[k] = pxx;
+            yy[k] = pyy;
+            re[k] = r;
+            im[k] = i;
+        }
+    }
 }
 
 /* acc[k] += blk[k] */
@@ -536,16 +567,16 @@ static double median_bias(size_t n)
     return 1.0 + s;
 }
 
-/* Median of the bins k0 .. k0+TILE−1 (those below nfreq) from store, with
- * scratch of TILE × nseg doubles. */
-static void median_tile(const sky_welch_plan *p, size_t nseg, const double *store, double *scratch, size_t k0,
-                        double *psd)
+/* Median of the bins k0 .. k0+TILE−1 (those below nfreq) from store (row s
+ * at store + s·stride), with scratch of TILE × nseg doubles. */
+static void median_tile(const sky_welch_plan *p, size_t nseg, const double *store, size_t stride,
+                        double *scratch, size_t k0, double *psd)
 {
     size_t nf = p->nfreq, nt = nf - k0 < TILE ? nf - k0 : TILE;
     size_t last_doubled = p->cfg.nperseg % 2 ? nf - 1 : nf - 2;
     double bias = nseg > 1 ? median_bias(nseg) : 1.0;
     for (size_t s = 0; s < nseg; s++)        /* gather TILE columns row by row */
-        for (size_t t = 0; t < nt; t++) scratch[t * nseg + s] = store[s * nf + k0 + t];
+        for (size_t t = 0; t < nt; t++) scratch[t * nseg + s] = store[s * stride + k0 + t];
     for (size_t t = 0; t < nt; t++) {
         size_t k = k0 + t;
         double f = (k >= 1 && k <= last_doubled) ? 2.0 : 1.0;
@@ -554,13 +585,13 @@ static void median_tile(const sky_welch_plan *p, size_t nseg, const double *stor
 }
 
 /* The PSD from nseg >= 1 segments: mean from acc (+ blk if inblk), or
- * median from store with scratch (TILE × nseg doubles). */
+ * median from store (row stride `stride`) with scratch (TILE × nseg doubles). */
 static void finish(const sky_welch_plan *p, size_t nseg, const double *acc, const double *blk, size_t inblk,
-                   const double *store, double *scratch, double *psd)
+                   const double *store, size_t stride, double *scratch, double *psd)
 {
     size_t nf = p->nfreq;
     if (p->cfg.average == SKY_AVG_MEDIAN) {
-        for (size_t k0 = 0; k0 < nf; k0 += TILE) median_tile(p, nseg, store, scratch, k0, psd);
+        for (size_t k0 = 0; k0 < nf; k0 += TILE) median_tile(p, nseg, store, stride, scratch, k0, psd);
         return;
     }
     /* one-sided density: ×2 except DC and, for even nperseg, Nyquist */
@@ -587,20 +618,60 @@ static size_t block_segments(const sky_welch_plan *p)
     return b < 16 ? 16 : b;
 }
 
+/* A running estimate of one signal (nq = 1: |X|²) or of a pair (nq = 4:
+ * |X|², |Y|², Re and Im of conj(X)·Y, each a row of nfreq). */
 struct sky_welch {
     const sky_welch_plan *p;
-    workspace ws;          /* in, spec, blk (mean: Σ over the current block), window */
-    double *buf;           /* samples of the current, incomplete segment */
+    size_t nq;             /* quantities per segment: 1, or 4 for a pair */
+    workspace ws;          /* in, spec, blk (one signal: Σ over the current block), window */
+    workspace wy;          /* pair: y's in and spec */
+    double *blk;           /* mean: Σ over the current block, nq × nfreq (ws.blk for one signal) */
+    double *pblk;          /* pair: the allocation behind blk */
+    double *buf, *ybuf;    /* samples of the current, incomplete segment (ybuf: pair) */
     size_t fill;           /* how many of them */
     size_t pushed;         /* samples pushed in all */
     size_t nseg;           /* segments completed */
     size_t bseg;           /* segments per block */
     size_t inblk;          /* mean: segments in the current block */
-    double *acc;           /* mean: Σ of the completed blocks' sums, nfreq */
-    double *store;         /* median: |X_s[k]|² at store[s·nfreq + k] */
+    double *acc;           /* mean: Σ of the completed blocks' sums, nq × nfreq */
+    double *store;         /* median: quantity q of segment s at store[(s·nq + q)·nfreq + k] */
     double *scratch;       /* median: TILE × cap */
     size_t cap;            /* median: segments store has room for */
 };
+
+struct sky_welch_pair {
+    sky_welch core;        /* nq = 4 */
+};
+
+static void estimator_free(sky_welch *w)
+{
+    workspace_free(&w->ws);
+    workspace_free(&w->wy);
+    fftw_free(w->pblk);
+    sky_free(w->buf);
+    sky_free(w->ybuf);
+    sky_free(w->acc);
+    sky_free(w->store);
+    sky_free(w->scratch);
+}
+
+/* Set up *w (zeroed memory) for nq quantities; -1 when out of memory. */
+static int estimator_init(sky_welch *w, const sky_welch_plan *p, size_t nq)
+{
+    size_t n = p->cfg.nperseg;
+    int mean = p->cfg.average == SKY_AVG_MEAN, pair = nq > 1;
+    w->p = p;
+    w->nq = nq;
+    w->bseg = block_segments(p);
+    int ok = workspace_alloc(p, &w->ws) == 0;
+    if (ok && pair) ok = workspace_alloc(p, &w->wy) == 0;
+    if (ok) ok = (w->buf = sky_malloc(n * sizeof *w->buf)) != NULL;
+    if (ok && pair) ok = (w->ybuf = sky_malloc(n * sizeof *w->ybuf)) != NULL;
+    if (ok && mean) ok = (w->acc = sky_calloc(nq * p->nfreq, sizeof *w->acc)) != NULL;
+    if (ok && mean && pair) ok = (w->pblk = sky_fftw_malloc(nq * p->nfreq * sizeof *w->pblk)) != NULL;
+    w->blk = pair ? w->pblk : w->ws.blk;
+    return ok ? 0 : -1;
+}
 
 int sky_welch_create(const sky_welch_plan *p, sky_welch **out, sky_error *err)
 {
@@ -609,16 +680,9 @@ int sky_welch_create(const sky_welch_plan *p, sky_welch **out, sky_error *err)
     if (!p) return sky_fail(err, SKY_EINVAL, "no Welch plan");
     sky_welch *w = sky_calloc(1, sizeof *w);
     if (!w) return sky_fail(err, SKY_ENOMEM, "out of memory for a Welch estimator");
-    size_t n = p->cfg.nperseg;
-    int mean = p->cfg.average == SKY_AVG_MEAN;
-    w->p = p;
-    w->bseg = block_segments(p);
-    int ws_ok = workspace_alloc(p, &w->ws) == 0;
-    w->buf = sky_malloc(n * sizeof *w->buf);
-    if (mean) w->acc = sky_calloc(p->nfreq, sizeof *w->acc);
-    if (!ws_ok || !w->buf || (mean && !w->acc)) {
+    if (estimator_init(w, p, 1)) {
         sky_welch_destroy(w);
-        return sky_fail(err, SKY_ENOMEM, "out of memory for a Welch estimator of %zu points", n);
+        return sky_fail(err, SKY_ENOMEM, "out of memory for a Welch estimator of %zu points", p->cfg.nperseg);
     }
     *out = w;
     return SKY_OK;
@@ -627,11 +691,7 @@ int sky_welch_create(const sky_welch_plan *p, sky_welch **out, sky_error *err)
 void sky_welch_destroy(sky_welch *w)
 {
     if (!w) return;
-    workspace_free(&w->ws);
-    sky_free(w->buf);
-    sky_free(w->acc);
-    sky_free(w->store);
-    sky_free(w->scratch);
+    estimator_free(w);
     sky_free(w);
 }
 
@@ -641,11 +701,11 @@ size_t sky_welch_segments(const sky_welch *w) { return w ? w->nseg : 0; }
 static int grow(sky_welch *w, sky_error *err)
 {
     if (w->nseg < w->cap) return SKY_OK;
-    size_t nf = w->p->nfreq;
+    size_t nf = w->p->nfreq, row = w->nq * nf;
     size_t cap = w->cap ? 2 * w->cap : 16;
-    if (cap > SIZE_MAX / sizeof(double) / nf / TILE)
+    if (cap > SIZE_MAX / sizeof(double) / row / TILE)
         return sky_fail(err, SKY_ENOMEM, "too many segments (%zu) to keep for the median", w->nseg);
-    double *store = sky_malloc(cap * nf * sizeof *store);
+    double *store = sky_malloc(cap * row * sizeof *store);
     double *scratch = sky_malloc(TILE * cap * sizeof *scratch);
     if (!store || !scratch) {
         sky_free(store);
@@ -653,7 +713,7 @@ static int grow(sky_welch *w, sky_error *err)
         return sky_fail(err, SKY_ENOMEM, "out of memory keeping %zu segments of %zu frequencies for the median",
                         cap, nf);
     }
-    if (w->nseg) memcpy(store, w->store, w->nseg * nf * sizeof *store);
+    if (w->nseg) memcpy(store, w->store, w->nseg * row * sizeof *store);
     sky_free(w->store);
     sky_free(w->scratch);
     w->store = store;
@@ -662,18 +722,33 @@ static int grow(sky_welch *w, sky_error *err)
     return SKY_OK;
 }
 
-/* One whole segment into the running estimate. */
-static int segment(sky_welch *w, const double *seg, sky_error *err)
+/* The unscaled periodogram(s) of one whole segment (y: the pair's second
+ * signal, else NULL) into dst, set or added. */
+static void segment_power(sky_welch *w, const double *seg, const double *yseg, double *dst, int add)
 {
     const sky_welch_plan *p = w->p;
+    if (!yseg) {
+        periodogram(p, &w->ws, seg, dst, add);
+        return;
+    }
+    transform(p, &w->ws, seg);
+    transform(p, &w->wy, yseg);
+    cross_power(dst, (const double *)w->ws.spec, (const double *)w->wy.spec, p->nfreq, add);
+}
+
+/* One whole segment into the running estimate. */
+static int segment(sky_welch *w, const double *seg, const double *yseg, sky_error *err)
+{
+    const sky_welch_plan *p = w->p;
+    size_t row = w->nq * p->nfreq;
     if (p->cfg.average == SKY_AVG_MEDIAN) {
         int rc = grow(w, err);
         if (rc) return rc;
-        periodogram(p, &w->ws, seg, w->store + w->nseg * p->nfreq, 0);
+        segment_power(w, seg, yseg, w->store + w->nseg * row, 0);
     } else {
-        periodogram(p, &w->ws, seg, w->ws.blk, w->inblk > 0);
+        segment_power(w, seg, yseg, w->blk, w->inblk > 0);
         if (++w->inblk == w->bseg) {
-            add_into(w->acc, w->ws.blk, p->nfreq);
+            add_into(w->acc, w->blk, row);
             w->inblk = 0;
         }
     }
@@ -681,14 +756,13 @@ static int segment(sky_welch *w, const double *seg, sky_error *err)
     return SKY_OK;
 }
 
-/* On SKY_ENOMEM (the median's store could not grow) the samples of this call
+/* Samples x[0..n) (and, for a pair, y[0..n)) into the estimate.  On
+ * SKY_ENOMEM (the median's store could not grow) the samples of this call
  * from the failed segment on are not taken; the estimate so far stays valid. */
-int sky_welch_push(sky_welch *w, const double *x, size_t n, sky_error *err)
+static int push(sky_welch *w, const double *x, const double *y, size_t n, sky_error *err)
 {
-    if (!w) return sky_fail(err, SKY_EINVAL, "no Welch estimator");
-    if (n == 0) return SKY_OK;
-    if (!x) return sky_fail(err, SKY_EINVAL, "no samples (NULL) for %zu samples", n);
     const size_t len = w->p->cfg.nperseg, step = w->p->step, keep = len - step;
+    const int pair = w->nq > 1;
     size_t pos = 0;   /* next sample of x not yet in buf (while fill > 0) */
     int rc;
     w->pushed += n;
@@ -697,10 +771,11 @@ int sky_welch_push(sky_welch *w, const double *x, size_t n, sky_error *err)
         size_t take = len - w->fill;
         if (take > n - pos) take = n - pos;
         memcpy(w->buf + w->fill, x + pos, take * sizeof *x);
+        if (pair) memcpy(w->ybuf + w->fill, y + pos, take * sizeof *y);
         w->fill += take;
         pos += take;
         if (w->fill < len) return SKY_OK;
-        if ((rc = segment(w, w->buf, err))) return rc;
+        if ((rc = segment(w, w->buf, pair ? w->ybuf : NULL, err))) return rc;
         w->fill = keep;
         if (keep == 0) break;
         if (pos >= keep) {          /* the kept samples are all in x: read x directly */
@@ -709,26 +784,133 @@ int sky_welch_push(sky_welch *w, const double *x, size_t n, sky_error *err)
             break;
         }
         memmove(w->buf, w->buf + step, keep * sizeof *w->buf);
+        if (pair) memmove(w->ybuf, w->ybuf + step, keep * sizeof *w->ybuf);
     }
     /* buf is empty: the next segment starts at x + pos. */
     while (n - pos >= len) {
-        if ((rc = segment(w, x + pos, err))) return rc;
+        if ((rc = segment(w, x + pos, pair ? y + pos : NULL, err))) return rc;
         pos += step;
     }
     w->fill = n - pos;
     memcpy(w->buf, x + pos, w->fill * sizeof *x);
+    if (pair) memcpy(w->ybuf, y + pos, w->fill * sizeof *y);
     return SKY_OK;
+}
+
+int sky_welch_push(sky_welch *w, const double *x, size_t n, sky_error *err)
+{
+    if (!w) return sky_fail(err, SKY_EINVAL, "no Welch estimator");
+    if (n == 0) return SKY_OK;
+    if (!x) return sky_fail(err, SKY_EINVAL, "no samples (NULL) for %zu samples", n);
+    return push(w, x, NULL, n, err);
+}
+
+void sky_welch_restart(sky_welch *w)
+{
+    if (w) w->fill = 0;
+}
+
+/* Quantity q of the estimate into out[nfreq]; nseg >= 1. */
+static void result_row(const sky_welch *w, size_t q, double *out)
+{
+    size_t nf = w->p->nfreq;
+    finish(w->p, w->nseg, w->acc ? w->acc + q * nf : NULL, w->acc ? w->blk + q * nf : NULL, w->inblk,
+           w->store ? w->store + q * nf : NULL, w->nq * nf, w->scratch, out);
+}
+
+static int need_segment(const sky_welch *w, sky_error *err)
+{
+    if (w->nseg > 0) return SKY_OK;
+    return sky_fail(err, SKY_EINVAL, "need at least %zu samples for one segment (got %zu)", w->p->cfg.nperseg,
+                    w->pushed);
 }
 
 int sky_welch_result(const sky_welch *w, double *psd, sky_error *err)
 {
     if (!w) return sky_fail(err, SKY_EINVAL, "no Welch estimator");
     if (!psd) return sky_fail(err, SKY_EINVAL, "no array for the PSD");
-    if (w->nseg == 0)
-        return sky_fail(err, SKY_EINVAL, "need at least %zu samples for one segment (got %zu)",
-                        w->p->cfg.nperseg, w->pushed);
-    finish(w->p, w->nseg, w->acc, w->ws.blk, w->inblk, w->store, w->scratch, psd);
+    int rc = need_segment(w, err);
+    if (rc) return rc;
+    result_row(w, 0, psd);
     return SKY_OK;
+}
+
+/* ------------------------------------------------------------------ pairs */
+
+int sky_welch_pair_create(const sky_welch_plan *p, sky_welch_pair **out, sky_error *err)
+{
+    if (!out) return sky_fail(err, SKY_EINVAL, "no place for the cross-spectral estimator");
+    *out = NULL;
+    if (!p) return sky_fail(err, SKY_EINVAL, "no Welch plan");
+    sky_welch_pair *w = sky_calloc(1, sizeof *w);
+    if (!w) return sky_fail(err, SKY_ENOMEM, "out of memory for a cross-spectral estimator");
+    if (estimator_init(&w->core, p, 4)) {
+        sky_welch_pair_destroy(w);
+        return sky_fail(err, SKY_ENOMEM, "out of memory for a cross-spectral estimator of %zu points",
+                        p->cfg.nperseg);
+    }
+    *out = w;
+    return SKY_OK;
+}
+
+void sky_welch_pair_destroy(sky_welch_pair *w)
+{
+    if (!w) return;
+    estimator_free(&w->core);
+    sky_free(w);
+}
+
+int sky_welch_pair_push(sky_welch_pair *w, const double *x, const double *y, size_t n, sky_error *err)
+{
+    if (!w) return sky_fail(err, SKY_EINVAL, "no cross-spectral estimator");
+    if (n == 0) return SKY_OK;
+    if (!x || !y) return sky_fail(err, SKY_EINVAL, "no %s samples (NULL) for %zu samples", x ? "y" : "x", n);
+    return push(&w->core, x, y, n, err);
+}
+
+void sky_welch_pair_restart(sky_welch_pair *w)
+{
+    if (w) w->core.fill = 0;
+}
+
+size_t sky_welch_pair_segments(const sky_welch_pair *w) { return w ? w->core.nseg : 0; }
+
+int sky_welch_pair_result(const sky_welch_pair *w, double *pxx, double *pyy, double complex *pxy,
+                          sky_error *err)
+{
+    if (!w) return sky_fail(err, SKY_EINVAL, "no cross-spectral estimator");
+    if (!pxx || !pyy || !pxy) return sky_fail(err, SKY_EINVAL, "no array for the %s", !pxx ? "Pxx" : !pyy ? "Pyy" : "Pxy");
+    const sky_welch *c = &w->core;
+    int rc = need_segment(c, err);
+    if (rc) return rc;
+    size_t nf = c->p->nfreq;
+    double *ri = sky_malloc(2 * nf * sizeof *ri);
+    if (!ri) return sky_fail(err, SKY_ENOMEM, "out of memory for a cross spectrum of %zu frequencies", nf);
+    result_row(c, 0, pxx);
+    result_row(c, 1, pyy);
+    result_row(c, 2, ri);
+    result_row(c, 3, ri + nf);
+    for (size_t k = 0; k < nf; k++) pxy[k] = CMPLX(ri[k], ri[nf + k]);
+    sky_free(ri);
+    return SKY_OK;
+}
+
+void sky_welch_coherence(const double *pxx, const double *pyy, const double complex *pxy, size_t nf,
+                         double *coh)
+{
+    for (size_t k = 0; k < nf; k++) {
+        double re = creal(pxy[k]), im = cimag(pxy[k]);
+        coh[k] = (re * re + im * im) / pxx[k] / pyy[k];
+    }
+}
+
+void sky_tfestimate(const double *pxx, const double *pyy, const double complex *pxy, size_t nf,
+                    double complex *h1, double complex *h2)
+{
+    for (size_t k = 0; k < nf; k++) {
+        if (h1) h1[k] = CMPLX(creal(pxy[k]) / pxx[k], cimag(pxy[k]) / pxx[k]);
+        if (h2) h2[k] = pyy[k] / conj(pxy[k]);
+    }
 }
 
 /* ------------------------------------------------------ one call, threaded */
@@ -830,7 +1012,7 @@ static int work(void *arg)
         while (sh->next_tile < sh->ntiles) {
             size_t t = sh->next_tile++;
             mtx_unlock(&sh->lock);
-            median_tile(p, sh->nseg, sh->store, wk->scratch, t * TILE, sh->psd);
+            median_tile(p, sh->nseg, sh->store, nf, wk->scratch, t * TILE, sh->psd);
             mtx_lock(&sh->lock);
         }
     }
@@ -883,7 +1065,7 @@ static int estimate_threaded(const sky_welch_plan *p, const double *x, size_t ns
         work(&wk[0]);
         for (size_t t = 1; t < nt; t++)
             if (wk[t].started) thrd_join(wk[t].thread, NULL);
-        if (mean) finish(p, nseg, sh.acc, NULL, 0, NULL, NULL, psd);
+        if (mean) finish(p, nseg, sh.acc, NULL, 0, NULL, 0, NULL, psd);
     }
     if (have_cnd) cnd_destroy(&sh.turn);
     if (have_lock) mtx_destroy(&sh.lock);

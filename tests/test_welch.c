@@ -393,6 +393,333 @@ static void threads_one_call(void **state)
     free(x);
 }
 
+/* ------------------------------------------------------- cross spectra */
+
+/* Tolerances against scipy for the pair (tests/oracle/gen_csd.py ->
+ * tests/data/csd_ref.txt).  Pxx, Pyy: as RTOL_SCIPY/AFLOOR_SCIPY above.
+ * Pxy: each segment's conj(X)·Y carries the FFTs' rounding relative to
+ * |X||Y|, and by Cauchy–Schwarz the average of |X||Y| is at most
+ * √(Pxx Pyy); so Re and Im are compared within RTOL_SCIPY·√(Pxx Pyy) at the
+ * bin, plus AFLOOR_SCIPY times the largest √(Pxx Pyy) (the FFT's error is
+ * relative to a segment's largest coefficient, as for the PSD).  Coherence
+ * C = |Pxy|²/(Pxx Pyy) then moves by at most ~2√C times the relative error
+ * of Pxy plus those of Pxx and Pyy: within RTOL_SCIPY relative plus
+ * 4·RTOL_SCIPY·√C absolute.  H1 = Pxy/Pxx and H2 = Pyy/conj(Pxy) inherit the
+ * same relative errors: within RTOL_SCIPY·(|H| + √(Pyy/Pxx)) per bin, times
+ * 1/C for H2 (dividing by a Pxy of relative error ε/√C). */
+typedef struct csd_case {
+    char name[160], xs[64], ys[64];
+    sky_welch_config cfg;
+    size_t npieces, piece[8], nseg, nfreq;
+    double *v;   /* 9 rows of nfreq: pxx pyy re im coh h1re h1im h2re h2im */
+} csd_case;
+
+static size_t load_csd(ref_data *sig, csd_case *cs, size_t cap)
+{
+    memset(sig, 0, sizeof *sig);
+    tu_table t = tu_load("csd_ref.txt");
+    size_t nc = 0;
+    for (size_t i = 0; i < t.nlines; i++) {
+        char *ln = t.line[i];
+        int used = 0;
+        if (strncmp(ln, "signal ", 7) == 0) {
+            ref_signal *s = &sig->sig[sig->nsig++];
+            assert_true(sig->nsig <= 16);
+            if (sscanf(ln, "signal %63s %zu %n", s->name, &s->n, &used) != 2) fail_msg("bad signal line");
+            char *p = ln + used;
+            s->x = read_values(&p, s->n);
+        } else if (strncmp(ln, "case ", 5) == 0) {
+            assert_true(nc < cap);
+            csd_case *c = &cs[nc++];
+            char win[32], det[32], avg[32];
+            c->cfg = sky_welch_default();
+            if (sscanf(ln, "case %159s %63s %63s %31s %31s %31s %zu %zu %lf %zu %n", c->name, c->xs, c->ys, win,
+                       det, avg, &c->cfg.nperseg, &c->cfg.noverlap, &c->cfg.fs, &c->npieces, &used) != 10)
+                fail_msg("bad case line %.60s", ln);
+            assert_true(c->npieces >= 1 && c->npieces <= 8);
+            char *p = ln + used;
+            double *pl = read_values(&p, c->npieces + 2);
+            for (size_t j = 0; j < c->npieces; j++) c->piece[j] = (size_t)pl[j];
+            c->nseg = (size_t)pl[c->npieces];
+            c->nfreq = (size_t)pl[c->npieces + 1];
+            free(pl);
+            c->cfg.window = (sky_window)sky_window_parse(win);
+            c->cfg.detrend = (sky_detrend)sky_detrend_parse(det);
+            c->cfg.average = (sky_average)sky_average_parse(avg);
+            assert_true((int)c->cfg.window >= 0 && (int)c->cfg.detrend >= 0 && (int)c->cfg.average >= 0);
+            c->v = read_values(&p, 9 * c->nfreq);
+        }
+    }
+    tu_table_free(&t);
+    assert_true(nc > 0);
+    return nc;
+}
+
+/* Push x, y piece by piece (restart between pieces) in chunks of random
+ * sizes 1..maxchunk; the single-signal estimator gets x the same way. */
+static void pair_run(const csd_case *c, const double *x, const double *y, size_t maxchunk, double *pxx,
+                     double *pyy, double complex *pxy, double *psd_x)
+{
+    sky_welch_plan *p;
+    sky_welch_pair *w;
+    sky_welch *s;
+    assert_int_equal(sky_welch_plan_create(&c->cfg, &p, NULL), SKY_OK);
+    assert_int_equal(sky_welch_pair_create(p, &w, NULL), SKY_OK);
+    assert_int_equal(sky_welch_create(p, &s, NULL), SKY_OK);
+    size_t pos = 0;
+    for (size_t j = 0; j < c->npieces; j++) {
+        size_t end = pos + c->piece[j];
+        if (j > 0) {
+            sky_welch_pair_restart(w);
+            sky_welch_restart(s);
+        }
+        while (pos < end) {
+            size_t k = 1 + (size_t)(rng_next() % maxchunk);
+            if (k > end - pos) k = end - pos;
+            assert_int_equal(sky_welch_pair_push(w, x + pos, y + pos, k, NULL), SKY_OK);
+            assert_int_equal(sky_welch_push(s, x + pos, k, NULL), SKY_OK);
+            pos += k;
+        }
+    }
+    assert_int_equal(sky_welch_pair_segments(w), c->nseg);
+    assert_int_equal(sky_welch_segments(s), c->nseg);
+    sky_error e;
+    assert_int_equal(sky_welch_pair_result(w, pxx, pyy, pxy, &e), SKY_OK);
+    assert_int_equal(sky_welch_result(s, psd_x, &e), SKY_OK);
+    sky_welch_destroy(s);
+    sky_welch_pair_destroy(w);
+    sky_welch_plan_destroy(p);
+}
+
+static void csd_reference(void **state)
+{
+    (void)state;
+    static ref_data sig;
+    static csd_case cs[64];
+    size_t nc = load_csd(&sig, cs, 64);
+    double worst[5] = {0};   /* pxx/pyy, pxy, coh, h1, h2: error / tolerance */
+    rng_state = 4242;
+    for (size_t i = 0; i < nc; i++) {
+        const csd_case *c = &cs[i];
+        const ref_signal *sx = find_signal(&sig, c->xs), *sy = find_signal(&sig, c->ys);
+        assert_int_equal(sx->n, sy->n);
+        size_t nf = c->nfreq;
+        const double *rxx = c->v, *ryy = c->v + nf, *rre = c->v + 2 * nf, *rim = c->v + 3 * nf,
+                     *rcoh = c->v + 4 * nf, *rh1r = c->v + 5 * nf, *rh1i = c->v + 6 * nf, *rh2r = c->v + 7 * nf,
+                     *rh2i = c->v + 8 * nf;
+        double *pxx = malloc(nf * sizeof *pxx), *pyy = malloc(nf * sizeof *pyy), *px = malloc(nf * sizeof *px);
+        double *coh = malloc(nf * sizeof *coh), *pxx2 = malloc(nf * sizeof *pxx2), *pyy2 = malloc(nf * sizeof *pyy2);
+        double complex *pxy = malloc(nf * sizeof *pxy), *pxy2 = malloc(nf * sizeof *pxy2);
+        double complex *h1 = malloc(nf * sizeof *h1), *h2 = malloc(nf * sizeof *h2);
+        pair_run(c, sx->x, sy->x, sx->n + 1, pxx, pyy, pxy, px);
+        /* the pair's Pxx is the single estimator's, bit for bit */
+        assert_memory_equal(pxx, px, nf * sizeof *px);
+        /* any chunking: the same bits */
+        pair_run(c, sx->x, sy->x, 2 * c->cfg.nperseg + 3, pxx2, pyy2, pxy2, px);
+        assert_memory_equal(pxx2, pxx, nf * sizeof *pxx);
+        assert_memory_equal(pyy2, pyy, nf * sizeof *pyy);
+        assert_memory_equal(pxy2, pxy, nf * sizeof *pxy);
+        pair_run(c, sx->x, sy->x, 7, pxx2, pyy2, pxy2, px);
+        assert_memory_equal(pxy2, pxy, nf * sizeof *pxy);
+        sky_welch_coherence(pxx, pyy, pxy, nf, coh);
+        sky_tfestimate(pxx, pyy, pxy, nf, h1, h2);
+        double pkx = 0, pky = 0, pkxy = 0;
+        for (size_t k = 0; k < nf; k++) {
+            pkx = fmax(pkx, rxx[k]);
+            pky = fmax(pky, ryy[k]);
+            pkxy = fmax(pkxy, sqrt(rxx[k] * ryy[k]));
+        }
+        for (size_t k = 0; k < nf; k++) {
+            double g = sqrt(rxx[k] * ryy[k]), t, d;
+            t = RTOL_SCIPY * rxx[k] + AFLOOR_SCIPY * pkx;
+            d = fabs(pxx[k] - rxx[k]);
+            if (!(d <= t)) fail_msg("%s: pxx[%zu] = %.17g, scipy %.17g", c->name, k, pxx[k], rxx[k]);
+            worst[0] = fmax(worst[0], d / t);
+            t = RTOL_SCIPY * ryy[k] + AFLOOR_SCIPY * pky;
+            d = fabs(pyy[k] - ryy[k]);
+            if (!(d <= t)) fail_msg("%s: pyy[%zu] = %.17g, scipy %.17g", c->name, k, pyy[k], ryy[k]);
+            worst[0] = fmax(worst[0], d / t);
+            t = RTOL_SCIPY * g + AFLOOR_SCIPY * pkxy;
+            d = fmax(fabs(creal(pxy[k]) - rre[k]), fabs(cimag(pxy[k]) - rim[k]));
+            if (!(d <= t))
+                fail_msg("%s: pxy[%zu] = %.17g%+.17gi, scipy %.17g%+.17gi", c->name, k, creal(pxy[k]),
+                         cimag(pxy[k]), rre[k], rim[k]);
+            worst[1] = fmax(worst[1], d / t);
+            if (rxx[k] < AFLOOR_SCIPY * pkx || ryy[k] < AFLOOR_SCIPY * pky) continue;  /* e.g. DC after detrend */
+            t = RTOL_SCIPY * rcoh[k] + 4 * RTOL_SCIPY * sqrt(rcoh[k]);
+            d = fabs(coh[k] - rcoh[k]);
+            if (!(d <= t)) fail_msg("%s: coherence[%zu] = %.17g, scipy %.17g", c->name, k, coh[k], rcoh[k]);
+            worst[2] = fmax(worst[2], d / t);
+            double r = sqrt(ryy[k] / rxx[k]);
+            t = RTOL_SCIPY * (hypot(rh1r[k], rh1i[k]) + r);
+            d = cabs(h1[k] - CMPLX(rh1r[k], rh1i[k]));
+            if (!(d <= t)) fail_msg("%s: H1[%zu] = %.17g%+.17gi, numpy %.17g%+.17gi", c->name, k, creal(h1[k]),
+                                    cimag(h1[k]), rh1r[k], rh1i[k]);
+            worst[3] = fmax(worst[3], d / t);
+            t = RTOL_SCIPY * (hypot(rh2r[k], rh2i[k]) + r) / fmax(rcoh[k], 1e-6);
+            d = cabs(h2[k] - CMPLX(rh2r[k], rh2i[k]));
+            if (!(d <= t)) fail_msg("%s: H2[%zu] = %.17g%+.17gi, numpy %.17g%+.17gi", c->name, k, creal(h2[k]),
+                                    cimag(h2[k]), rh2r[k], rh2i[k]);
+            worst[4] = fmax(worst[4], d / t);
+        }
+        free(pxx); free(pyy); free(px); free(coh); free(pxx2); free(pyy2);
+        free(pxy); free(pxy2); free(h1); free(h2);
+        free(c->v);
+    }
+    print_message("csd vs scipy, %zu cases (incl. restarted pieces): worst error/tolerance Pxx,Pyy %.3g, "
+                  "Pxy %.3g, coherence %.3g, H1 %.3g, H2 %.3g\n", nc, worst[0], worst[1], worst[2], worst[3],
+                  worst[4]);
+    for (size_t i = 0; i < sig.nsig; i++) free(sig.sig[i].x);
+}
+
+/* A known system: x periodic with period N (a random period repeated), y its
+ * circular convolution with the FIR h, boxcar window, no detrend, segments
+ * of N samples: every segment holds whole periods, so Y_s = H X_s exactly
+ * and H1 = H2 = H(k) = Σ_j h_j e^{−2πi jk/N}, coherence 1, at every bin,
+ * whatever the overlap.  The bound is the rounding of the two FFTs and of
+ * the convolution: ≲ (log2 N + taps)·ε relative to the largest coefficient;
+ * 1e-12 × (|H| + max|H|) leaves a margin of > 100 over the ~5e-15 seen. */
+static void tf_known_fir(void **state)
+{
+    (void)state;
+    const size_t N = 240, periods = 20, n = N * periods;
+    const double h[] = {0.5, 0.3, -0.2, 0.1, 0.05};
+    const size_t taps = 5;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    rng_state = 77;
+    for (size_t i = 0; i < N; i++) x[i] = rng_uniform() - 0.5;
+    for (size_t i = N; i < n; i++) x[i] = x[i % N];
+    for (size_t i = 0; i < n; i++) {
+        double s = 0;
+        for (size_t j = 0; j < taps; j++) s += h[j] * x[(i + n - j) % n];
+        y[i] = s;
+    }
+    size_t overlaps[] = {0, 60, 120, 239};
+    for (size_t o = 0; o < 4; o++) {
+        sky_welch_config cfg = sky_welch_default();
+        cfg.nperseg = N;
+        cfg.noverlap = overlaps[o];
+        cfg.window = SKY_WIN_BOXCAR;
+        cfg.detrend = SKY_DETREND_NONE;
+        cfg.fs = 50.0;
+        for (int a = 0; a < 2; a++) {
+            cfg.average = (sky_average)a;
+            /* median: Re and Im medians differ from H·median only by
+             * rounding when all segments share |X| — they do (cyclic shifts
+             * of one period change only the phase), but not their phases, so
+             * the median is checked on the zero-overlap case alone */
+            if (a == 1 && overlaps[o] != 0) continue;
+            sky_welch_plan *p;
+            sky_welch_pair *w;
+            assert_int_equal(sky_welch_plan_create(&cfg, &p, NULL), SKY_OK);
+            assert_int_equal(sky_welch_pair_create(p, &w, NULL), SKY_OK);
+            assert_int_equal(sky_welch_pair_push(w, x, y, n, NULL), SKY_OK);
+            size_t nf = N / 2 + 1;
+            double pxx[121], pyy[121], coh[121];
+            double complex pxy[121], h1[121], h2[121], H[121];
+            assert_int_equal(sky_welch_pair_result(w, pxx, pyy, pxy, NULL), SKY_OK);
+            sky_welch_coherence(pxx, pyy, pxy, nf, coh);
+            sky_tfestimate(pxx, pyy, pxy, nf, h1, h2);
+            double hmax = 0;
+            for (size_t k = 0; k < nf; k++) {
+                H[k] = 0;
+                for (size_t j = 0; j < taps; j++) H[k] += h[j] * cexp(-2.0 * I * M_PI * (double)(j * k) / (double)N);
+                hmax = fmax(hmax, cabs(H[k]));
+            }
+            for (size_t k = 0; k < nf; k++) {
+                double tol = 1e-12 * (cabs(H[k]) + hmax);
+                if (!(cabs(h1[k] - H[k]) <= tol))
+                    fail_msg("noverlap %zu %s: H1[%zu] = %.17g%+.17gi, exact %.17g%+.17gi", cfg.noverlap,
+                             sky_average_name(cfg.average), k, creal(h1[k]), cimag(h1[k]), creal(H[k]), cimag(H[k]));
+                if (a == 0) {
+                    if (!(cabs(h2[k] - H[k]) <= tol))
+                        fail_msg("noverlap %zu: H2[%zu] = %.17g%+.17gi, exact %.17g%+.17gi", cfg.noverlap, k,
+                                 creal(h2[k]), cimag(h2[k]), creal(H[k]), cimag(H[k]));
+                    assert_close(coh[k], 1.0, 1e-12, 0);   /* same rounding bound, squared ratio */
+                }
+            }
+            sky_welch_pair_destroy(w);
+            sky_welch_plan_destroy(p);
+        }
+    }
+    free(x);
+    free(y);
+}
+
+/* Restart: a restart before anything was pushed, or twice in a row, changes
+ * nothing; a piece shorter than a segment adds nothing; segments never
+ * straddle a restart (the sum of each piece's segment count). */
+static void restart_edges(void **state)
+{
+    (void)state;
+    const size_t n = 3000;
+    double *x = malloc(n * sizeof *x);
+    rng_state = 8;
+    for (size_t i = 0; i < n; i++) x[i] = rng_uniform();
+    sky_welch_config cfg = sky_welch_default();
+    sky_welch_plan *p;
+    assert_int_equal(sky_welch_plan_create(&cfg, &p, NULL), SKY_OK);
+    sky_welch *a, *b;
+    assert_int_equal(sky_welch_create(p, &a, NULL), SKY_OK);
+    assert_int_equal(sky_welch_create(p, &b, NULL), SKY_OK);
+    sky_welch_restart(b);
+    assert_int_equal(sky_welch_push(a, x, 1000, NULL), SKY_OK);
+    assert_int_equal(sky_welch_push(b, x, 1000, NULL), SKY_OK);
+    sky_welch_restart(b);
+    sky_welch_restart(b);
+    assert_int_equal(sky_welch_push(b, x + 1000, 200, NULL), SKY_OK);   /* < 256: no segment */
+    sky_welch_restart(b);
+    sky_welch_restart(a);
+    assert_int_equal(sky_welch_push(a, x + 1200, 1800, NULL), SKY_OK);
+    assert_int_equal(sky_welch_push(b, x + 1200, 1800, NULL), SKY_OK);
+    /* (1000 − 128)/128 = 6 and (1800 − 128)/128 = 13 segments */
+    assert_int_equal(sky_welch_segments(a), 6 + 13);
+    assert_int_equal(sky_welch_segments(b), 6 + 13);
+    double pa[129], pb[129];
+    assert_int_equal(sky_welch_result(a, pa, NULL), SKY_OK);
+    assert_int_equal(sky_welch_result(b, pb, NULL), SKY_OK);
+    assert_memory_equal(pa, pb, sizeof pa);
+    sky_welch_restart(NULL);
+    sky_welch_pair_restart(NULL);
+    sky_welch_destroy(a);
+    sky_welch_destroy(b);
+    sky_welch_plan_destroy(p);
+    free(x);
+}
+
+static void pair_invalid(void **state)
+{
+    (void)state;
+    sky_welch_config cfg = sky_welch_default();
+    sky_welch_plan *p;
+    sky_welch_pair *w = (sky_welch_pair *)1;
+    sky_error e;
+    assert_int_equal(sky_welch_pair_create(NULL, &w, &e), SKY_EINVAL);
+    assert_null(w);
+    assert_non_null(strstr(e.msg, "no Welch plan"));
+    assert_int_equal(sky_welch_plan_create(&cfg, &p, NULL), SKY_OK);
+    assert_int_equal(sky_welch_pair_create(p, NULL, &e), SKY_EINVAL);
+    assert_int_equal(sky_welch_pair_create(p, &w, NULL), SKY_OK);
+    double x[300] = {0}, pxx[129], pyy[129];
+    double complex pxy[129];
+    assert_int_equal(sky_welch_pair_push(w, x, NULL, 3, &e), SKY_EINVAL);
+    assert_string_equal(e.msg, "no y samples (NULL) for 3 samples");
+    assert_int_equal(sky_welch_pair_push(w, NULL, x, 3, &e), SKY_EINVAL);
+    assert_string_equal(e.msg, "no x samples (NULL) for 3 samples");
+    assert_int_equal(sky_welch_pair_push(NULL, x, x, 3, &e), SKY_EINVAL);
+    assert_int_equal(sky_welch_pair_push(w, NULL, NULL, 0, &e), SKY_OK);
+    assert_int_equal(sky_welch_pair_push(w, x, x, 255, &e), SKY_OK);
+    assert_int_equal(sky_welch_pair_result(w, pxx, pyy, pxy, &e), SKY_EINVAL);
+    assert_string_equal(e.msg, "need at least 256 samples for one segment (got 255)");
+    assert_int_equal(sky_welch_pair_result(w, pxx, NULL, pxy, &e), SKY_EINVAL);
+    assert_string_equal(e.msg, "no array for the Pyy");
+    assert_int_equal(sky_welch_pair_result(NULL, pxx, pyy, pxy, &e), SKY_EINVAL);
+    assert_int_equal(sky_welch_pair_segments(NULL), 0);
+    sky_welch_pair_destroy(w);
+    sky_welch_pair_destroy(NULL);
+    sky_welch_plan_destroy(p);
+}
+
 static void expect_einval(const sky_welch_config *cfg, const char *word)
 {
     sky_welch_plan *p = (sky_welch_plan *)1;
@@ -511,6 +838,10 @@ int main(void)
         cmocka_unit_test(chunking_bitwise),
         cmocka_unit_test(threads_share_plan),
         cmocka_unit_test(threads_one_call),
+        cmocka_unit_test(csd_reference),
+        cmocka_unit_test(tf_known_fir),
+        cmocka_unit_test(restart_edges),
+        cmocka_unit_test(pair_invalid),
         cmocka_unit_test(invalid),
         cmocka_unit_test(names_defaults),
     };

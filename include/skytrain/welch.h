@@ -11,6 +11,7 @@
 #ifndef SKYTRAIN_WELCH_H
 #define SKYTRAIN_WELCH_H
 
+#include <complex.h>
 #include <stddef.h>
 #include "error.h"
 
@@ -65,9 +66,50 @@ void sky_welch_destroy(sky_welch *w);              /* NULL is a no-op */
 int sky_welch_push(sky_welch *w, const double *x, size_t n, sky_error *err);
 /* Segments completed so far. */
 size_t sky_welch_segments(const sky_welch *w);
+/* Drop the samples of the incomplete segment, so that the next sample pushed
+ * starts a new run of segments: for a record split into pieces (by long
+ * gaps), each piece pushed after a restart.  The result averages every
+ * complete segment of every piece (the mean: Σ_pieces n_p P_p / Σ n_p, with
+ * P_p scipy's estimate of piece p from its n_p segments; the median: over the
+ * segments of all pieces).  Segments never straddle a restart. */
+void sky_welch_restart(sky_welch *w);
 /* The PSD into psd[nfreq] [units²/(unit of fs)]; SKY_EINVAL if fewer than
  * nperseg samples were pushed ("need at least N samples for one segment"). */
 int sky_welch_result(const sky_welch *w, double *psd, sky_error *err);
+
+/* Cross-spectral estimate of a pair of signals x, y sampled together, with
+ * the plan's configuration:
+ *     Pxy[k] = c_k · avg_s conj(X_s[k]) Y_s[k] / (fs Σ w²),
+ * scipy.signal.csd's convention (for y = h * x, Pxy/Pxx → H), and the two
+ * auto-spectra Pxx, Pyy as sky_welch gives them.  Each signal is detrended
+ * and windowed by itself.  Averages: the mean, or — as scipy does it — the
+ * medians of Re Pxy and of Im Pxy taken separately (and of Pxx, Pyy), each
+ * divided by the median bias.  Memory O(nperseg) for the mean, 4 segments ×
+ * nfreq doubles per segment for the median.  Any chunking gives the same
+ * bits; restart as sky_welch_restart. */
+typedef struct sky_welch_pair sky_welch_pair;
+int sky_welch_pair_create(const sky_welch_plan *p, sky_welch_pair **out, sky_error *err);
+void sky_welch_pair_destroy(sky_welch_pair *w);    /* NULL is a no-op */
+/* Feed n more samples of each signal: x[i] and y[i] belong to the same point. */
+int sky_welch_pair_push(sky_welch_pair *w, const double *x, const double *y, size_t n, sky_error *err);
+void sky_welch_pair_restart(sky_welch_pair *w);
+size_t sky_welch_pair_segments(const sky_welch_pair *w);
+/* Pxx, Pyy [units²/(unit of fs)] and Pxy [x-unit·y-unit/(unit of fs)], each
+ * nfreq long.  SKY_EINVAL as sky_welch_result; SKY_ENOMEM (2·nfreq doubles). */
+int sky_welch_pair_result(const sky_welch_pair *w, double *pxx, double *pyy, double complex *pxy,
+                          sky_error *err);
+
+/* Magnitude-squared coherence |Pxy|²/(Pxx Pyy) per bin, in [0, 1]
+ * (scipy.signal.coherence from mean estimates; NaN where Pxx or Pyy is 0). */
+void sky_welch_coherence(const double *pxx, const double *pyy, const double complex *pxy, size_t nf,
+                         double *coh);
+/* Transfer-function estimates from x (input) to y (output), as MATLAB's
+ * tfestimate: H1 = Pxy/Pxx (unbiased by noise on y), H2 = Pyy/Pyx with
+ * Pyx = conj(Pxy) (unbiased by noise on x); H2/H1 = 1/coherence.  Either
+ * output may be NULL.  Bins with Pxx = 0 (H1) or Pxy = 0 (H2) give
+ * non-finite values. */
+void sky_tfestimate(const double *pxx, const double *pyy, const double complex *pxy, size_t nf,
+                    double complex *h1, double complex *h2);
 
 /* One call: plan, push all of x, result, destroy. */
 int sky_welch_estimate(const sky_welch_config *cfg, const double *x, size_t n, double *psd,
