@@ -272,6 +272,7 @@ struct sky_accel_reader {
     size_t width;         /* fields per row            */
     int col[3];           /* field of ax, ay, az or -1 */
     char **fields;
+    double *vals;         /* one row's values (width; kept from pass 1) */
     size_t rows_read;     /* in pass 2                 */
     sky_accel_info info;
 };
@@ -292,6 +293,19 @@ static double print_half_unit(const char *s)
 }
 
 static const char *const AXCOL[3] = {"ax", "ay", "az"};
+
+/* A column comfort does not read: its name ends in '_' and a unit that is not
+ * an acceleration's (e.g. phi_rad, y_m, beta_rad from simulate --track). */
+static int skipped_column(const char *name)
+{
+    static const char *const UNITS[] = {"m", "mm", "cm", "km", "s", "ms", "mps", "kmh", "rad", "mrad",
+                                        "radps", "deg", "degps", "hz"};
+    const char *u = strrchr(name, '_');
+    if (!u || u == name) return 0;
+    for (size_t k = 0; k < sizeof UNITS / sizeof *UNITS; k++)
+        if (strcmp(u + 1, UNITS[k]) == 0) return 1;
+    return 0;
+}
 
 static int parse_header(sky_accel_reader *r, sky_error *err)
 {
@@ -319,6 +333,7 @@ static int parse_header(sky_accel_reader *r, sky_error *err)
         int a = -1;
         for (int k = 0; k < 3; k++)
             if (strcmp(name, AXCOL[k]) == 0) a = k;
+        if (a < 0 && skipped_column(name)) continue;
         if (a < 0)
             return sky_fail(err, SKY_EPARSE, "%s:%zu: column %zu '%.40s' is not ax, ay or az (accelerations in "
                             "m/s^2)", r->path, r->csv.lineno, c + 1, name);
@@ -328,6 +343,9 @@ static int parse_header(sky_accel_reader *r, sky_error *err)
         r->col[a] = (int)c;
     }
     for (int a = 0; a < 3; a++) r->info.has[a] = r->col[a] >= 0;
+    if (!r->info.has[0] && !r->info.has[1] && !r->info.has[2])
+        return sky_fail(err, SKY_EPARSE, "%s:%zu: no acceleration column: need t_s, then one or more of ax, ay, "
+                        "az (m/s^2)", r->path, r->csv.lineno);
     return SKY_OK;
 }
 
@@ -338,6 +356,10 @@ static int next_row(sky_accel_reader *r, double *vals, double *half, sky_error *
     int st = sky_csv_row(&r->csv, r->fields, r->width, err);
     if (st) return st;
     for (size_t c = 0; c < r->width; c++) {
+        if (c > 0 && r->col[0] != (int)c && r->col[1] != (int)c && r->col[2] != (int)c) {
+            vals[c] = NAN;   /* a skipped column: not read */
+            continue;
+        }
         int bad = sky_csv_number(r->fields[c], &vals[c]);
         const char *col = c == 0 ? "t_s" : r->col[0] == (int)c ? "ax" : r->col[1] == (int)c ? "ay" : "az";
         static const char *const what[4] = {"", "is not a number", "is not finite (NaN or infinite)",
@@ -359,6 +381,7 @@ void sky_accel_close(sky_accel_reader *r)
     if (!r) return;
     sky_csv_close(&r->csv);
     sky_free(r->fields);
+    sky_free(r->vals);
     sky_free(r->path);
     sky_free(r);
 }
@@ -439,7 +462,8 @@ int sky_accel_open(const char *path, double fs, sky_accel_reader **out, sky_erro
     r->info.t0 = t0;
     r->info.t_last = tprev;
     r->info.fs = fs > 0 ? fs : (double)(n - 1) / (tprev - t0);
-    sky_free(vals);
+    r->vals = vals;   /* pass 2 reuses the row buffer */
+    vals = NULL;
     /* rewind for the data pass */
     if (sky_csv_rewind(&r->csv) != 0) {
         rc = sky_fail(err, SKY_EIO, "%s: cannot rewind (not a regular file?): %s", path, strerror(errno));
@@ -464,7 +488,7 @@ int sky_accel_read(sky_accel_reader *r, double *const x[3], size_t max, size_t *
     if (!r || !x) return sky_fail(err, SKY_EINVAL, "no reader");
     for (int a = 0; a < 3; a++)
         if (r->info.has[a] && !x[a]) return sky_fail(err, SKY_EINVAL, "no buffer for a%s", sky_axis_name(a));
-    double vals[4];
+    double *vals = r->vals;
     size_t k = 0;
     while (k < max && r->rows_read < r->info.n) {
         double h;

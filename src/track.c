@@ -112,6 +112,142 @@ int sky_track_synthesize(const sky_spectrum *s, double gain, double nmin, double
     return SKY_OK;
 }
 
+/* ---- the cabin model stepped exactly (first-order hold) ---- */
+
+/* States w = ϕ + κbβ, w2 = w' − cβ, c = 2Dω0(1 + κb), so that only β itself drives them:
+ * w' = w2 + cβ,  w2' = −ω0² w − 2Dω0 w2 + (κbω0² − 2Dω0 c) β  (docs/model.md). */
+typedef struct cabin {
+    double w0s, c1, kb, c, r, b, lc;
+    double Phi[4], G0[2], G1[2];
+} cabin;
+
+static int cabin_init(const sky_params *p, double dt, cabin *cb, sky_error *err)
+{
+    sky_derived d;
+    int rc = sky_derive(p, &d, err);
+    if (rc) return rc;
+    if (!(dt > 0) || !isfinite(dt)) return sky_fail(err, SKY_EINVAL, "time step must be > 0 s (got %g)", dt);
+    cb->w0s = d.omega0 * d.omega0;
+    cb->c1 = 2 * p->damping * d.omega0;
+    cb->kb = d.kappa * p->b;
+    cb->c = cb->c1 * (1 + cb->kb);
+    cb->r = d.ratio;
+    cb->b = p->b;
+    cb->lc = p->lc;
+    double A[4] = {0, -cb->w0s, 1, -cb->c1}, B[2] = {cb->c, cb->kb * cb->w0s - cb->c1 * cb->c};
+    return sky_discretize(2, 1, A, 2, B, 2, dt, cb->Phi, cb->G0, cb->G1, err);
+}
+
+/* Step through beta[0..n) from the cabin hanging at rest at sample 0 (ϕ = 0,
+ * ϕ' = 0 given β'(0) = db0).  At samples k = from … to−1 write, at index
+ * k − from, ϕ, ϕ', a_CG and y_c (any pointer may be NULL); d1[k], d2[k] are
+ * β' and β'' there (only read for those k). */
+static void cabin_run(const cabin *cb, const double *beta, const double *d1, const double *d2, size_t n,
+                      double db0, size_t from, size_t to, double *phi, double *dphi, double *acc, double *yc)
+{
+    const double c = cb->c, kb = cb->kb, c1 = cb->c1, w0s = cb->w0s;
+    double w = kb * beta[0], w2 = kb * db0 - c * beta[0];
+    for (size_t k = 0; k < n; k++) {
+        if (k >= from && k < to) {
+            size_t o = k - from;
+            double bk = beta[k], b1 = d1[k];
+            double ph = w - kb * bk;
+            if (phi) phi[o] = ph;
+            if (dphi) dphi[o] = w2 + c * bk - kb * b1;
+            if (acc) acc[o] = cb->lc * (-c1 * (w2 + c * bk) - w0s * w + c * b1 + kb * w0s * bk) + cb->b * cb->r * d2[k];
+            if (yc) yc[o] = cb->lc * ph + cb->b * bk;
+        }
+        if (k + 1 == n || k + 1 >= to) break;
+        double du = beta[k + 1] - beta[k];
+        double nw = cb->Phi[0] * w + cb->Phi[2] * w2 + cb->G0[0] * beta[k] + cb->G1[0] * du;
+        double nw2 = cb->Phi[1] * w + cb->Phi[3] * w2 + cb->G0[1] * beta[k] + cb->G1[1] * du;
+        w = nw;
+        w2 = nw2;
+    }
+}
+
+/* ---- the band-limited bogie roll ---- */
+
+/* The cross-level columns of a profile: L − R, or L alone (R = NULL). */
+static int crosslevel_columns(const sky_profile *prof, const double **L, const double **R, sky_error *err)
+{
+    int cl = sky_profile_column(prof, "crosslevel");
+    int il = sky_profile_column(prof, "left"), ir = sky_profile_column(prof, "right");
+    if (cl < 0 && (il < 0 || ir < 0))
+        return sky_fail(err, SKY_EINVAL,
+                        "the profile needs a 'crosslevel' column or 'left' and 'right' columns");
+    *L = prof->data + (size_t)(cl >= 0 ? cl : il) * prof->n;
+    *R = cl >= 0 ? NULL : prof->data + (size_t)ir * prof->n;
+    return SKY_OK;
+}
+
+/* The smallest M >= m whose only prime factors are 2, 3, 5 and 7 (FFTW's
+ * fastest sizes); 0 if there is none below SIZE_MAX/8. */
+static size_t fft_size(size_t m)
+{
+    for (size_t M = m < 1 ? 1 : m; M < SIZE_MAX / 8; M++) {
+        size_t q = M;
+        const size_t pr[4] = {2, 3, 5, 7};
+        for (int i = 0; i < 4; i++) while (q % pr[i] == 0) q /= pr[i];
+        if (q == 1) return M;
+    }
+    return 0;
+}
+
+/* β of the profile's periodic extension (period P = n dx), band-limited to
+ * |n| <= 1/(2dx) and averaged over the four axles exactly (each harmonic
+ * times cos(πnL_a)cos(πnL_b)), on the grid x0 + i P/M (M >= n): rows
+ * i = i0 … i0+rows−1 into beta, and with v > 0 its time derivatives along
+ * x = x0 + v t into d1 (β') and d2 (β'') (NULL: not wanted).  An even n's
+ * Nyquist harmonic is the cosine through its samples (half its bin on each
+ * side of the spectrum). */
+static int band_beta(const double *L, const double *R, size_t n, double dx, double a, double La, double Lb,
+                     double v, size_t M, size_t i0, size_t rows, double *beta, double *d1, double *d2,
+                     sky_error *err)
+{
+    const size_t nh = n / 2 + 1, Mh = M / 2 + 1;
+    double *x = sky_fftw_malloc((n > M ? n : M) * sizeof *x);
+    fftw_complex *Z = sky_fftw_malloc(nh * sizeof *Z), *Y = sky_fftw_malloc(Mh * sizeof *Y);
+    fftw_plan fw = NULL, bw = NULL;
+    int ok = x && Z && Y && n <= 0x7fffffff && M <= 0x7fffffff && !sky_fault_hit();
+    if (ok) fw = fftw_plan_dft_r2c_1d((int)n, x, Z, FFTW_ESTIMATE);
+    if (ok && fw && !sky_fault_hit()) bw = fftw_plan_dft_c2r_1d((int)M, Y, x, FFTW_ESTIMATE);
+    if (!fw || !bw) {
+        if (fw) fftw_destroy_plan(fw);
+        fftw_free(x); fftw_free(Z); fftw_free(Y);
+        return sky_fail(err, SKY_ENOMEM, "out of memory for the spectrum of a %zu-sample profile on %zu points", n, M);
+    }
+    for (size_t k = 0; k < n; k++) x[k] = L[k] - (R ? R[k] : 0);
+    fftw_execute(fw);
+    /* x_fine(i) = Σ_k Y_k e^{2πi ik/M} (c2r, unnormalised) with Y_k = H_geo(n_k) Z_k / (n · 2a) */
+    const double P = (double)n * dx, scale = 1.0 / ((double)n * 2 * a);
+    for (size_t k = 0; k < nh; k++) {
+        double nk = (double)k / P, h = cos(PI * nk * La) * cos(PI * nk * Lb) * scale;
+        if (n % 2 == 0 && k == n / 2 && M > n) h *= 0.5;
+        Z[k][0] *= h;
+        Z[k][1] *= h;
+    }
+    double *dst[3] = {beta, d1, d2};
+    for (int q = 0; q < 3; q++) {
+        if (!dst[q]) continue;
+        for (size_t k = 0; k < Mh; k++) {
+            if (k >= nh) { Y[k][0] = Y[k][1] = 0; continue; }
+            double re = Z[k][0], im = Z[k][1], w = 2 * PI * v * (double)k / P;
+            if (q == 1) { Y[k][0] = -w * im; Y[k][1] = w * re; }           /* × jω  */
+            else if (q == 2) { Y[k][0] = -w * w * re; Y[k][1] = -w * w * im; } /* × −ω² */
+            else { Y[k][0] = re; Y[k][1] = im; }
+        }
+        /* M = n even: the Nyquist bin's derivative is a sine, zero at every sample */
+        if (q == 1 && M == n && n % 2 == 0) Y[n / 2][0] = Y[n / 2][1] = 0;
+        fftw_execute(bw);
+        memcpy(dst[q], x + i0, rows * sizeof *x);
+    }
+    fftw_destroy_plan(fw);
+    fftw_destroy_plan(bw);
+    fftw_free(x); fftw_free(Z); fftw_free(Y);
+    return SKY_OK;
+}
+
 int sky_track_beta(const sky_profile *prof, double a, double La, double Lb, double **beta, size_t *count,
                    double *x_first, sky_error *err)
 {
@@ -120,15 +256,10 @@ int sky_track_beta(const sky_profile *prof, double a, double La, double Lb, doub
     if (!(a > 0)) return sky_fail(err, SKY_EPARAM, "a must be > 0 m (got %g)", a);
     if (!(La >= 0) || !(Lb >= 0) || !isfinite(La + Lb))
         return sky_fail(err, SKY_EINVAL, "axle and bogie spacings must be >= 0 m (got %g, %g)", La, Lb);
-    int cl = sky_profile_column(prof, "crosslevel");
-    int il = sky_profile_column(prof, "left"), ir = sky_profile_column(prof, "right");
-    if (cl < 0 && (il < 0 || ir < 0))
-        return sky_fail(err, SKY_EINVAL,
-                        "the profile needs a 'crosslevel' column or 'left' and 'right' columns");
+    const double *L, *R;
+    int rc = crosslevel_columns(prof, &L, &R, err);
+    if (rc) return rc;
     const size_t n = prof->n;
-    const double *L = cl >= 0 ? prof->data + (size_t)cl * n : prof->data + (size_t)il * n;
-    const double *R = cl >= 0 ? NULL : prof->data + (size_t)ir * n;
-    const double off[4] = {-(Lb + La) / 2, -(Lb - La) / 2, (Lb - La) / 2, (Lb + La) / 2};
     const double reach = (Lb + La) / 2, dx = prof->dx;
     /* first and last sample whose four axles lie on the profile */
     size_t k0 = (size_t)ceil(reach / dx - 1e-9);
@@ -139,20 +270,7 @@ int sky_track_beta(const sky_profile *prof, double a, double La, double Lb, doub
     size_t m = n - 2 * k0;
     double *b = sky_malloc(m * sizeof *b);
     if (!b) return sky_fail(err, SKY_ENOMEM, "out of memory");
-    for (size_t k = 0; k < m; k++) {
-        double sum = 0;
-        for (int q = 0; q < 4; q++) {
-            double pos = (double)(k + k0) + off[q] / dx;
-            double fl = floor(pos + 1e-9);
-            size_t i = (size_t)fl;
-            double fr = pos - fl;
-            if (fr < 1e-9) fr = 0;
-            double dz0 = L[i] - (R ? R[i] : 0);
-            double dz1 = (fr > 0 && i + 1 < n) ? L[i + 1] - (R ? R[i + 1] : 0) : dz0;
-            sum += dz0 + fr * (dz1 - dz0);
-        }
-        b[k] = sum / 4 / (2 * a);
-    }
+    if ((rc = band_beta(L, R, n, dx, a, La, Lb, 0, n, k0, m, b, NULL, NULL, err))) { sky_free(b); return rc; }
     *beta = b;
     *count = m;
     *x_first = prof->x0 + (double)k0 * dx;
@@ -162,41 +280,101 @@ int sky_track_beta(const sky_profile *prof, double a, double La, double Lb, doub
 int sky_sim_track(const sky_params *p, const double *beta, size_t n, double dt, double *X, double *acc,
                   double *yc, sky_error *err)
 {
-    sky_derived d;
-    int rc = sky_derive(p, &d, err);
+    cabin cb;
+    int rc = cabin_init(p, dt, &cb, err);
     if (rc) return rc;
-    if (!(dt > 0) || !isfinite(dt)) return sky_fail(err, SKY_EINVAL, "time step must be > 0 s (got %g)", dt);
     if (n < 5) return sky_fail(err, SKY_EINVAL, "need at least 5 samples of the bogie roll (got %zu)", n);
-    /* States w = ϕ + κbβ, w2 = w' − cβ, c = 2Dω0(1 + κb), so that only β itself drives them:
-     * w' = w2 + cβ,  w2' = −ω0² w − 2Dω0 w2 + (κbω0² − 2Dω0 c) β  (docs/model.md). */
-    const double w0s = d.omega0 * d.omega0, c1 = 2 * p->damping * d.omega0, kb = d.kappa * p->b;
-    const double c = c1 * (1 + kb), r = d.ratio;
-    double A[4] = {0, -w0s, 1, -c1}, B[2] = {c, kb * w0s - c1 * c}, Phi[4], G0[2], G1[2];
-    if ((rc = sky_discretize(2, 1, A, 2, B, 2, dt, Phi, G0, G1, err))) return rc;
-    double w = kb * beta[0], w2 = -c * beta[0];  /* cabin hanging at rest: ϕ = 0, ϕ' = 0 */
-    for (size_t k = 0; k + 1 < n; k++) {
-        if (k >= 2 && k + 2 < n) {
-            size_t o = k - 2;
-            const double *bb = beta + k;
-            double b1 = (bb[-2] - 8 * bb[-1] + 8 * bb[1] - bb[2]) / (12 * dt);
-            double b2 = (-bb[-2] + 16 * bb[-1] - 30 * bb[0] + 16 * bb[1] - bb[2]) / (12 * dt * dt);
-            double phi = w - kb * bb[0];
-            double dphi = w2 + c * bb[0] - kb * b1;
-            double ww = -c1 * (w2 + c * bb[0]) - w0s * w + c * b1 + kb * w0s * bb[0];
-            if (X) {
-                X[4 * o] = phi;
-                X[4 * o + 1] = dphi;
-                X[4 * o + 2] = p->b * bb[0];
-                X[4 * o + 3] = p->b * b1;
-            }
-            if (acc) acc[o] = p->lc * ww + p->b * r * b2;
-            if (yc) yc[o] = p->lc * phi + p->b * bb[0];
-        }
-        double du = beta[k + 1] - beta[k];
-        double nw = Phi[0] * w + Phi[2] * w2 + G0[0] * beta[k] + G1[0] * du;
-        double nw2 = Phi[1] * w + Phi[3] * w2 + G0[1] * beta[k] + G1[1] * du;
-        w = nw;
-        w2 = nw2;
+    /* β' and β'' by fourth-order central differences at samples 2 … n−3 */
+    double *d = sky_malloc(2 * n * sizeof *d), *ph = X ? sky_malloc(2 * (n - 4) * sizeof *ph) : NULL;
+    if (!d || (X && !ph)) { sky_free(d); sky_free(ph); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
+    double *d1 = d, *d2 = d + n;
+    for (size_t k = 2; k + 2 < n; k++) {
+        const double *bb = beta + k;
+        d1[k] = (bb[-2] - 8 * bb[-1] + 8 * bb[1] - bb[2]) / (12 * dt);
+        d2[k] = (-bb[-2] + 16 * bb[-1] - 30 * bb[0] + 16 * bb[1] - bb[2]) / (12 * dt * dt);
     }
+    cabin_run(&cb, beta, d1, d2, n, 0.0, 2, n - 2, ph, ph ? ph + (n - 4) : NULL, acc, yc);
+    if (X)
+        for (size_t o = 0; o < n - 4; o++) {
+            X[4 * o] = ph[o];
+            X[4 * o + 1] = ph[n - 4 + o];
+            X[4 * o + 2] = p->b * beta[o + 2];
+            X[4 * o + 3] = p->b * d1[o + 2];
+        }
+    sky_free(d);
+    sky_free(ph);
+    return SKY_OK;
+}
+
+/* ---- the cabin driven by a profile, band-limited ---- */
+
+double sky_track_rate(double v, double dx, double fs_min)
+{
+    double r = SKY_TRACK_OVERSAMPLE * v / (2 * dx);
+    return r > fs_min ? r : fs_min;
+}
+
+void sky_track_run_free(sky_track_run *run)
+{
+    if (!run) return;
+    sky_free(run->beta);
+    run->beta = run->dbeta = run->phi = run->dphi = run->yc = run->acc = NULL;
+    run->rows = 0;
+}
+
+int sky_track_simulate(const sky_params *p, const sky_profile *prof, double La, double Lb, double fs_min,
+                       sky_track_run *run, sky_error *err)
+{
+    memset(run, 0, sizeof *run);
+    int rc = sky_derive(p, &(sky_derived){0}, err);
+    if (rc) return rc;
+    const double v = p->speed;
+    if (!(v > 0) || !isfinite(v)) return sky_fail(err, SKY_EINVAL, "the speed must be > 0 m/s (got %g)", v);
+    if (!(fs_min >= 0) || !isfinite(fs_min))
+        return sky_fail(err, SKY_EINVAL, "the minimum sample rate must be a finite number >= 0 Hz (got %g)", fs_min);
+    if (!(La >= 0) || !(Lb >= 0) || !isfinite(La + Lb))
+        return sky_fail(err, SKY_EINVAL, "axle and bogie spacings must be >= 0 m (got %g, %g)", La, Lb);
+    const double *L, *R;
+    if ((rc = crosslevel_columns(prof, &L, &R, err))) return rc;
+    const size_t n = prof->n;
+    const double dx = prof->dx, P = (double)n * dx, reach = (La + Lb) / 2;
+    if (n < 2 || !(dx > 0)) return sky_fail(err, SKY_EINVAL, "the profile needs at least 2 samples");
+    /* grid: M points over the period, at least the rate rule and more than n
+     * (so that an even n's Nyquist harmonic is an ordinary bin) */
+    double want = ceil(sky_track_rate(v, dx, fs_min) * P / v);
+    if (!(want < 1e12)) return sky_fail(err, SKY_EINVAL, "%.6g samples needed: the profile is too long for this rate", want);
+    size_t M = fft_size((size_t)want > n ? (size_t)want : n + 1);
+    if (M == 0 || M > 0x7fffffff) return sky_fail(err, SKY_EINVAL, "%zu samples needed: at most 2^31 - 1", M);
+    const double h = P / (double)M;      /* grid spacing [m] */
+    size_t i0 = (size_t)ceil(reach / h - 1e-9);
+    double last = ((double)(n - 1) * dx - reach) / h + 1e-9;
+    if (!(last >= (double)i0 + 4))
+        return sky_fail(err, SKY_EINVAL, "the profile (%.6g m) is not longer than the vehicle's axle span (%.6g m)",
+                        (double)(n - 1) * dx, 2 * reach);
+    size_t rows = (size_t)floor(last) - i0 + 1;
+    double *mem = sky_malloc(6 * rows * sizeof *mem);
+    if (!mem) return sky_fail(err, SKY_ENOMEM, "out of memory for %zu samples of the simulation", rows);
+    run->beta = mem;
+    run->dbeta = mem + rows;
+    run->acc = mem + 2 * rows;   /* holds β'' until the run overwrites it */
+    run->phi = mem + 3 * rows;
+    run->dphi = mem + 4 * rows;
+    run->yc = mem + 5 * rows;
+    run->rows = rows;
+    run->dt = h / v;
+    run->fs = v / h;
+    run->x_first = prof->x0 + (double)i0 * h;
+    run->t_first = (double)i0 * h / v;
+    run->f_top = v / (2 * dx);
+    run->f_low = v / P;
+    cabin cb;
+    if ((rc = cabin_init(p, run->dt, &cb, err)) ||
+        (rc = band_beta(L, R, n, dx, p->a, La, Lb, v, M, i0, rows, run->beta, run->dbeta, run->acc, err))) {
+        sky_track_run_free(run);
+        return rc;
+    }
+    /* acc[k] is read (as β'') before it is written at the same k */
+    cabin_run(&cb, run->beta, run->dbeta, run->acc, rows, run->dbeta[0], 0, rows, run->phi, run->dphi, run->acc,
+              run->yc);
     return SKY_OK;
 }

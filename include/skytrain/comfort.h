@@ -113,6 +113,10 @@ int sky_sperling_wz_signal(const double *x, size_t n, double fs, int lateral, do
 
 /* CSV: a header t_s, then one or more of ax, ay, az (any order, each once;
  * surrounding blanks and double quotes ignored), values in s and m/s²;
+ * other columns whose names end in a unit suffix that is not an
+ * acceleration's (_m, _mm, _cm, _km, _s, _ms, _mps, _kmh, _rad, _mrad,
+ * _radps, _deg, _degps, _hz; e.g. simulate --track's phi_rad, y_m) are
+ * skipped, unread;
  * blank lines and lines starting with '#' are skipped; LF or CRLF; an
  * optional UTF-8 byte-order mark.  Every error names FILE:LINE: a missing or
  * unknown column, a row with the wrong number of fields, an empty,

@@ -37,21 +37,72 @@ int sky_track_variance(const sky_spectrum *s, double gain, double nmin, double n
 
 /* Bogie roll seen by the cabin from a profile: β = Δz/(2a), Δz = left − right
  * (columns "left" and "right") or the column "crosslevel", averaged over the
- * four axle positions x ± L_b/2 ± L_a/2 (linear interpolation between
- * samples).  Samples whose axles leave the profile are dropped: beta gets
- * *count values starting at distance *x_first.  The caller frees *beta. */
+ * four axle positions x ± L_b/2 ± L_a/2 exactly for the band-limited profile
+ * (the periodic extension of the record, harmonics up to 1/(2Δx), each
+ * multiplied by cos(πnL_a)cos(πnL_b) in the FFT domain; no interpolation).
+ * Samples whose axles leave the profile are dropped: beta gets *count values
+ * starting at distance *x_first.  The caller frees *beta. */
 int sky_track_beta(const sky_profile *prof, double a, double La, double Lb, double **beta,
                    size_t *count, double *x_first, sky_error *err);
 
 /* Time response of the cabin to a bogie-roll sequence beta[0..n) sampled at
- * Δt = Δx/v: exact discretisation of the cabin-only model with first-order
- * hold between samples; β' and β'' (which the CG acceleration needs, through
+ * Δt: exact discretisation of the cabin-only model with first-order hold
+ * between samples; β' and β'' (which the CG acceleration needs, through
  * b J_C/J_B β'') by fourth-order central differences, so the first and last
  * two samples are not output.  Outputs for k = 0 … n−5 (sample k+2 of beta):
  * X[4k..4k+3] = ϕ, ϕ', y = bβ, y' (may be NULL), acc[k] [m/s²] (may be NULL),
- * yc[k] = l_c ϕ + bβ (may be NULL).  Starts at rest. */
+ * yc[k] = l_c ϕ + bβ (may be NULL).  Starts at rest.  The differences cost
+ * (ωΔt)⁴/90 relative at ω: for a profile use sky_track_simulate, which is
+ * exact at any sampling. */
 int sky_sim_track(const sky_params *p, const double *beta, size_t n, double dt, double *X,
                   double *acc, double *yc, sky_error *err);
+
+/* ---- the cabin driven by a profile at any sampling (docs/model.md,
+ * "Resampling a measured profile") ----
+ *
+ * The profile is taken as band-limited: the periodic extension of the
+ * record (period n Δx), harmonics up to its Nyquist 1/(2Δx) cycles/m.  Its
+ * spectrum (one FFT) is multiplied by the axle/bogie average
+ * cos(πnL_a)cos(πnL_b) and by 1/(2a), then zero-padded to M points over the
+ * period and transformed back three times: β, β' = F⁻¹[jω β̂] and
+ * β'' = F⁻¹[−ω² β̂] (ω = 2πvn), exact for the band-limited signal.  The fine
+ * rate fs = M v/(n Δx) is at least sky_track_rate(v, Δx, fs_min) (M the next
+ * FFT-friendly size, and M > n).  The cabin then runs on that grid with the
+ * exact first-order-hold discretisation (as sky_sim_track), from rest at
+ * the first point whose four axles lie on the record, to the last such
+ * point.  Memory: 6 doubles per output row plus the FFT buffers (≈ 3 M
+ * doubles). */
+
+/* Samples per period of the profile's highest frequency v/(2Δx) in the rate rule. */
+#define SKY_TRACK_OVERSAMPLE 4.0
+
+/* The rate rule [Hz]: max(fs_min, SKY_TRACK_OVERSAMPLE · v/(2Δx)). */
+double sky_track_rate(double v, double dx, double fs_min);
+
+typedef struct sky_track_run {
+    size_t rows;        /* output samples                                        */
+    double fs, dt;      /* fine sample rate [Hz] and step 1/fs [s]               */
+    double x_first;     /* distance of row 0 [m] (row k at x_first + k v dt)     */
+    double t_first;     /* its time [s], counted from the profile's first sample */
+    double f_top;       /* the profile's band limit at this speed, v/(2Δx) [Hz]  */
+    double f_low;       /* its lowest harmonic, v/(nΔx) [Hz]                      */
+    double *beta;       /* β [rad]                                               */
+    double *dbeta;      /* β' [rad/s]                                            */
+    double *phi;        /* ϕ [rad]                                               */
+    double *dphi;       /* ϕ' [rad/s]                                            */
+    double *yc;         /* y_c = bβ + l_c ϕ [m]  (y = bβ, y' = bβ')              */
+    double *acc;        /* lateral CG acceleration y_c'' [m/s²]                  */
+} sky_track_run;
+
+/* Run the model p (its speed v > 0) over prof (columns as sky_track_beta),
+ * axle spacing La and bogie spacing Lb [m], at a rate of at least fs_min
+ * [Hz] (e.g. sky_wfilter_min_rate(SKY_W_D) for the EN 12299 figures).
+ * SKY_EPARAM (p), SKY_EINVAL (speed, fs_min, spacings, missing columns, a
+ * profile not longer than the axle span, too many samples), SKY_ENOMEM.
+ * On error *run is empty; otherwise free it with sky_track_run_free. */
+int sky_track_simulate(const sky_params *p, const sky_profile *prof, double La, double Lb,
+                       double fs_min, sky_track_run *run, sky_error *err);
+void sky_track_run_free(sky_track_run *run);   /* NULL or an empty run: no-op */
 
 #ifdef __cplusplus
 }

@@ -1,18 +1,34 @@
 /* skytrain program — simulate --track: the cabin driven in time by a measured
- * or synthesised profile. */
+ * or synthesised profile, band-limited and resampled to the rate the model
+ * and the EN 12299 Wd filter need (sky_track_simulate; docs/model.md,
+ * "Resampling a measured profile"). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
 
-/* Read a profile and report errors. */
-static int read_profile(const cli *c, const char *path, sky_profile **prof)
+/* One line on stderr for each thing the profile cannot resolve at this speed. */
+static void warn_band(const cli *c, const char *path, const sky_track_run *r, double dx)
 {
-    sky_error e;
-    sky_error_clear(&e);
-    if (sky_profile_read(path, prof, &e)) return cli_input_error(c, &e);
-    return 0;
+    sky_derived d;
+    if (sky_derive(&c->p, &d, NULL)) return;
+    const double v = c->p.speed, kmh = v * 3.6;
+    /* the Wd plateau ends at f3 = 2 Hz (EN 12299 / ISO 2631-1); above it the
+     * weighting falls as 1/f, below it the comfort figures need the profile */
+    const double wd_f3 = 2.0;
+    if (d.f0 > r->f_top)
+        fprintf(stderr, "skytrain: %s: warning: %s: at %g km/h the %g m samples carry frequencies up to %.4g Hz "
+                "only, below the cabin resonance %.4g Hz: the response is missing; use a finer profile (dx < %.4g m)\n",
+                c->cmd, path, kmh, dx, r->f_top, d.f0, v / (2 * d.f0));
+    else if (r->f_top < wd_f3)
+        fprintf(stderr, "skytrain: %s: warning: %s: at %g km/h the %g m samples carry frequencies up to %.4g Hz "
+                "only, below the end of the Wd plateau (%g Hz): the EN 12299 figures miss the track's shorter "
+                "waves; use a finer profile (dx < %.4g m)\n", c->cmd, path, kmh, dx, r->f_top, wd_f3, v / (2 * wd_f3));
+    if (2 * r->f_low > d.f0)
+        fprintf(stderr, "skytrain: %s: warning: %s: at %g km/h the record (%.6g m, %.4g s) is shorter than two "
+                "periods of the cabin resonance (%.4g Hz, %.4g m): the run never settles; use a record longer than "
+                "%.4g m\n", c->cmd, path, kmh, v / r->f_low, 1 / r->f_low, d.f0, v / d.f0, 2 * v / d.f0);
 }
 
 /* ------------------------------------------------------- simulate --track */
@@ -20,60 +36,85 @@ static int read_profile(const cli *c, const char *path, sky_profile **prof)
 int cli_simulate_track(cli *c, const char *path, double La, double Lb)
 {
     if (!(c->p.speed > 0)) return cli_error(c, EXIT_USAGE, "--track needs --speed > 0");
-    double *series = NULL;
     sky_profile *prof;
-    int rc = read_profile(c, path, &prof);
-    if (rc) return rc;
-    double *beta = NULL, x0;
-    size_t nb;
     sky_error e;
     sky_error_clear(&e);
-    if (sky_track_beta(prof, c->p.a, La, Lb, &beta, &nb, &x0, &e)) {
-        rc = cli_error(c, EXIT_USAGE, "%s: %s", path, e.msg);
-        sky_profile_destroy(prof);
-        return rc;
-    }
-    double dt = prof->dx / c->p.speed;
+    if (sky_profile_read(path, &prof, &e)) return cli_input_error(c, &e);
+    const double v = c->p.speed, dx = prof->dx;
+    /* the fine grid: the Wd filter's minimum rate, and the rate rule of the library */
+    const double fs_min = sky_wfilter_min_rate(SKY_W_D);
+    double rows_est = sky_track_rate(v, dx, fs_min) * (double)prof->n * dx / v;
+    int rc = cli_check_memory(c, rows_est * 10 * sizeof(double), "the resampled simulation");
+    if (rc) { sky_profile_destroy(prof); return rc; }
+    sky_track_run r;
+    rc = sky_track_simulate(&c->p, prof, La, Lb, fs_min, &r, &e);
     sky_profile_destroy(prof);
-    if (nb < 5) { free(beta); return cli_error(c, EXIT_USAGE, "%s: too short for the vehicle", path); }
-    size_t m = nb - 4;
-    double *X = malloc(4 * m * sizeof *X), *acc = malloc(m * sizeof *acc), *yc = malloc(m * sizeof *yc);
-    double *t = malloc(m * sizeof *t);
-    if (!X || !acc || !yc || !t) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
-    if (sky_sim_track(&c->p, beta, nb, dt, X, acc, yc, &e)) { rc = cli_lib_error(c, &e); goto out; }
-    for (size_t k = 0; k < m; k++) t[k] = (double)(k + 2) * dt;
-    size_t from = m - m * 9 / 10;   /* RMS over the last 90 %: the start-up transient excluded */
+    if (rc) {
+        if (e.code == SKY_ENOMEM) return cli_lib_error(c, &e);
+        return cli_error(c, cli_status_for(e.code) == EXIT_RUNTIME ? EXIT_RUNTIME : EXIT_USAGE, "%s: %s", path, e.msg);
+    }
+    warn_band(c, path, &r, dx);
+    const size_t m = r.rows;
+    double *t = malloc(m * sizeof *t), *series = NULL, *wd = NULL;
+    if (!t) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
+    for (size_t k = 0; k < m; k++) t[k] = r.t_first + (double)k * r.dt;
+    /* the settled part: the last 90 % of the run's time span (start-up transient excluded) */
+    const double t_from = t[0] + 0.1 * (t[m - 1] - t[0]);
+    size_t from = 0;
+    while (from < m && t[from] < t_from) from++;
     double s2[3] = {0, 0, 0};
     for (size_t k = from; k < m; k++) {
-        s2[0] += acc[k] * acc[k];
-        s2[1] += X[4 * k] * X[4 * k];
-        s2[2] += yc[k] * yc[k];
+        s2[0] += r.acc[k] * r.acc[k];
+        s2[1] += r.phi[k] * r.phi[k];
+        s2[2] += r.yc[k] * r.yc[k];
     }
     double cnt = (double)(m - from);
     /* EN 12299 lateral figures of the settled part: Wd-weighted RMS, the 5 s RMS
      * series, its 95th percentile a_Y95 and the lateral contribution 6 a_Y95 */
     sky_comfort_axis_result cr = {NAN, NAN, 0};
     if (c->json) {
-        size_t wlen = sky_comfort_window_samples(1.0 / dt);
-        series = malloc(((m - from) / wlen + 1) * sizeof *series);
-        if (!series) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
-        if (sky_comfort_signal(SKY_W_D, 1.0 / dt, acc + from, m - from, series, &cr, &e)) {
-            rc = cli_error(c, cli_status_for(e.code), "%s (the time step dx/v = %g s sets the rate)", e.msg, dt);
+        /* the Wd filter runs over the whole run (primed with its first sample), so
+         * that its own start-up falls before the settled part too; the figures are
+         * then those of the weighted signal's settled part (comfort's windows and
+         * percentile, unweighted there) */
+        sky_wfilter *wf;
+        if (sky_wfilter_create(SKY_W_D, r.fs, &wf, &e)) {
+            rc = cli_error(c, cli_status_for(e.code), "%s (the resampled rate is %g Hz)", e.msg, r.fs);
             goto out;
         }
+        size_t wlen = sky_comfort_window_samples(r.fs);
+        series = malloc(((m - from) / wlen + 1) * sizeof *series);
+        wd = malloc(m * sizeof *wd);
+        if (!series || !wd) { sky_wfilter_destroy(wf); rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
+        sky_wfilter_prime(wf, r.acc[0]);
+        sky_wfilter_run(wf, r.acc, wd, m);
+        sky_wfilter_destroy(wf);
+        if (sky_comfort_signal(SKY_W_NONE, r.fs, wd + from, m - from, series, &cr, &e)) {
+            rc = cli_lib_error(c, &e);
+            goto out;
+        }
+        if (cr.nwin == 0)
+            fprintf(stderr, "skytrain: %s: warning: %s: the settled part is %.4g s, shorter than one EN 12299 window "
+                    "(5 s): a_y95, n_mv_lateral are null\n", c->cmd, path, t[m - 1] - t[from]);
     }
     sky_atomic_file *f;
     if ((rc = cli_open_output(c, &f))) goto out;
     FILE *o = sky_atomic_stream(f);
     if (c->json) {
         fputs("{\"steady_amplitude\": ", o);
-        cli_json_num(o, sky_max_abs(acc, m - m / 10, m));
+        cli_json_num(o, sky_max_abs(r.acc, m - m / 10, m));
         fputs(", \"peak\": ", o);
-        cli_json_num(o, sky_max_abs(acc, 0, m));
+        cli_json_num(o, sky_max_abs(r.acc, 0, m));
         fprintf(o, ", \"steps\": %zu, \"dt\": ", m);
-        cli_json_num(o, dt);
+        cli_json_num(o, r.dt);
+        fputs(", \"fs\": ", o);
+        cli_json_num(o, r.fs);
+        fputs(", \"f_top\": ", o);
+        cli_json_num(o, r.f_top);
+        fputs(", \"settled_from\": ", o);
+        cli_json_num(o, t[from]);
         fputs(", \"steady_from\": ", o);
-        cli_json_num(o, (double)(m - m / 10 + 2) * dt);
+        cli_json_num(o, t[m - m / 10]);
         fputs(", \"rms_acc\": ", o);
         cli_json_num(o, sqrt(s2[0] / cnt));
         fputs(", \"rms_phi\": ", o);
@@ -90,23 +131,28 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
         for (size_t k = 0; k < cr.nwin; k++) { if (k) fputs(", ", o); cli_json_num(o, series[k]); }
         fputs("]}\n", o);
     } else {
-        fputs("t,phi,phidot,y,ydot,acc_cg\n", o);
+        /* columns comfort reads (t_s, ay) and ones it skips (a unit suffix) */
+        fputs("t_s,ay,phi_rad,phidot_radps,y_m,ydot_mps,yc_m,beta_rad\n", o);
+        const double b = c->p.b;
         for (size_t k = 0; k < m; k++) {
-            double row[6] = {t[k], X[4 * k], X[4 * k + 1], X[4 * k + 2], X[4 * k + 3], acc[k]};
-            for (int i = 0; i < 6; i++) { if (i) fputc(',', o); cli_csv_num(o, row[i]); }
+            double row[8] = {t[k], r.acc[k], r.phi[k], r.dphi[k], b * r.beta[k], b * r.dbeta[k], r.yc[k], r.beta[k]};
+            for (int i = 0; i < 8; i++) { if (i) fputc(',', o); cli_csv_num(o, row[i]); }
             fputc('\n', o);
         }
     }
     if ((rc = cli_commit_output(c, f))) goto out;
     if (c->plot) {
         char title[160], label[48];
-        snprintf(title, sizeof title, "Lateral CG acceleration on %s at %g km/h", path, c->p.speed * 3.6);
+        snprintf(title, sizeof title, "Lateral CG acceleration on %s at %g km/h", path, v * 3.6);
         snprintf(label, sizeof label, "D = %g", c->p.damping);
-        const double *plotted[1] = {acc};
+        const double *plotted[1] = {r.acc};
         const char *labels[1] = {label};
         rc = fig_time(c, c->plot, title, t, m, plotted, labels, 1);
     }
 out:
-    free(beta); free(X); free(acc); free(yc); free(t); free(series);
+    sky_track_run_free(&r);
+    free(t);
+    free(series);
+    free(wd);
     return rc;
 }
