@@ -119,6 +119,10 @@ int cmd_track(int argc, char **argv);
 int cmd_map(int argc, char **argv);
 int cmd_weighting(int argc, char **argv);
 int cmd_comfort(int argc, char **argv);
+int cmd_csd(int argc, char **argv);          /* src/cli/xspec.c */
+int cmd_tfestimate(int argc, char **argv);
+/* Own options of csd and tfestimate (src/cli/xspec.c). */
+enum { OPT_XS_X = OPT_FIRST_OWN + 160, OPT_XS_Y, OPT_XS_INPUT, OPT_XS_OUTPUT, OPT_XS_MODEL };
 
 /* Random-excitation helpers (src/cli/random.c). */
 enum {

@@ -22,6 +22,8 @@ static const struct {
     {"map", cmd_map, "comfort maps over speeds and design parameters (multi-core)"},
     {"weighting", cmd_weighting, "ISO 2631 / EN 12299 frequency weightings Wb, Wc, Wd, Wk"},
     {"comfort", cmd_comfort, "EN 12299 mean comfort and Sperling Wz of recorded accelerations"},
+    {"csd", cmd_csd, "cross-spectral density and coherence of two measured signals"},
+    {"tfestimate", cmd_tfestimate, "transfer-function estimates H1, H2 from a measured pair"},
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

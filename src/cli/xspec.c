@@ -1,0 +1,385 @@
+/* skytrain program — cross-spectra and system identification from measured
+ * signals: csd (cross-spectral density and coherence, scipy.signal.csd /
+ * coherence) and tfestimate (H1, H2 transfer-function estimates, MATLAB's
+ * tfestimate), optionally against the model's transfer function.
+ * docs/system-id.md explains them. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include "cli.h"
+
+/* ------------------------------------------------------------ shared part */
+
+/* The pair read from FILE, and its Welch estimates. */
+typedef struct xspec {
+    sky_profile_reader *prof;
+    int time;                   /* first column a time: f in Hz, else n in cycles/m */
+    size_t nf, nseg, rows;
+    double dx;                  /* step: s or m */
+    double *freq, *pxx, *pyy, *coh;
+    double complex *pxy;
+    const char *xunit, *yunit;  /* the columns' units after conversion ("" for none) */
+} xspec;
+
+static void xspec_free(xspec *s)
+{
+    sky_profile_close(s->prof);
+    free(s->freq);
+    free(s->pxx);
+    free(s->pyy);
+    free(s->coh);
+    free(s->pxy);
+}
+
+/* The signal column called name (without regard to case), or a message
+ * naming the header line and the columns there are. */
+static int find_column(const cli *c, const char *path, const sky_profile_reader *r, const char *opt,
+                       const char *name, size_t *col)
+{
+    size_t nc = sky_profile_reader_ncols(r);
+    for (size_t j = 0; j < nc; j++)
+        if (strcasecmp(sky_profile_reader_name(r, j), name) == 0) {
+            *col = j;
+            return 0;
+        }
+    char list[512] = "";
+    for (size_t j = 0, used = 0; j < nc && used < sizeof list - 8; j++)
+        used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", j ? ", " : "", sky_profile_reader_name(r, j));
+    return cli_error(c, EXIT_USAGE, "%s:%zu: %s: no column '%s' (signal columns: %s)", path,
+                     sky_profile_reader_header_line(r), opt, name, list);
+}
+
+/* Read the columns xname and yname of path (streamed: memory O(block +
+ * nperseg)) into one cross-spectral Welch estimate. */
+static int xspec_read(const cli *c, const welch_opts *w, const char *path, const char *xopt, const char *xname,
+                      const char *yopt, const char *yname, xspec *s)
+{
+    enum { BLOCK = 65536 };
+    memset(s, 0, sizeof *s);
+    if (strcmp(path, "-") == 0) path = "/dev/stdin";
+    sky_welch_config cfg = w->cfg;
+    cfg.fs = 1.0;
+    if (!w->have_noverlap) cfg.noverlap = cfg.nperseg / 2;
+    char what[96];
+    snprintf(what, sizeof what, "a Welch segment of %zu points", cfg.nperseg);
+    /* the plan, two transforms and the pair's four sums: ~64 bytes a point each */
+    int rc = cli_check_memory(c, 64.0 * 6.0 * (double)cfg.nperseg, what);
+    if (rc) return rc;
+    sky_error e;
+    sky_error_clear(&e);
+    sky_welch_plan *plan = NULL;
+    sky_welch_pair *est = NULL;
+    double *buf = NULL, **col = NULL;
+    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_lib_error(c, &e);
+    if (sky_profile_open_series(path, &s->prof, &e)) {
+        sky_welch_plan_destroy(plan);
+        return cli_input_error(c, &e);
+    }
+    size_t ix, iy, nc = sky_profile_reader_ncols(s->prof);
+    if ((rc = find_column(c, path, s->prof, xopt, xname, &ix)) || (rc = find_column(c, path, s->prof, yopt, yname, &iy)))
+        goto out;
+    s->time = sky_profile_reader_axis(s->prof) == SKY_AXIS_TIME;
+    s->xunit = sky_profile_reader_unit(s->prof, ix);
+    s->yunit = sky_profile_reader_unit(s->prof, iy);
+    s->nf = sky_welch_nfreq(plan);
+    buf = malloc(nc * (size_t)BLOCK * sizeof *buf);
+    col = malloc(nc * sizeof *col);
+    s->freq = malloc(s->nf * sizeof *s->freq);
+    s->pxx = malloc(s->nf * sizeof *s->pxx);
+    s->pyy = malloc(s->nf * sizeof *s->pyy);
+    s->coh = malloc(s->nf * sizeof *s->coh);
+    s->pxy = malloc(s->nf * sizeof *s->pxy);
+    if (!buf || !col || !s->freq || !s->pxx || !s->pyy || !s->coh || !s->pxy) {
+        rc = cli_error(c, EXIT_RUNTIME, "out of memory");
+        goto out;
+    }
+    for (size_t j = 0; j < nc; j++) col[j] = buf + j * (size_t)BLOCK;
+    if (sky_welch_pair_create(plan, &est, &e)) { rc = cli_lib_error(c, &e); goto out; }
+    for (size_t got;;) {
+        if (sky_profile_next(s->prof, col, BLOCK, &got, &e)) { rc = cli_input_error(c, &e); goto out; }
+        if (got == 0) break;
+        if (sky_welch_pair_push(est, col[ix], col[iy], got, &e)) { rc = cli_lib_error(c, &e); goto out; }
+        s->rows += got;
+    }
+    if (s->rows < cfg.nperseg) {
+        rc = cli_error(c, EXIT_USAGE, "%s: %zu samples, fewer than one segment (--nperseg %zu)", path, s->rows,
+                       cfg.nperseg);
+        goto out;
+    }
+    sky_profile_reader_step(s->prof, NULL, &s->dx, NULL);
+    if (sky_welch_plan_set_fs(plan, 1.0 / s->dx, &e)) { rc = cli_lib_error(c, &e); goto out; }
+    sky_welch_freqs(plan, s->freq);
+    if (sky_welch_pair_result(est, s->pxx, s->pyy, s->pxy, &e)) { rc = cli_lib_error(c, &e); goto out; }
+    s->nseg = sky_welch_pair_segments(est);
+    sky_welch_coherence(s->pxx, s->pyy, s->pxy, s->nf, s->coh);
+out:
+    sky_welch_pair_destroy(est);
+    sky_welch_plan_destroy(plan);
+    free(buf);
+    free(col);
+    if (rc) {
+        xspec_free(s);
+        memset(s, 0, sizeof *s);
+    }
+    return rc;
+}
+
+/* The option loop shared by both commands: Welch options, --plot, the two
+ * column options (codes a, b into *an, *bn) and, for tfestimate, --model. */
+static int xspec_options(cli *c, int argc, char **argv, struct option *opts, welch_opts *w, int a, const char **an,
+                         int b, const char **bn, const char **model)
+{
+    int rc;
+    for (int opt; (opt = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1;) {
+        if (opt == OPT_PLOT) { c->plot = optarg; continue; }
+        if (opt == a) { *an = optarg; continue; }
+        if (opt == b) { *bn = optarg; continue; }
+        if (opt == OPT_XS_MODEL && model) { *model = optarg; continue; }
+        if ((rc = welch_option(c, opt, optarg, w)) >= 0) { if (rc) return rc; continue; }
+        if ((rc = cli_common(c, opt, optarg, argv)) >= 0) return rc;
+    }
+    return -1;
+}
+
+/* A column's unit for an axis label: the unit, or "unit of NAME" when the
+ * header gives none. */
+static void unit_or_name(char *buf, size_t size, const char *unit, const char *name)
+{
+    if (unit && *unit) snprintf(buf, size, "%s", unit);
+    else snprintf(buf, size, "unit of %s", name);
+}
+
+static double phase_deg(double complex h) { return atan2(cimag(h) + 0.0, creal(h) + 0.0) * 180.0 / PI; }
+
+/* -------------------------------------------------------------------- csd */
+
+static const char csd_help[] =
+    "Usage: skytrain csd FILE --x NAME --y NAME [Welch options] [-o FILE] [--plot FILE]\n"
+    "\n"
+    "Cross-spectral density and coherence of two signals measured together\n"
+    "(docs/system-id.md), equal to scipy.signal.csd and scipy.signal.coherence:\n"
+    "  Pxy(f) = c_k avg_segments conj(X) Y / (fs sum w^2)   (scipy's convention),\n"
+    "  coherence = |Pxy|^2 / (Pxx Pyy), 0..1 (1: y is x through a linear system).\n"
+    "FILE is CSV: a header, then the first column either a distance (m, or a unit:\n"
+    "'x [km]', 'x_mm', ...) or a time ('t_s', 'time [s]', 't' in s), uniformly\n"
+    "sampled, then signal columns of any unit ('left_mm', 'beta_rad', 'ay').\n"
+    "Columns are picked by name, without regard to case; FILE '-' is standard input.\n"
+    "\n"
+    "CSV out: n_cpm (spatial frequency, cycles/m; f_hz, Hz, when the first column is a\n"
+    "time), csd_re, csd_im (one-sided cross-spectral density, [x unit][y unit] per\n"
+    "cycle/m or per Hz; a length column is in m, so left/right profiles give\n"
+    "m^2/(cycle/m)), coherence (magnitude-squared, dimensionless, 0..1).\n"
+    "With --average median, Re and Im are medians taken separately, as scipy does, and\n"
+    "the coherence is formed from the median estimates.\n"
+    "\n"
+    "  --x NAME           the first signal (the conjugated one)\n"
+    "  --y NAME           the second signal\n"
+    WELCH_HELP
+    "  -o FILE            write the CSV there (atomically)     [standard output]\n"
+    "  --plot FILE        |Pxy| and coherence over frequency: .png .svg .pdf\n"
+    "\n"
+    "Left/right coherence of a profile tells whether the 'two independent rails'\n"
+    "assumption behind G_D = 2 G_v holds (coherence near 0).\n"
+    "\n"
+    "Example:  skytrain csd profile.csv --x left --y right --nperseg 1024 -o lr.csv\n\n";
+
+int cmd_csd(int argc, char **argv)
+{
+    cli c;
+    struct option opts[64];
+    const struct option own[] = {WELCH_OPTIONS, {"plot", required_argument, NULL, OPT_PLOT},
+                                 {"x", required_argument, NULL, OPT_XS_X}, {"y", required_argument, NULL, OPT_XS_Y},
+                                 {0, 0, 0, 0}};
+    cli_init(&c, "csd", csd_help, own, opts);
+    welch_opts w = {0};
+    w.cfg = sky_welch_default();
+    const char *xn = NULL, *yn = NULL;
+    int rc = xspec_options(&c, argc, argv, opts, &w, OPT_XS_X, &xn, OPT_XS_Y, &yn, NULL);
+    if (rc >= 0) return rc;
+    if (optind >= argc) return cli_error(&c, EXIT_USAGE, "needs a FILE.csv (see skytrain csd --help)");
+    const char *path = argv[optind++];
+    if ((rc = cli_finish(&c, argc, argv))) return rc;
+    if (!xn || !yn) return cli_error(&c, EXIT_USAGE, "needs --x NAME and --y NAME (the two signal columns)");
+    if (c.plot && (rc = cli_check_plot_path(&c, c.plot))) return rc;
+    xspec s;
+    if ((rc = xspec_read(&c, &w, path, "--x", xn, "--y", yn, &s))) return rc;
+    sky_atomic_file *f;
+    if (!(rc = cli_open_output(&c, &f))) {
+        FILE *o = sky_atomic_stream(f);
+        fprintf(o, "%s,csd_re,csd_im,coherence\n", s.time ? "f_hz" : "n_cpm");
+        for (size_t k = 0; k < s.nf; k++) {
+            double row[4] = {s.freq[k], creal(s.pxy[k]) + 0.0, cimag(s.pxy[k]) + 0.0, s.coh[k]};
+            for (int i = 0; i < 4; i++) { if (i) fputc(',', o); cli_csv_num(o, row[i]); }
+            fputc('\n', o);
+        }
+        rc = cli_commit_output(&c, f);
+    }
+    if (!rc && c.plot) {
+        double *mag = malloc(s.nf * sizeof *mag);
+        if (!mag) {
+            rc = cli_error(&c, EXIT_RUNTIME, "out of memory");
+        } else {
+            for (size_t k = 0; k < s.nf; k++) mag[k] = cabs(s.pxy[k]);
+            char xl[64], yl[200], title[160], ux[72], uy[72];
+            unit_or_name(ux, sizeof ux, s.xunit, xn);
+            unit_or_name(uy, sizeof uy, s.yunit, yn);
+            snprintf(xl, sizeof xl, "%s", s.time ? "frequency f [Hz]" : "spatial frequency n [cycles/m]");
+            snprintf(yl, sizeof yl, "|Pxy| [%s·%s/%s]", ux, uy, s.time ? "Hz" : "(cycle/m)");
+            snprintf(title, sizeof title, "Cross-spectral density of %s and %s (%zu segments)", xn, yn, s.nseg);
+            sky_plot_series sm = {s.freq + 1, mag + 1, s.nf - 1, NULL}, sc = {s.freq + 1, s.coh + 1, s.nf - 1, NULL};
+            sky_plot_panel pan[2] = {
+                {xl, yl, title, 1, 1, NAN, NAN, NAN, NAN, &sm, 1, 0, 0},
+                {xl, "coherence [-]", NULL, 1, 0, NAN, NAN, 0, 1, &sc, 1, 0, 0},
+            };
+            rc = cli_plot(&c, c.plot, pan, 2);
+            free(mag);
+        }
+    }
+    xspec_free(&s);
+    return rc;
+}
+
+/* ------------------------------------------------------------- tfestimate */
+
+static const char tfestimate_help[] =
+    "Usage: skytrain tfestimate FILE --input NAME --output NAME [Welch options]\n"
+    "                           [--model IN:OUT] [-o FILE] [--plot FILE] [model options]\n"
+    "\n"
+    "Transfer-function estimates from a measured input/output pair (docs/system-id.md),\n"
+    "as MATLAB's tfestimate, from Welch cross-spectra (skytrain csd):\n"
+    "  H1 = Pxy / Pxx   (x = input, y = output; unbiased by noise on the output),\n"
+    "  H2 = Pyy / Pyx   (Pyx = conj(Pxy); unbiased by noise on the input),\n"
+    "H2/H1 = 1/coherence, so the two agree where the coherence is near 1.\n"
+    "FILE is CSV as for skytrain csd: the first column a time (t_s, Hz out) or a\n"
+    "distance (m, cycles/m out), then signal columns picked by name (any case).\n"
+    "\n"
+    "CSV out: f_hz (Hz; n_cpm, cycles/m, for a distance column), h1_re, h1_im, h1_mag\n"
+    "([output unit]/[input unit]), h1_phase_deg (deg, -180..180), h2_re, h2_im (same\n"
+    "unit as H1), coherence (dimensionless, 0..1); with --model also model_re,\n"
+    "model_im: the model's H(j 2 pi f) in the same unit.\n"
+    "\n"
+    "  --input NAME       the input signal column (x)\n"
+    "  --output NAME      the output signal column (y)\n"
+    "  --model IN:OUT     add the model's transfer function, IN beta (rad) or y (m),\n"
+    "                     OUT acc (m/s^2), phi (rad) or yc (m), as skytrain freqresp;\n"
+    "                     over a distance axis at f = v n with v = --speed (km/h)\n"
+    WELCH_HELP
+    "  -o FILE            write the CSV there (atomically)     [standard output]\n"
+    "  --plot FILE        Bode diagram of H1 (and the model): .png .svg .pdf\n"
+    "\n"
+    "Example:  skytrain track --length 2000 --dx 0.25 -o p.csv\n"
+    "          skytrain simulate --track p.csv -o sim.csv\n"
+    "          skytrain tfestimate sim.csv --input beta --output ay --model beta:acc \\\n"
+    "                  --nperseg 4096 --plot bode.png\n\n";
+
+int cmd_tfestimate(int argc, char **argv)
+{
+    cli c;
+    struct option opts[64];
+    const struct option own[] = {WELCH_OPTIONS, {"plot", required_argument, NULL, OPT_PLOT},
+                                 {"input", required_argument, NULL, OPT_XS_INPUT},
+                                 {"model", required_argument, NULL, OPT_XS_MODEL}, {0, 0, 0, 0}};
+    cli_init(&c, "tfestimate", tfestimate_help, own, opts);
+    /* Here --output names the output column (as in freqresp, --output names a
+     * response); the output file is -o FILE only. */
+    for (int i = 0; opts[i].name; i++)
+        if (strcmp(opts[i].name, "output") == 0) opts[i].val = OPT_XS_OUTPUT;
+    welch_opts w = {0};
+    w.cfg = sky_welch_default();
+    const char *in_name = NULL, *out_name = NULL, *model = NULL;
+    int rc = xspec_options(&c, argc, argv, opts, &w, OPT_XS_INPUT, &in_name, OPT_XS_OUTPUT, &out_name, &model);
+    if (rc >= 0) return rc;
+    if (optind >= argc) return cli_error(&c, EXIT_USAGE, "needs a FILE.csv (see skytrain tfestimate --help)");
+    const char *path = argv[optind++];
+    if ((rc = cli_finish(&c, argc, argv))) return rc;
+    if (!in_name || !out_name)
+        return cli_error(&c, EXIT_USAGE, "needs --input NAME and --output NAME (the two signal columns)");
+    sky_response r;
+    sky_derived d;
+    if (model) {
+        char in_s[16] = "", out_s[16] = "";
+        const char *colon = strchr(model, ':');
+        size_t li = colon ? (size_t)(colon - model) : 0;
+        int in = -1, out = -1;
+        if (colon && li < sizeof in_s && strlen(colon + 1) < sizeof out_s) {
+            memcpy(in_s, model, li);
+            strcpy(out_s, colon + 1);
+            in = sky_input_parse(in_s);
+            out = sky_output_parse(out_s);
+        }
+        if (in < 0 || out < 0)
+            return cli_error(&c, EXIT_USAGE, "--model must be IN:OUT with IN beta or y and OUT acc, phi or yc (got '%s')",
+                             model);
+        sky_error e;
+        if (sky_derive(&c.p, &d, &e) || sky_response_init(&r, &d, (sky_input)in, (sky_output)out, &e))
+            return cli_lib_error(&c, &e);
+    }
+    if (c.plot && (rc = cli_check_plot_path(&c, c.plot))) return rc;
+    xspec s;
+    if ((rc = xspec_read(&c, &w, path, "--input", in_name, "--output", out_name, &s))) return rc;
+    size_t nf = s.nf;
+    double complex *h1 = malloc(nf * sizeof *h1), *h2 = malloc(nf * sizeof *h2), *hm = malloc(nf * sizeof *hm);
+    double *fz = malloc(nf * sizeof *fz);
+    if (!h1 || !h2 || !hm || !fz) { rc = cli_error(&c, EXIT_RUNTIME, "out of memory"); goto out; }
+    sky_tfestimate(s.pxx, s.pyy, s.pxy, nf, h1, h2);
+    /* the model's frequency: f itself over time, f = v n over distance */
+    for (size_t k = 0; k < nf; k++) fz[k] = s.time ? s.freq[k] : c.p.speed * s.freq[k];
+    for (size_t k = 0; k < nf; k++) hm[k] = model ? sky_response_eval(&r, 2.0 * PI * fz[k]) : 0.0;
+    sky_atomic_file *f;
+    if ((rc = cli_open_output(&c, &f))) goto out;
+    FILE *o = sky_atomic_stream(f);
+    fprintf(o, "%s,h1_re,h1_im,h1_mag,h1_phase_deg,h2_re,h2_im,coherence%s\n", s.time ? "f_hz" : "n_cpm",
+            model ? ",model_re,model_im" : "");
+    for (size_t k = 0; k < nf; k++) {
+        double row[10] = {s.freq[k],      creal(h1[k]) + 0.0, cimag(h1[k]) + 0.0, cabs(h1[k]),
+                          phase_deg(h1[k]), creal(h2[k]) + 0.0, cimag(h2[k]) + 0.0, s.coh[k],
+                          creal(hm[k]) + 0.0, cimag(hm[k]) + 0.0};
+        for (int i = 0; i < (model ? 10 : 8); i++) { if (i) fputc(',', o); cli_csv_num(o, row[i]); }
+        fputc('\n', o);
+    }
+    if ((rc = cli_commit_output(&c, f))) goto out;
+    if (c.plot) {
+        size_t n = nf - 1;   /* without the DC bin (log axis) */
+        double *buf = malloc(4 * n * sizeof *buf);
+        if (!buf) { rc = cli_error(&c, EXIT_RUNTIME, "out of memory"); goto out; }
+        double *m1 = buf, *p1 = buf + n, *mm = buf + 2 * n, *pm = buf + 3 * n;
+        for (size_t k = 0; k < n; k++) {
+            m1[k] = cabs(h1[k + 1]);
+            p1[k] = phase_deg(h1[k + 1]);
+            mm[k] = cabs(hm[k + 1]);
+            pm[k] = phase_deg(hm[k + 1]);
+        }
+        /* break the phase lines where the principal value wraps through ±180° */
+        for (size_t k = n; k-- > 1;) {
+            if (fabs(p1[k] - p1[k - 1]) > 180.0) p1[k - 1] = NAN;
+            if (fabs(pm[k] - pm[k - 1]) > 180.0) pm[k - 1] = NAN;
+        }
+        char yl[200], title[200], ux[72], uy[72];
+        unit_or_name(ux, sizeof ux, s.xunit, in_name);
+        unit_or_name(uy, sizeof uy, s.yunit, out_name);
+        snprintf(yl, sizeof yl, "|H| [%s/%s]", uy, ux);
+        snprintf(title, sizeof title, "Transfer function %s → %s: H1 from %zu segments%s", in_name, out_name, s.nseg,
+                 model ? " and the model" : "");
+        const double *fx = (s.time || model) ? fz + 1 : s.freq + 1;
+        const char *xl = (s.time || model) ? "frequency f [Hz]" : "spatial frequency n [cycles/m]";
+        char ml[64];
+        snprintf(ml, sizeof ml, "model %s", model ? model : "");
+        sky_plot_series sm[2] = {{fx, m1, n, "H1 estimate"}, {fx, mm, n, ml}};
+        sky_plot_series sp[2] = {{fx, p1, n, "H1 estimate"}, {fx, pm, n, ml}};
+        sky_plot_panel pan[2] = {
+            {xl, yl, title, 1, 1, NAN, NAN, NAN, NAN, sm, model ? 2 : 1, 0, 0},
+            {xl, "phase [deg]", NULL, 1, 0, NAN, NAN, -180, 180, sp, model ? 2 : 1, 0, 90},
+        };
+        rc = cli_plot(&c, c.plot, pan, 2);
+        free(buf);
+    }
+out:
+    free(h1);
+    free(h2);
+    free(hm);
+    free(fz);
+    xspec_free(&s);
+    return rc;
+}

@@ -1,0 +1,339 @@
+/* skytrain csd and tfestimate end to end: columns and units, against scipy
+ * (tests/data/csd_ref.txt, tests/oracle/gen_csd.py) and against a system
+ * with a known transfer function; bad input (one line, exit 2, no output
+ * left behind); the simulation's own output fed back. */
+#include "testutil.h"
+#include <complex.h>
+#include <sys/stat.h>
+
+static char dir[] = "/tmp/skytrain-xspec-XXXXXX";
+
+static int setup(void **state)
+{
+    (void)state;
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    return system(cmd);
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* Values of a "signal NAME LEN v..." line of a reference file. */
+static double *ref_signal(const tu_table *t, const char *name, size_t *n)
+{
+    char key[80];
+    snprintf(key, sizeof key, "signal %s ", name);
+    for (size_t i = 0; i < t->nlines; i++)
+        if (strncmp(t->line[i], key, strlen(key)) == 0) {
+            char *p = t->line[i] + strlen(key), *end;
+            *n = strtoul(p, &end, 10);
+            double *v = malloc(*n * sizeof *v);
+            for (size_t k = 0; k < *n; k++) v[k] = strtod(end, &end);
+            return v;
+        }
+    fail_msg("signal %s not in reference data", name);
+    return NULL;
+}
+
+/* The 9 × nfreq values of the case line that starts with "case NAME ". */
+static double *ref_case(const tu_table *t, const char *name, size_t nf)
+{
+    char key[200];
+    snprintf(key, sizeof key, "case %s ", name);
+    for (size_t i = 0; i < t->nlines; i++)
+        if (strncmp(t->line[i], key, strlen(key)) == 0) {
+            char *p = t->line[i];
+            for (int f = 0; f < 14; f++) p = strchr(p, ' ') + 1;   /* 'case' + 13 fields (1 piece) */
+            double *v = malloc(9 * nf * sizeof *v);
+            for (size_t k = 0; k < 9 * nf; k++) v[k] = strtod(p, &p);
+            return v;
+        }
+    fail_msg("case %s not in reference data", name);
+    return NULL;
+}
+
+/* csd and tfestimate against scipy on the oracle's x / fir pair written as a
+ * time series (t_s = k s: fs = 1 Hz) and as a distance series (x_m = 0.5 k:
+ * fs = 2 samples/m, densities halved, frequencies doubled).  The CSV prints
+ * 12 significant digits: 5e-12 relative per number; tolerances as in
+ * test_welch (RTOL 1e-10 against √(Pxx Pyy) per bin plus 1e-10 of its peak),
+ * which the printing stays far inside. */
+static void against_scipy(void **state)
+{
+    (void)state;
+    tu_table t = tu_load("csd_ref.txt");
+    size_t n, n2;
+    double *x = ref_signal(&t, "x", &n), *y = ref_signal(&t, "fir", &n2);
+    assert_int_equal(n, n2);
+    const size_t nf = 129;
+    double *v = ref_case(&t, "x_fir_hann_constant_mean_256_128_p1", nf);
+    for (int axis = 0; axis < 2; axis++) {
+        char path[512], args[1024];
+        snprintf(path, sizeof path, "%s/pair%d.csv", dir, axis);
+        FILE *f = fopen(path, "w");
+        fprintf(f, axis ? "x [m],x,FIR\n" : "t_s,x,FIR\n");
+        for (size_t k = 0; k < n; k++) fprintf(f, "%.17g,%.17g,%.17g\n", axis ? 0.5 * (double)k : (double)k, x[k], y[k]);
+        fclose(f);
+        double fs = axis ? 2.0 : 1.0;
+        snprintf(args, sizeof args, "csd %s --x X --y fir", path);
+        char *out = tu_run_ok(args);
+        const char *hdr = axis ? "n_cpm,csd_re,csd_im,coherence\n" : "f_hz,csd_re,csd_im,coherence\n";
+        assert_memory_equal(out, hdr, strlen(hdr));
+        double peak = 0;
+        for (size_t k = 0; k < nf; k++) peak = fmax(peak, sqrt(v[k] * v[nf + k]) / fs);
+        for (size_t k = 0; k < nf; k++) {
+            double g = sqrt(v[k] * v[nf + k]) / fs, tol = 1e-10 * g + 1e-10 * peak;
+            assert_close(tu_csv_field(out, (int)k, 0), (double)k * fs / 256.0, 1e-15, 0);
+            assert_close(tu_csv_field(out, (int)k, 1), v[2 * nf + k] / fs, 0, tol);
+            assert_close(tu_csv_field(out, (int)k, 2), v[3 * nf + k] / fs, 0, tol);
+            /* coherence: dimensionless, the same on either axis */
+            assert_close(tu_csv_field(out, (int)k, 3), v[4 * nf + k], 1e-10, 4e-10 * sqrt(v[4 * nf + k]));
+        }
+        free(out);
+        snprintf(args, sizeof args, "tfestimate %s --input x --output fir", path);
+        out = tu_run_ok(args);
+        hdr = axis ? "n_cpm,h1_re,h1_im,h1_mag,h1_phase_deg,h2_re,h2_im,coherence\n"
+                   : "f_hz,h1_re,h1_im,h1_mag,h1_phase_deg,h2_re,h2_im,coherence\n";
+        assert_memory_equal(out, hdr, strlen(hdr));
+        for (size_t k = 1; k < nf; k++) {
+            double complex h1 = CMPLX(v[5 * nf + k], v[6 * nf + k]), h2 = CMPLX(v[7 * nf + k], v[8 * nf + k]);
+            double r = sqrt(v[nf + k] / v[k]), coh = v[4 * nf + k];
+            double t1 = 1e-10 * (cabs(h1) + r), t2 = 1e-10 * (cabs(h2) + r) / coh;
+            assert_close(tu_csv_field(out, (int)k, 1), creal(h1), 0, t1);
+            assert_close(tu_csv_field(out, (int)k, 2), cimag(h1), 0, t1);
+            assert_close(tu_csv_field(out, (int)k, 3), cabs(h1), 0, t1);
+            /* phase in degrees: δφ ≤ |δH|/|H| rad */
+            assert_close(tu_csv_field(out, (int)k, 4), carg(h1) * 180.0 / M_PI, 0, t1 / cabs(h1) * 180.0 / M_PI + 1e-9);
+            assert_close(tu_csv_field(out, (int)k, 5), creal(h2), 0, t2);
+            assert_close(tu_csv_field(out, (int)k, 6), cimag(h2), 0, t2);
+            assert_close(tu_csv_field(out, (int)k, 7), coh, 1e-10, 4e-10 * sqrt(coh));
+        }
+        free(out);
+    }
+    free(v);
+    free(x);
+    free(y);
+    tu_table_free(&t);
+}
+
+/* The model of docs/model.md in closed form, written here from the paper's
+ * formulas (not the library's): ω0² = m g l_c / J_B, J_B = J_C + m l_c²,
+ * κ = ω0²/g, H_ϕβ(s) = (2Dω0 s − κ b s²)/(s² + 2Dω0 s + ω0²),
+ * H_aβ(s) = s² (b + l_c H_ϕβ(s)). */
+static double complex h_acc_beta(double f)
+{
+    const double m = 5000, Jc = 10000, lc = 2, b = 0.6, D = 0.2, g = 9.81;
+    double Jb = Jc + m * lc * lc, w0sq = m * g * lc / Jb, w0 = sqrt(w0sq), kappa = w0sq / g;
+    double complex s = 2.0 * M_PI * f * I;
+    double complex hphi = (2 * D * w0 * s - kappa * b * s * s) / (s * s + 2 * D * w0 * s + w0sq);
+    return s * s * (b + lc * hphi);
+}
+
+/* A known system: β(t) a sum of sines at bins 1..K of a 1024-sample period
+ * (dt = 0.01 s), ay the exact steady-state response Σ A_k |H| sin(ω t + φ_k
+ * + ∠H).  With a boxcar window, no detrend and whole periods per segment,
+ * Y = H X exactly in every bin, so H1 = H2 = H and the coherence is 1, to
+ * the rounding of the FFTs and the 17-digit input (≲ 1e-13 relative to
+ * max|H|; bound 1e-9 of max|H| covers the 12-digit CSV output too). */
+static void known_system(void **state)
+{
+    (void)state;
+    const size_t N = 1024, periods = 8, K = 150;
+    const double dt = 0.01;
+    char path[512], args[1400];
+    snprintf(path, sizeof path, "%s/sys.csv", dir);
+    double A[151], ph[151];
+    uint64_t z = 12345;
+    for (size_t k = 1; k <= K; k++) {
+        z = z * 6364136223846793005ULL + 1442695040888963407ULL;
+        A[k] = 1e-3 * (0.5 + (double)(z >> 11) * 0x1.0p-53);
+        z = z * 6364136223846793005ULL + 1442695040888963407ULL;
+        ph[k] = 2 * M_PI * (double)(z >> 11) * 0x1.0p-53;
+    }
+    FILE *f = fopen(path, "w");
+    fprintf(f, "time [s],beta_rad,ay\n");
+    for (size_t i = 0; i < N * periods; i++) {
+        double t = (double)i * dt, b = 0, a = 0;
+        for (size_t k = 1; k <= K; k++) {
+            double fk = (double)k / ((double)N * dt), arg = 2 * M_PI * (double)((i * k) % N) / (double)N + ph[k];
+            double complex H = h_acc_beta(fk);
+            b += A[k] * sin(arg);
+            a += A[k] * cabs(H) * sin(arg + carg(H));
+        }
+        fprintf(f, "%.17g,%.17g,%.17g\n", t, b, a);
+    }
+    fclose(f);
+    snprintf(args, sizeof args,
+             "tfestimate %s --input beta --output AY --window boxcar --detrend none --nperseg 1024 --noverlap 0 "
+             "--model beta:acc --mass 5000 --inertia 10000 --lc 2 --b 0.6 --damping 0.2 --gravity 9.81 "
+             "--plot %s/bode.png",
+             path, dir);
+    char *out = tu_run_ok(args);
+    const char *hdr = "f_hz,h1_re,h1_im,h1_mag,h1_phase_deg,h2_re,h2_im,coherence,model_re,model_im\n";
+    assert_memory_equal(out, hdr, strlen(hdr));
+    double hmax = cabs(h_acc_beta((double)K / ((double)N * dt)));
+    for (size_t k = 1; k <= K; k++) {
+        double fk = (double)k / ((double)N * dt);
+        double complex H = h_acc_beta(fk);
+        assert_close(tu_csv_field(out, (int)k, 0), fk, 1e-12, 0);
+        assert_close(tu_csv_field(out, (int)k, 1), creal(H), 0, 1e-9 * hmax);
+        assert_close(tu_csv_field(out, (int)k, 2), cimag(H), 0, 1e-9 * hmax);
+        assert_close(tu_csv_field(out, (int)k, 5), creal(H), 0, 1e-9 * hmax);
+        assert_close(tu_csv_field(out, (int)k, 6), cimag(H), 0, 1e-9 * hmax);
+        assert_close(tu_csv_field(out, (int)k, 7), 1.0, 1e-9, 0);
+        /* the model columns: the library's H against the closed form (12 digits printed) */
+        assert_close(tu_csv_field(out, (int)k, 8), creal(H), 0, 1e-11 * cabs(H));
+        assert_close(tu_csv_field(out, (int)k, 9), cimag(H), 0, 1e-11 * cabs(H));
+    }
+    free(out);
+    char png[600];
+    snprintf(png, sizeof png, "%s/bode.png", dir);
+    assert_true(exists(png));
+}
+
+/* Bad input: one line naming what is wrong and where, exit 2, no output. */
+static void bad_input(void **state)
+{
+    (void)state;
+    char good[512], bad[512], shortf[512], outp[512], args[2048];
+    snprintf(good, sizeof good, "%s/good.csv", dir);
+    snprintf(bad, sizeof bad, "%s/bad.csv", dir);
+    snprintf(shortf, sizeof shortf, "%s/short.csv", dir);
+    snprintf(outp, sizeof outp, "%s/out.csv", dir);
+    FILE *f = fopen(good, "w"), *g = fopen(bad, "w"), *h = fopen(shortf, "w");
+    fprintf(f, "t_s,in,out\n");
+    fprintf(g, "t_s,in,out\n");
+    fprintf(h, "t_s,in,out\n");
+    for (int i = 0; i < 600; i++) {
+        fprintf(f, "%g,%g,%g\n", 0.01 * i, sin(0.1 * i), cos(0.1 * i));
+        if (i == 400) fprintf(g, "%g,%g,oops\n", 0.01 * i, sin(0.1 * i));
+        else fprintf(g, "%g,%g,%g\n", 0.01 * i, sin(0.1 * i), cos(0.1 * i));
+        if (i < 100) fprintf(h, "%g,%g,%g\n", 0.01 * i, sin(0.1 * i), cos(0.1 * i));
+    }
+    fclose(f);
+    fclose(g);
+    fclose(h);
+    struct { const char *fmt; const char *msg; } cases[] = {
+        {"csd %s --x in --y nope -o %s", "skytrain: csd: %s:1: --y: no column 'nope' (signal columns: in, out)\n"},
+        {"tfestimate %s --input nope --output out -o %s",
+         "skytrain: tfestimate: %s:1: --input: no column 'nope' (signal columns: in, out)\n"},
+        {"csd %s --x in -o %s", "skytrain: csd: needs --x NAME and --y NAME (the two signal columns)\n"},
+        {"tfestimate %s --input in -o %s",
+         "skytrain: tfestimate: needs --input NAME and --output NAME (the two signal columns)\n"},
+        {"tfestimate %s --input in --output out --model beta -o %s",
+         "skytrain: tfestimate: --model must be IN:OUT with IN beta or y and OUT acc, phi or yc (got 'beta')\n"},
+        {"tfestimate %s --input in --output out --model beta:speed -o %s",
+         "skytrain: tfestimate: --model must be IN:OUT with IN beta or y and OUT acc, phi or yc (got 'beta:speed')\n"},
+        {"csd %s --x in --y out --nperseg 1024 -o %s",
+         "skytrain: csd: %s: 600 samples, fewer than one segment (--nperseg 1024)\n"},
+        {"csd %s --x in --y out --window hanning -o %s",
+         "skytrain: csd: --window must be hann, hamming, blackman or boxcar (got 'hanning')\n"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        snprintf(args, sizeof args, cases[i].fmt, good, outp);
+        char want[1024], *out = NULL, *err = NULL;
+        snprintf(want, sizeof want, cases[i].msg, good);
+        int st = tu_run(args, &out, &err);
+        if (st != 2) fail_msg("%s: exit %d, want 2 (%s)", args, st, err);
+        if (strcmp(err, want) != 0) fail_msg("%s:\n got  %s want %s", args, err, want);
+        assert_false(exists(outp));
+        free(out);
+        free(err);
+    }
+    /* a figure name the plotter cannot write: refused before anything is read or written */
+    snprintf(args, sizeof args, "tfestimate %s --input in --output out -o %s --plot %s/f.gif", good, outp, dir);
+    tu_run_fails(args, 2, "the name must end in .png, .svg or .pdf");
+    assert_false(exists(outp));
+    /* a bad number on line 402 (header is line 1), a short file, a missing file */
+    snprintf(args, sizeof args, "csd %s --x in --y out -o %s", bad, outp);
+    char want[1024];
+    snprintf(want, sizeof want, "%s:402", bad);
+    tu_run_fails(args, 2, want);
+    assert_false(exists(outp));
+    snprintf(args, sizeof args, "tfestimate %s --input in --output out -o %s", shortf, outp);
+    snprintf(want, sizeof want, "%s: 100 samples, fewer than one segment (--nperseg 256)", shortf);
+    tu_run_fails(args, 2, want);
+    assert_false(exists(outp));
+    snprintf(args, sizeof args, "csd %s/none.csv --x in --y out -o %s", dir, outp);
+    tu_run_fails(args, 2, "none.csv");
+    assert_false(exists(outp));
+    /* the good file works, and --help teaches the columns and their units */
+    snprintf(args, sizeof args, "csd %s --x in --y out -o %s", good, outp);
+    free(tu_run_ok(args));
+    assert_true(exists(outp));
+    char *help = tu_run_ok("csd --help");
+    assert_non_null(strstr(help, "n_cpm (spatial frequency, cycles/m; f_hz, Hz"));
+    assert_non_null(strstr(help, "coherence (magnitude-squared, dimensionless, 0..1)"));
+    free(help);
+    help = tu_run_ok("tfestimate --help");
+    assert_non_null(strstr(help, "H1 = Pxy / Pxx"));
+    assert_non_null(strstr(help, "f = v n with v = --speed (km/h)"));
+    free(help);
+}
+
+/* The simulation's own output fed back: a cross-level profile from
+ * `skytrain track`, `simulate --track`, then tfestimate beta -> ay with the
+ * model beta:acc.  Issue 10: within 1 % of the model wherever the coherence
+ * exceeds 0.99.  Needs the simulate --track CSV with y_c and band-limited
+ * derivatives (issue 10 item 4); skipped, saying so, when its CSV has no
+ * yc_m column yet. */
+static void simulation_round_trip(void **state)
+{
+    (void)state;
+    char prof[512], sim[512], args[2048];
+    snprintf(prof, sizeof prof, "%s/track.csv", dir);
+    snprintf(sim, sizeof sim, "%s/sim.csv", dir);
+    snprintf(args, sizeof args, "track --spectrum ore-low-crosslevel --length 4000 --dx 0.25 -o %s", prof);
+    free(tu_run_ok(args));
+    snprintf(args, sizeof args, "simulate --track %s -o %s", prof, sim);
+    free(tu_run_ok(args));
+    char *s = tu_read_file(sim, NULL);
+    int has_ay = strstr(s, ",ay") || strstr(s, "ay,");
+    int new_csv = strstr(s, "yc_m") && strncmp(s, "t_s,beta_rad", 12) == 0;
+    free(s);
+    assert_true(has_ay);
+    if (!new_csv) {
+        print_message("simulate --track CSV is not the issue-10 one yet (t_s,beta_rad,...): round trip skipped\n");
+        skip();
+    }
+    snprintf(args, sizeof args, "tfestimate %s --input beta --output ay --model beta:acc --nperseg 4096", sim);
+    char *out = tu_run_ok(args);
+    size_t rows = 0, used = 0;
+    double worst = 0, fworst = 0;
+    for (char *p = strchr(out, '\n'); p && p[1]; p = strchr(p + 1, '\n')) rows++;
+    for (size_t k = 1; k < rows; k++) {
+        double coh = tu_csv_field(out, (int)k, 7);
+        if (!(coh > 0.99)) continue;
+        double complex h = CMPLX(tu_csv_field(out, (int)k, 1), tu_csv_field(out, (int)k, 2));
+        double complex m = CMPLX(tu_csv_field(out, (int)k, 8), tu_csv_field(out, (int)k, 9));
+        double e = cabs(h - m) / cabs(m);
+        if (e > worst) { worst = e; fworst = tu_csv_field(out, (int)k, 0); }
+        used++;
+    }
+    print_message("round trip: %zu bins with coherence > 0.99, worst |H1 - H|/|H| %.3g at %.3g Hz\n", used, worst,
+                  fworst);
+    assert_true(used > 100);
+    assert_true(worst <= 0.01);
+    free(out);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(against_scipy),
+        cmocka_unit_test(known_system),
+        cmocka_unit_test(bad_input),
+        cmocka_unit_test(simulation_round_trip),
+    };
+    return cmocka_run_group_tests_name("cli_xspec", tests, setup, teardown);
+}
