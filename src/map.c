@@ -352,6 +352,10 @@ typedef struct grid_ctx {
     const sky_map_plan *P;
     double v;                 /* speed */
     double La, Lb;
+    /* the spectrum's kinks (a table's rows or bin edges), increasing: no
+     * panel straddles one */
+    size_t nkink;
+    double *kink;
     /* poles of |H|² in n [cycles/m]: the segment R e^{jθ}, R in [Rlo, Rhi] */
     int have_seg;
     double Rlo, Rhi, cth, sth;
@@ -472,10 +476,13 @@ static void panel_rule(const grid_ctx *g, double a, double b, double *q, double 
     }
     for (int f = 0; f < g->nfun; f++) q[f] *= h;
     if (!end) return;
-    double e = 0;
-    probe_eval(g, a, tmp, mb);
+    /* the ends from inside, 1e-9 of the panel in: a bin table's G jumps at
+     * the edge itself, and that jump belongs to the next panel (the offset
+     * moves a smooth integrand by ~1e-9 relative, far below END_TOL) */
+    double e = 0, in = 1e-9 * (b - a);
+    probe_eval(g, a + in, tmp, mb);
     for (int f = 0; f < g->nfun; f++) if (fm[f] > 0) e = fmax(e, fabs(tmp[f] - el[f]) / fm[f]);
-    probe_eval(g, b, tmp, mb);
+    probe_eval(g, b - in, tmp, mb);
     for (int f = 0; f < g->nfun; f++) if (fm[f] > 0) e = fmax(e, fabs(tmp[f] - er[f]) / fm[f]);
     *end = isfinite(e) ? e : INFINITY;
 }
@@ -496,19 +503,22 @@ static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, con
     double *qa = q + g->nfun, *qb = qa + g->nfun, *tmp = qb + g->nfun;
     /* a priori */
     double n = P->nlo;
+    size_t ik = 0;   /* the next kink above n */
     while (n < P->nhi) {
         double h = panel_width(g, n), nn;
         if (n + h >= P->nhi) nn = P->nhi;
         else if (n + 2 * h > P->nhi) nn = 0.5 * (n + P->nhi);
         else nn = n + h;
         if (!(nn > n)) nn = P->nhi;
+        while (ik < g->nkink && !(g->kink[ik] > n)) ik++;
+        if (ik < g->nkink && g->kink[ik] < nn) nn = g->kink[ik];
         if (np == cap) {
             cap *= 2;
             panel *t = sky_realloc(pa, cap * sizeof *pa);
             if (!t) goto nomem;
             pa = t;
         }
-        if (np >= MAX_PANELS) goto noconv;
+        if (np >= MAX_PANELS + g->nkink) goto noconv;
         pa[np].a = n;
         pa[np].b = nn;
         np++;
@@ -556,7 +566,7 @@ static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, con
             double share = rtol / (double)np;
             size_t add = 0;
             for (size_t i = 0; i < np; i++) add += err_p[i] > share;
-            if (np + add > MAX_PANELS) { sky_free(T); goto noconv; }
+            if (np + add > MAX_PANELS + g->nkink) { sky_free(T); goto noconv; }
             panel *nw = sky_malloc((np + add) * sizeof *nw);
             if (!nw) { sky_free(T); goto nomem; }
             size_t k = 0;
@@ -692,6 +702,12 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
     g->P = P;
     g->La = P->in.axle_spacing;
     g->Lb = P->in.bogie_spacing;
+    g->nkink = sky_spectrum_kinks(P->in.spectrum, NULL, 0);
+    if (g->nkink) {
+        g->kink = sky_malloc(g->nkink * sizeof *g->kink);
+        if (!g->kink) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
+        sky_spectrum_kinks(P->in.spectrum, g->kink, g->nkink);
+    }
     gauss_legendre(NG, g->gl_x, g->gl_w);
     for (int k = 0; k < NG; k++) {
         double l = 1, r = 1;
@@ -835,7 +851,7 @@ out:
     if (pan) for (size_t s = 0; s < ns; s++) sky_free(pan[s]);
     sky_free(pan);
     sky_free(npan);
-    if (g) sky_free(g->up);
+    if (g) { sky_free(g->up); sky_free(g->kink); }
     sky_free(g);
     sky_free(mb);
     return rc;

@@ -1,4 +1,5 @@
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "internal.h"
 
@@ -125,6 +126,7 @@ static void gk21(const integrand *f, panel *p)
     }
 }
 
+/* Bisections beyond the initial panels (one per breakpoint interval). */
 enum { MAX_PANELS = 40000 };
 
 /* Globally adaptive: bisect the panel with the largest error relative to its
@@ -132,7 +134,8 @@ enum { MAX_PANELS = 40000 };
 static int integrate(const integrand *f, const double *brk, size_t nbrk, double rtol, double total[NOUT],
                      sky_error *err)
 {
-    panel *P = sky_malloc(MAX_PANELS * sizeof *P);
+    const size_t max_panels = nbrk + MAX_PANELS;
+    panel *P = sky_malloc(max_panels * sizeof *P);
     if (!P) return sky_fail(err, SKY_ENOMEM, "out of memory for the quadrature");
     size_t np = 0;
     for (size_t i = 0; i + 1 < nbrk; i++) {
@@ -156,9 +159,9 @@ static int integrate(const integrand *f, const double *brk, size_t nbrk, double 
             memcpy(total, tv, sizeof tv);
             break;
         }
-        if (np == MAX_PANELS) {
-            rc = sky_fail(err, SKY_ENOCONV, "quadrature did not reach %.0e relative in %d panels", rtol,
-                          MAX_PANELS);
+        if (np == max_panels) {
+            rc = sky_fail(err, SKY_ENOCONV, "quadrature did not reach %.0e relative in %zu panels", rtol,
+                          max_panels);
             break;
         }
         size_t worst = 0;
@@ -183,6 +186,12 @@ static int integrate(const integrand *f, const double *brk, size_t nbrk, double 
     }
     sky_free(P);
     return rc;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
 }
 
 static int check_spacings(double La, double Lb, sky_error *err)
@@ -282,9 +291,12 @@ int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, s
         f.precise = p->damping > 0 && p->damping < LIGHT_DAMPING;
         f.k = 2 * PI * p->speed;
         f.omega0 = d.omega0;
-        /* breakpoints: 8 per decade, and the resonance with its half-power points */
-        double brk[256];
-        size_t nb = 0;
+        /* breakpoints: 8 per decade, the resonance with its half-power
+         * points, and the spectrum's kinks (a table's rows or bin edges), so
+         * that every panel integrates a smooth function */
+        size_t nk = sky_spectrum_kinks(in->spectrum, NULL, 0), nb = 0;
+        double *brk = sky_malloc((256 + nk) * sizeof *brk);
+        if (!brk) return sky_fail(err, SKY_ENOMEM, "out of memory for the quadrature");
         brk[nb++] = nlo;
         double step = pow(10.0, 1.0 / 8);
         for (double x = nlo * step; x < nhi && nb < 200; x *= step) brk[nb++] = x;
@@ -301,13 +313,15 @@ int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, s
                     if (x > nlo && x < nhi) brk[nb++] = x;
                 }
         }
+        double *kink = brk + 256;   /* kept only where inside the band */
+        sky_spectrum_kinks(in->spectrum, kink, nk);
+        for (size_t k = 0; k < nk; k++)
+            if (kink[k] > nlo && kink[k] < nhi) brk[nb++] = kink[k];
         brk[nb++] = nhi;
-        /* sort (insertion; nb is small) */
-        for (size_t i = 1; i < nb; i++)
-            for (size_t j = i; j > 0 && brk[j] < brk[j - 1]; j--) {
-                double t = brk[j]; brk[j] = brk[j - 1]; brk[j - 1] = t;
-            }
-        if ((rc = integrate(&f, brk, nb, 1e-12, var, err))) return rc;
+        qsort(brk, nb, sizeof *brk, cmp_double);
+        rc = integrate(&f, brk, nb, 1e-12, var, err);
+        sky_free(brk);
+        if (rc) return rc;
     }
     if (in->periodic != SKY_PERIODIC_NONE)
         add_line(&d, f.r, f.w, in->axle_spacing, in->bogie_spacing, p, var);

@@ -103,6 +103,8 @@ struct sky_spectrum {
     double band_lo, band_hi; /* default band [cycles/m]                       */
     size_t m;                /* table rows (0 for analytic spectra)           */
     double *n, *G, *slope;   /* table in cycles/m, m²/(cycle/m); m−1 slopes   */
+    int bins;                /* a table of bins (SKY_TABLE_BINS): G[k] on     */
+    double edge0, dn;        /* [edge0 + k dn, edge0 + (k+1) dn); no slopes   */
 };
 
 /* ------------------------------------------------------------ evaluation */
@@ -142,9 +144,20 @@ static double analytic(const sky_spectrum *s, double n)
     return s->factor * S;
 }
 
+/* A table of bins: piecewise constant, G[k] on [edge0 + k dn, edge0 + (k+1) dn),
+ * the last bin closed at its upper edge. */
+static double bins_eval(const sky_spectrum *s, double n)
+{
+    if (!(n >= s->edge0 && n <= s->edge0 + (double)s->m * s->dn)) return NAN;   /* the domain, as reported */
+    double u = (n - s->edge0) / s->dn;
+    size_t k = u > 0 ? (size_t)u : 0;
+    return s->G[k < s->m ? k : s->m - 1];
+}
+
 static double table_eval(const sky_spectrum *s, double n)
 {
     size_t m = s->m;
+    if (s->bins) return bins_eval(s, n);
     if (!(n >= s->n[0] && n <= s->n[m - 1])) return NAN;
     if (n == s->n[m - 1]) return s->G[m - 1];
     size_t lo = 0, hi = m - 1;          /* n[lo] <= n < n[hi] */
@@ -188,10 +201,48 @@ void sky_spectrum_band(const sky_spectrum *s, double *nmin, double *nmax)
 void sky_spectrum_domain(const sky_spectrum *s, double *nmin, double *nmax)
 {
     double lo = NAN, hi = NAN;
-    if (s && s->m) { lo = s->n[0]; hi = s->n[s->m - 1]; }
+    if (s && s->bins) { lo = s->edge0; hi = s->edge0 + (double)s->m * s->dn; }
+    else if (s && s->m) { lo = s->n[0]; hi = s->n[s->m - 1]; }
     else if (s) { lo = 0.0; hi = INFINITY; }
     if (nmin) *nmin = lo;
     if (nmax) *nmax = hi;
+}
+
+sky_table_rule sky_spectrum_rule(const sky_spectrum *s)
+{
+    if (!s || !s->m) return SKY_TABLE_AUTO;
+    return s->bins ? SKY_TABLE_BINS : SKY_TABLE_LOGLOG;
+}
+
+size_t sky_spectrum_bins(const sky_spectrum *s, double *edge0, double *width)
+{
+    int b = s && s->bins;
+    if (edge0) *edge0 = b ? s->edge0 : NAN;
+    if (width) *width = b ? s->dn : NAN;
+    return b ? s->m : 0;
+}
+
+size_t sky_spectrum_kinks(const sky_spectrum *s, double *out, size_t cap)
+{
+    if (!s || !s->m) return 0;
+    size_t count = s->bins ? s->m + 1 : s->m;
+    for (size_t k = 0; out && k < count && k < cap; k++)
+        out[k] = s->bins ? s->edge0 + (double)k * s->dn : s->n[k];
+    return count;
+}
+
+static const char *const rule_names[] = {"auto", "loglog", "bins"};
+
+const char *sky_table_rule_name(sky_table_rule r)
+{
+    return (unsigned)r < 3 ? rule_names[r] : "unknown";
+}
+
+int sky_table_rule_parse(const char *str)
+{
+    for (int i = 0; str && i < 3; i++)
+        if (strcmp(str, rule_names[i]) == 0) return i;
+    return -1;
 }
 
 void sky_spectrum_destroy(sky_spectrum *s)
@@ -763,6 +814,158 @@ int sky_spectrum_load(const char *path, sky_spectrum **out, sky_error *err)
     return SKY_OK;
 }
 
+/* ------------------------------------------------- tables: log-log or bins */
+/* Rows off a uniform step by more than this fraction of it are not bins
+ * (print rounding of n in a CSV is far below it). */
+#define BIN_RTOL 1e-6
+/* The fewest rows the automatic rule takes for an estimate's bins. */
+#define AUTO_MIN_BINS 8
+
+/* Is row k (k >= 2) on the uniform step of the rows before it: within
+ * BIN_RTOL of the step n[1] − n[0] of n[0] + k (n[1] − n[0]), plus 1e-11 k of
+ * the step for that step's own print rounding carried k times?  (A rule of
+ * the first two rows, so that a row is judged by what precedes it.) */
+static int on_step(const double *n, size_t k, double x)
+{
+    double d = n[1] - n[0];
+    return fabs(x - (n[0] + (double)k * d)) <= d * (BIN_RTOL + 1e-11 * (double)k);
+}
+
+/* Is n[0..m) uniform?  The mean step (n[m−1] − n[0])/(m − 1) into *dn. */
+static int uniform_rows(const double *n, size_t m, double *dn)
+{
+    *dn = (n[m - 1] - n[0]) / (double)(m - 1);
+    for (size_t k = 2; k < m; k++)
+        if (!on_step(n, k, n[k])) return 0;
+    return 1;
+}
+
+/* A row of a CSV or array table as read, before the next is: n > 0,
+ * increasing, the PSD >= 0 (zeros are legal bins; the automatic rule, which
+ * decides on the whole table, refuses them at the end if it picks log-log)
+ * or, for an explicit log-log rule, > 0 at once; and what the conversion
+ * n = x/ndiv, G = gscale·y can break.  So with a fixed rule the first bad
+ * row is reported whatever follows it. */
+static int table_row_check(parser *P, size_t line, double x, double y, sky_table_rule rule, double ndiv,
+                           double gscale)
+{
+    if (rule == SKY_TABLE_LOGLOG) {
+        int rc = check_row(P, line, P->n, P->m, x, y, "n");
+        if (!rc)
+            rc = check_converted(P, line, P->m > 0, P->m ? P->n[P->m - 1] : 0, P->m ? P->S[P->m - 1] : 0, x, y,
+                                 ndiv, gscale);
+        return rc;
+    }
+    if (!(x > 0.0)) return perr(P, line, SKY_EPARSE, "n must be > 0 (got %g)", x);
+    if (!(y >= 0.0)) return perr(P, line, SKY_EPARSE, "PSD must be >= 0 (got %g)", y);
+    if (P->m && !(x > P->n[P->m - 1]))
+        return perr(P, line, SKY_EPARSE, "n not strictly increasing (%.15g after %.15g)", x, P->n[P->m - 1]);
+    double n = x / ndiv, G = y * gscale;
+    if (!(n > 0)) return perr(P, line, SKY_EPARSE, "n %g is too small: %g cycle/m after conversion", x, n);
+    if (!isfinite(G))
+        return perr(P, line, SKY_EPARSE,
+                    "PSD %g is beyond the range of a double after conversion to m^2/(cycle/m) (%g)", y, G);
+    if (P->m && !(n > P->n[P->m - 1] / ndiv))
+        return perr(P, line, SKY_EPARSE,
+                    "n %.17g gives the same %.17g cycle/m as the previous row after conversion", x, n);
+    if (rule == SKY_TABLE_BINS && P->m == 1 && !(P->n[0] - 0.5 * (x - P->n[0]) > 0))
+        return perr(P, line, SKY_EPARSE,
+                    "the first bin, centred at n = %.15g with the step %.15g to this row, reaches below n = 0",
+                    P->n[0], x - P->n[0]);
+    if (rule == SKY_TABLE_BINS && P->m >= 2 && !on_step(P->n, P->m, x))
+        return perr(P, line, SKY_EPARSE,
+                    "n %.15g is off the uniform step %.15g of the bins (expected %.15g): bins need uniformly "
+                    "spaced n; use the loglog rule for a table",
+                    x, P->n[1] - P->n[0], P->n[0] + (double)P->m * (P->n[1] - P->n[0]));
+    return SKY_OK;
+}
+
+/* The automatic rule: bins when the table is an estimate's bins — at least
+ * AUTO_MIN_BINS rows, uniform, starting at a whole multiple of the step (a
+ * Welch or FFT estimate, its DC bin dropped) — else log-log. */
+static sky_table_rule auto_rule(const double *n, size_t m)
+{
+    double dn, r;
+    if (m < AUTO_MIN_BINS || !uniform_rows(n, m, &dn)) return SKY_TABLE_LOGLOG;
+    r = n[0] / dn;
+    return r >= 1 - BIN_RTOL && fabs(r - nearbyint(r)) <= BIN_RTOL * fmax(1.0, r) ? SKY_TABLE_BINS
+                                                                                    : SKY_TABLE_LOGLOG;
+}
+
+/* The rows read into P (m >= 2, checked by table_row_check) into the table of
+ * s under the rule, converted by n = x/ndiv [cycles/m], G = gscale·y. */
+static int table_finish(parser *P, sky_spectrum *s, sky_table_rule rule, sky_quantity quantity, double ndiv,
+                        double gscale)
+{
+    s->family = F_TABLE;
+    s->quantity = quantity;
+    s->factor = gscale;
+    if (rule == SKY_TABLE_AUTO) rule = auto_rule(P->n, P->m);
+    if (rule == SKY_TABLE_LOGLOG) {
+        for (size_t i = 0; i < P->m; i++)
+            if (!(P->S[i] > 0))
+                return perr(P, P->row_line[i], SKY_EPARSE, "PSD must be > 0 for log-log interpolation (got %g)",
+                            P->S[i]);
+        int rc = table_convert(P, s, ndiv, gscale);
+        if (rc) return rc;
+        s->band_lo = s->n[0];
+        s->band_hi = s->n[s->m - 1];
+        return SKY_OK;
+    }
+    for (size_t i = 0; i < P->m; i++) {   /* checked row by row as read */
+        P->n[i] /= ndiv;
+        P->S[i] *= gscale;
+    }
+    double dn;
+    uniform_rows(P->n, P->m, &dn);   /* checked row by row as read */
+    s->bins = 1;
+    s->dn = dn;
+    s->edge0 = P->n[0] - 0.5 * dn;
+    s->m = P->m;
+    s->n = P->n;
+    s->G = P->S;
+    P->n = P->S = NULL;
+    s->band_lo = s->edge0;
+    s->band_hi = s->edge0 + (double)s->m * dn;
+    return SKY_OK;
+}
+
+int sky_spectrum_from_table(const char *name, const double *n, const double *G, size_t count,
+                            sky_quantity quantity, sky_table_rule rule, sky_spectrum **out, sky_error *err)
+{
+    if (!out) return sky_fail(err, SKY_EINVAL, "NULL output pointer");
+    *out = NULL;
+    if (!n || !G) return sky_fail(err, SKY_EINVAL, "NULL table arrays");
+    if ((unsigned)quantity >= NQUANTITY) return sky_fail(err, SKY_EINVAL, "unknown quantity %d", (int)quantity);
+    if ((unsigned)rule > SKY_TABLE_BINS) return sky_fail(err, SKY_EINVAL, "unknown table rule %d", (int)rule);
+    if (!name || !*name) name = "table";
+    parser P = {0};
+    P.path = name;   /* messages "NAME:ROW: …", rows counted from 1 */
+    P.err = err;
+    sky_spectrum *s = sky_calloc(1, sizeof *s);
+    int rc = s ? SKY_OK : sky_fail(err, SKY_ENOMEM, "out of memory for table '%s'", name);
+    size_t k0 = count && n[0] == 0.0;   /* the DC bin of an estimate */
+    for (size_t k = k0; !rc && k < count; k++) {
+        if (!isfinite(n[k]) || !isfinite(G[k]))
+            rc = perr(&P, k + 1, SKY_EPARSE, "%s is not finite", isfinite(n[k]) ? "the PSD" : "n");
+        else if (!(rc = table_row_check(&P, k + 1, n[k], G[k], rule, 1.0, 1.0)) && push_row(&P, n[k], G[k], k + 1))
+            rc = sky_fail(err, SKY_ENOMEM, "out of memory for table '%s'", name);
+    }
+    if (!rc && P.m < 2) rc = sky_fail(err, SKY_EINVAL, "%s: a table needs at least 2 rows above n = 0 (has %zu)", name, P.m);
+    if (!rc) rc = table_finish(&P, s, rule, quantity, 1.0, 1.0);
+    if (!rc) {
+        size_t sl = strlen(name) + 32;
+        s->name = sky_strdup(name);
+        s->source = sky_malloc(sl);
+        if (!s->name || !s->source) rc = sky_fail(err, SKY_ENOMEM, "out of memory for table '%s'", name);
+        else snprintf(s->source, sl, "table %s (%s)", name, s->bins ? "bins" : "log-log");
+    }
+    parser_free(&P);
+    if (rc) { sky_spectrum_destroy(s); return rc; }
+    *out = s;
+    return SKY_OK;
+}
+
 /* ------------------------------------------------------------------- CSV */
 /* Does the column name carry the unit token tok ("mm", "cm"): tok not
  * inside a word (psd_mm2, G [mm^2/(cycle/m)], but not "summer")? */
@@ -790,7 +993,14 @@ static int field_number(const char *f, double *v)
 int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity,
                           sky_spectrum **out, sky_error *err)
 {
+    return sky_spectrum_load_table(path, column, quantity, SKY_TABLE_AUTO, out, err);
+}
+
+int sky_spectrum_load_table(const char *path, size_t column, sky_quantity quantity, sky_table_rule rule,
+                            sky_spectrum **out, sky_error *err)
+{
     if (!out) return sky_fail(err, SKY_EINVAL, "NULL output pointer");
+    if ((unsigned)rule > SKY_TABLE_BINS) return sky_fail(err, SKY_EINVAL, "unknown table rule %d", (int)rule);
     *out = NULL;
     if (!path) return sky_fail(err, SKY_EINVAL, "NULL CSV file name");
     if ((unsigned)quantity >= NQUANTITY)
@@ -860,11 +1070,7 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
             break;
         }
         if (P.m == 0 && x == 0.0) continue; /* the DC bin of a Welch estimate (skytrain psd) */
-        if ((rc = check_row(&P, r.lineno, P.n, P.m, x, y, "n"))) break;
-        /* the conversion's checks here too, so that an error names the first bad row */
-        if ((rc = check_converted(&P, r.lineno, P.m > 0, P.m ? P.n[P.m - 1] : 0, P.m ? P.S[P.m - 1] : 0, x, y,
-                                  ndiv, gscale)))
-            break;
+        if ((rc = table_row_check(&P, r.lineno, x, y, rule, ndiv, gscale))) break;
         if (push_row(&P, x, y, r.lineno)) rc = perr(&P, r.lineno, SKY_ENOMEM, "out of memory");
     }
     if (!rc && len == -2) rc = sky_csv_read_error(&r, P.err);
@@ -874,15 +1080,7 @@ int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity
         rc = perr(&P, r.lineno ? r.lineno : 1, SKY_EPARSE, "%s",
                   r.lineno ? "no header row (only blank or comment lines)" : "empty file");
     if (!rc && P.m < 2) rc = perr(&P, r.lineno, SKY_EPARSE, "table needs at least 2 rows (has %zu)", P.m);
-    if (!rc) {
-        s->family = F_TABLE;
-        s->quantity = quantity;
-        s->factor = gscale;
-        if (!(rc = table_convert(&P, s, ndiv, gscale))) {
-            s->band_lo = s->n[0];
-            s->band_hi = s->n[s->m - 1];
-        }
-    }
+    if (!rc) rc = table_finish(&P, s, rule, quantity, ndiv, gscale);
     if (!rc) {
         /* name: the file's base name without extension (":COLUMN" when several) */
         const char *base = strrchr(path, '/');

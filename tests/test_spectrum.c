@@ -579,7 +579,7 @@ static void csv_errors(void **state)
     expect_reject_csv("# c\nn_cpm\n0.1\n", 0, P, 2, "no PSD column");
     expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.1,1e-5\n", 0, P, 3, "not strictly increasing");
     expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.05,1e-5\n", 0, P, 3, "not strictly increasing");
-    expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.2,-1e-5\n", 0, P, 3, "PSD must be > 0");
+    expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.2,-1e-5\n", 0, P, 3, "PSD must be >= 0");
     expect_reject_csv("n_cpm,G\n0.1,1e-4\n0.2,0\n", 0, P, 3, "PSD must be > 0");
     expect_reject_csv("n_cpm,G\n-0.1,1e-4\n0.2,1e-5\n", 0, P, 2, "n must be > 0");
     /* a leading n = 0 row (the DC bin of `skytrain psd`) is skipped, not an error */

@@ -41,14 +41,52 @@ int sky_spectrum_load(const char *path, sky_spectrum **out, sky_error *err);
  * n_radpm (rad/m) and whose second names the PSD column, one-sided, in
  * m²/(cycle/m) resp. m²/(rad/m), or in mm² (cm²) units when the header
  * field carries "mm" ("cm") as a unit, not inside a word ("psd_mm2",
- * "G [mm^2/(cycle/m)]"; "summer" is no unit); then rows of two positive numbers with n strictly
+ * "G [mm^2/(cycle/m)]"; "summer" is no unit); then rows of two numbers (n > 0, PSD > 0; >= 0 for bins) with n strictly
  * increasing (a first row with n = 0, the DC bin of a Welch estimate, is
  * skipped) (further columns are ignored unless `column` > 0 selects one:
  * column 1 is the first PSD column).  `quantity` is the quantity the
- * caller declares.  The table interpolates log-log and refuses to
- * extrapolate. */
+ * caller declares.  The rule between rows is chosen automatically (see
+ * sky_table_rule below: bins for an estimate, log-log otherwise); a table
+ * refuses to extrapolate. */
 int sky_spectrum_load_csv(const char *path, size_t column, sky_quantity quantity,
                           sky_spectrum **out, sky_error *err);
+
+/* How a table is read between its rows (docs/spectra.md, "Tables: two rules").
+ *   SKY_TABLE_LOGLOG: a published table of a few points per decade: straight
+ *     lines in log G over log n between the rows; PSD > 0.
+ *   SKY_TABLE_BINS: an estimate (Welch, FFT): row k is the density averaged
+ *     over its bin [n_k − Δn/2, n_k + Δn/2] of the uniform step Δn, so
+ *     G is piecewise constant and ∫ G |H|² is Σ_k G_k ∫_bin |H|² — a spectral
+ *     line's power, wherever the window spread it, is kept.  n uniform to
+ *     1e-6 of Δn; PSD >= 0; the domain is the bins' extent.
+ *   SKY_TABLE_AUTO: bins when the table has at least 8 rows, uniform, from a
+ *     whole multiple of its step (what `skytrain psd`, scipy.signal.welch and
+ *     MATLAB pwelch write), log-log otherwise. */
+typedef enum sky_table_rule { SKY_TABLE_AUTO = 0, SKY_TABLE_LOGLOG = 1, SKY_TABLE_BINS = 2 } sky_table_rule;
+/* "auto", "loglog", "bins"; parse: -1 if unknown. */
+const char *sky_table_rule_name(sky_table_rule r);
+int sky_table_rule_parse(const char *s);
+/* sky_spectrum_load_csv with a rule (load_csv is SKY_TABLE_AUTO). */
+int sky_spectrum_load_table(const char *path, size_t column, sky_quantity quantity, sky_table_rule rule,
+                            sky_spectrum **out, sky_error *err);
+/* A table from arrays n[count] [cycles/m], G[count] [m²/(cycle/m)], one-sided
+ * (a first row at n = 0, an estimate's DC bin, is dropped): no file round
+ * trip.  The arrays are copied.  Errors as for CSV tables, "NAME:ROW: what". */
+int sky_spectrum_from_table(const char *name, const double *n, const double *G, size_t count,
+                            sky_quantity quantity, sky_table_rule rule, sky_spectrum **out, sky_error *err);
+/* The rule of a table (SKY_TABLE_LOGLOG or SKY_TABLE_BINS); SKY_TABLE_AUTO for
+ * an analytic spectrum. */
+sky_table_rule sky_spectrum_rule(const sky_spectrum *s);
+/* A table of bins: the number of bins, the lower edge of the first and the
+ * width Δn [cycles/m] (bin k is [edge0 + kΔn, edge0 + (k+1)Δn]); 0 (and NaN)
+ * for anything else. */
+size_t sky_spectrum_bins(const sky_spectrum *s, double *edge0, double *width);
+/* Where G(n) is not smooth, increasing: a log-log table's rows, a bin
+ * table's edges (edge0 + kΔn, computed so); none for an analytic spectrum.
+ * Writes up to cap of them into out (may be NULL) and returns how many there
+ * are.  Quadratures break their panels there, so that each panel integrates
+ * a smooth function (sky_rms_eval, the comfort map's grid). */
+size_t sky_spectrum_kinks(const sky_spectrum *s, double *out, size_t cap);
 
 /* Find NAME in the directories dirs[0..ndirs) (as dirs[i]/NAME.spec), first
  * match wins; SKY_EIO naming NAME and the directories searched if none has it. */
@@ -67,7 +105,7 @@ sky_quantity sky_spectrum_quantity(const sky_spectrum *s);
 /* The default band in cycles/m (from the file's wavelength band). */
 void sky_spectrum_band(const sky_spectrum *s, double *nmin, double *nmax);
 /* Where the spectrum is defined: (0, ∞) for analytic ones, the table's first
- * and last n for tables. */
+ * and last n for log-log tables, the outer bin edges for bins. */
 void sky_spectrum_domain(const sky_spectrum *s, double *nmin, double *nmax);
 
 /* G(n) [m²/(cycle/m)], one-sided.  NaN outside the domain (a table does not

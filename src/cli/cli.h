@@ -128,12 +128,14 @@ enum { OPT_XS_X = OPT_FIRST_OWN + 160, OPT_XS_Y, OPT_XS_INPUT, OPT_XS_OUTPUT, OP
 enum {
     OPT_SPECTRUM = OPT_FIRST_OWN + 60, OPT_PSD, OPT_PROFILE, OPT_BAND, OPT_PERIODIC, OPT_PERIODIC_ONLY,
     OPT_SPEEDS, OPT_AXLE, OPT_BOGIE, OPT_QUANTITY, OPT_NMIN, OPT_NMAX, OPT_POINTS2, OPT_NPERSEG,
-    OPT_NOVERLAP, OPT_WINDOW, OPT_DETREND, OPT_AVERAGE, OPT_LENGTH, OPT_DX, OPT_SEED, OPT_WEIGHTING
+    OPT_NOVERLAP, OPT_WINDOW, OPT_DETREND, OPT_AVERAGE, OPT_LENGTH, OPT_DX, OPT_SEED, OPT_WEIGHTING,
+    OPT_PSD_RULE
 };
 
 typedef struct welch_opts {
     sky_welch_config cfg;
     int have_noverlap;
+    int have_nperseg;   /* --nperseg given (else rms/map choose it from the record) */
 } welch_opts;
 
 #define WELCH_OPTIONS                                                                   \
@@ -157,8 +159,23 @@ typedef struct cli_excitation {
     double nmin, nmax;                       /* --band, cycles/m (NaN: the source's)  */
     double La, Lb;                           /* --axle-spacing, --bogie-spacing [m]   */
     int periodic, quantity, weighting, weighting_given;
+    int rule;                                /* --psd-rule: sky_table_rule            */
     welch_opts welch;                        /* for --profile                         */
+    /* set by cli_excitation_load from --profile: */
+    double prof_dx;                          /* the profile's step [m]                */
+    size_t prof_nperseg, prof_rows;          /* segment used; rows counted (0: pipe)  */
 } cli_excitation;
+
+/* rms/map --profile without --nperseg: the longest power of two (256 to 2^20)
+ * whose length the record holds PROFILE_SEGMENT_SHARE times over (with the
+ * 3/4 overlap of --profile, at least 4·16 − 3 = 61 segments averaged);
+ * PROFILE_NPERSEG_PIPE for a pipe (rows unknown, 0).  The coverage check
+ * wants the cabin resonance PROFILE_RES_BINS bins above n = 0. */
+enum { PROFILE_SEGMENT_SHARE = 16, PROFILE_NPERSEG_PIPE = 1024, PROFILE_RES_BINS = 8 };
+size_t cli_default_nperseg(size_t rows);
+/* After cli_excitation_load from a profile: warn (stderr) at the speeds of sr
+ * where the Welch bins do not resolve the cabin resonance of p. */
+void cli_check_coverage(const cli *c, const cli_excitation *x, const sky_params *p, const sky_range *sr);
 
 #define EXCITATION_OPTIONS                                                              \
     {"spectrum", required_argument, NULL, OPT_SPECTRUM},                                \
@@ -171,6 +188,7 @@ typedef struct cli_excitation {
     {"bogie-spacing", required_argument, NULL, OPT_BOGIE},                              \
     {"quantity", required_argument, NULL, OPT_QUANTITY},                                \
     {"weighting", required_argument, NULL, OPT_WEIGHTING},                              \
+    {"psd-rule", required_argument, NULL, OPT_PSD_RULE},                                \
     WELCH_OPTIONS
 
 void cli_excitation_init(cli_excitation *x);
@@ -178,12 +196,13 @@ void cli_excitation_init(cli_excitation *x);
 int cli_excitation_option(const cli *c, int opt, const char *arg, cli_excitation *x);
 /* Load the spectrum (by name, .spec, .csv, --psd or from --profile) and fill
  * the track input; 0 or an exit status.  The caller destroys *s. */
-int cli_excitation_load(const cli *c, const cli_excitation *x, sky_spectrum **s, sky_track_input *in);
+int cli_excitation_load(const cli *c, cli_excitation *x, sky_spectrum **s, sky_track_input *in);
 /* --speeds FROM:TO:STEP in km/h; 0 or an exit status. */
 int cli_speeds(const cli *c, const char *arg, sky_range *sr);
 int welch_option(const cli *c, int opt, const char *arg, welch_opts *w);
 size_t cli_spectra_dirs(const char **dirs);
-int cli_find_spectrum(const cli *c, const char *name, int quantity, sky_spectrum **s);
+/* A spectrum by name, .spec path, or .csv table (read with the table rule). */
+int cli_find_spectrum(const cli *c, const char *name, int quantity, int rule, sky_spectrum **s);
 int cli_simulate_track(cli *c, const char *path, double La, double Lb);
 
 #endif

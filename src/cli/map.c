@@ -154,6 +154,7 @@ int cmd_map(int argc, char **argv)
     double *keep = NULL;
     sky_atomic_file *f = NULL;
     if ((rc = cli_excitation_load(&c, &x, &s, &spec.input))) goto out;
+    cli_check_coverage(&c, &x, &c.p, &sr);
     spec.outputs = SKY_MAP_COMFORT | (x.weighting_given ? SKY_MAP_ACC_W : 0);
     if (sky_map_plan_create(&spec, &plan, &e)) { rc = cli_lib_error(&c, &e); goto out; }
     size_t total = sky_map_plan_size(plan), shape[1 + SKY_MAP_MAX_AXES];

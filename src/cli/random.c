@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <sys/stat.h>
 #include "cli.h"
 
 
@@ -38,14 +39,14 @@ size_t cli_spectra_dirs(const char **dirs)
 
 /* A spectrum by name (searched in the spectra directories), by path (.spec), or
  * a tabulated PSD as CSV (.csv) holding the given quantity. */
-int cli_find_spectrum(const cli *c, const char *name, int quantity, sky_spectrum **s)
+int cli_find_spectrum(const cli *c, const char *name, int quantity, int rule, sky_spectrum **s)
 {
     sky_error e;
     sky_error_clear(&e);
     int rc;
     size_t len = strlen(name);
     if (len > 4 && strcmp(name + len - 4, ".csv") == 0) {
-        rc = sky_spectrum_load_csv(name, 0, (sky_quantity)quantity, s, &e);
+        rc = sky_spectrum_load_table(name, 0, (sky_quantity)quantity, (sky_table_rule)rule, s, &e);
     } else if (strchr(name, '/') || (len > 5 && strcmp(name + len - 5, ".spec") == 0)) {
         rc = sky_spectrum_load(name, s, &e);
     } else {
@@ -89,7 +90,9 @@ int welch_option(const cli *c, int opt, const char *arg, welch_opts *w)
 {
     int v;
     switch (opt) {
-    case OPT_NPERSEG: return cli_count(c, "--nperseg", arg, (size_t)1 << 30, &w->cfg.nperseg);
+    case OPT_NPERSEG:
+        w->have_nperseg = 1;
+        return cli_count(c, "--nperseg", arg, (size_t)1 << 30, &w->cfg.nperseg);
     case OPT_NOVERLAP: {
         sky_error e;
         if (strcmp(arg, "0") == 0) { w->cfg.noverlap = 0; w->have_noverlap = 1; return 0; }
@@ -321,7 +324,7 @@ int cmd_spectrum(int argc, char **argv)
     const char *name = argv[optind++];
     if ((rc = cli_finish(&c, argc, argv))) return rc;
     sky_spectrum *s;
-    if ((rc = cli_find_spectrum(&c, name, SKY_Q_CROSSLEVEL, &s))) return rc;
+    if ((rc = cli_find_spectrum(&c, name, SKY_Q_CROSSLEVEL, SKY_TABLE_AUTO, &s))) return rc;
     double lo, hi;
     sky_spectrum_band(s, &lo, &hi);
     if (isnan(nmin)) nmin = lo;
@@ -388,7 +391,7 @@ int cmd_psd(int argc, char **argv)
     struct option opts[64];
     const struct option own[] = {WELCH_OPTIONS, {"plot", required_argument, NULL, OPT_PLOT}, {0, 0, 0, 0}};
     cli_init(&c, "psd", psd_help, own, opts);
-    welch_opts w = {sky_welch_default(), 0};
+    welch_opts w = {sky_welch_default(), 0, 0};
     int rc;
     for (int opt; (opt = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1;) {
         if (opt == OPT_PLOT) { c.plot = optarg; continue; }
@@ -503,6 +506,10 @@ int cli_excitation_option(const cli *c, int opt, const char *arg, cli_excitation
         if ((x->quantity = sky_quantity_parse(arg)) < 0)
             return cli_error(c, EXIT_USAGE, "--quantity must be crosslevel or vertical (got '%s')", arg);
         return 0;
+    case OPT_PSD_RULE:
+        if ((x->rule = sky_table_rule_parse(arg)) < 0)
+            return cli_error(c, EXIT_USAGE, "--psd-rule must be auto, bins or loglog (got '%s')", arg);
+        return 0;
     case OPT_WEIGHTING:
         if ((x->weighting = sky_weighting_parse(arg)) < 0)
             return cli_error(c, EXIT_USAGE, "--weighting must be wb, wc, wd, wk or none (got '%s')", arg);
@@ -512,32 +519,67 @@ int cli_excitation_option(const cli *c, int opt, const char *arg, cli_excitation
     return welch_option(c, opt, arg, &x->welch);
 }
 
-/* A measured profile as a tabulated cross-level spectrum: Δz (the crosslevel
+/* Rows of a regular file, for the default segment length (lines with a
+ * newline, less the header: an upper bound on the samples); 0 for a pipe or
+ * an unreadable file, which then take the fixed default. */
+static size_t count_rows(const char *path)
+{
+    FILE *f = strcmp(path, "-") == 0 ? NULL : fopen(path, "rb");
+    if (!f) return 0;
+    struct stat st;
+    if (fstat(fileno(f), &st) || !S_ISREG(st.st_mode)) { fclose(f); return 0; }
+    static char buf[1 << 16];
+    size_t lines = 0, got;
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0)
+        for (const char *p = buf, *end = buf + got; (p = memchr(p, '\n', (size_t)(end - p))); p++) lines++;
+    fclose(f);
+    return lines > 0 ? lines - 1 : 0;
+}
+
+size_t cli_default_nperseg(size_t rows)
+{
+    if (rows == 0) return PROFILE_NPERSEG_PIPE;
+    size_t cap = rows / PROFILE_SEGMENT_SHARE, n = 256;
+    while (n * 2 <= cap && n < ((size_t)1 << 20)) n *= 2;
+    return n;
+}
+
+/* A measured profile as a cross-level spectrum of bins: Δz (the crosslevel
  * column, or left − right), its Welch PSD (streamed, so of any length), the
- * positive bins above n = 0 as a table (log-log interpolation between bins,
- * no extrapolation), written to a temporary CSV and read back with
- * sky_spectrum_load_csv. */
-static int profile_spectrum(const cli *c, const cli_excitation *x, sky_spectrum **s)
+ * bins above n = 0 as a table (sky_spectrum_from_table, SKY_TABLE_BINS unless
+ * --psd-rule says otherwise).  Without --nperseg the segment comes from the
+ * record's length (cli_default_nperseg), without --noverlap the overlap is
+ * 3/4.  Sets x->prof_dx, prof_nperseg, prof_rows. */
+static int profile_spectrum(const cli *c, cli_excitation *x, sky_spectrum **s)
 {
     sky_profile_reader *prof;
     double *bn = NULL, **bg = NULL;
     size_t nb = 0, ns = 0;
-    int rc = welch_stream(c, &x->welch, x->proffile, 1, &prof, &bn, &bg, &ns, &nb);
+    welch_opts w = x->welch;
+    x->prof_rows = count_rows(x->proffile);
+    if (!w.have_nperseg) w.cfg.nperseg = cli_default_nperseg(x->prof_rows);
+    x->prof_nperseg = w.cfg.nperseg;
+    /* 3/4 overlap: the squared Hann windows then sum to a constant, so every
+     * stretch of the record weighs the same in the estimate (at 1/2 they
+     * ripple by a third, and the figures move by ~2 % on a 20 km record) */
+    if (!w.have_noverlap) { w.cfg.noverlap = 3 * w.cfg.nperseg / 4; w.have_noverlap = 1; }
+    int rc = welch_stream(c, &w, x->proffile, 1, &prof, &bn, &bg, &ns, &nb);
     if (rc) return rc;
-    char tmp[] = "/tmp/skytrain-psd-XXXXXX";
-    int fd = mkstemp(tmp);
-    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-    if (!f) { rc = cli_error(c, EXIT_RUNTIME, "cannot create a temporary file in /tmp"); goto out; }
-    fputs("n_cpm,psd\n", f);
-    for (size_t k = 1; k < nb; k++)
-        if (bg[0][k] > 0) fprintf(f, "%.17g,%.17g\n", bn[k], bg[0][k]);
-    fclose(f);
+    sky_profile_reader_step(prof, NULL, &x->prof_dx, NULL);
     sky_error e;
     sky_error_clear(&e);
-    if (sky_spectrum_load_csv(tmp, 0, SKY_Q_CROSSLEVEL, s, &e))
-        rc = cli_error(c, e.code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s: its Welch PSD: %s", x->proffile, e.msg);
-    unlink(tmp);
-out:
+    sky_table_rule rule = x->rule == SKY_TABLE_AUTO ? SKY_TABLE_BINS : (sky_table_rule)x->rule;
+    const char *base = strrchr(x->proffile, '/');
+    base = base ? base + 1 : x->proffile;
+    if (rule == SKY_TABLE_LOGLOG) {   /* log-log needs PSD > 0: the positive bins */
+        size_t m = 0;
+        for (size_t k = 0; k < nb; k++)
+            if (bg[0][k] > 0) { bn[m] = bn[k]; bg[0][m] = bg[0][k]; m++; }
+        nb = m;
+    }
+    if (sky_spectrum_from_table(base, bn, bg[0], nb, SKY_Q_CROSSLEVEL, rule, s, &e))
+        rc = cli_error(c, e.code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s: its Welch PSD: %s", x->proffile,
+                       e.msg);
     free(bn);
     free(bg[0]);
     free(bg);
@@ -545,7 +587,51 @@ out:
     return rc;
 }
 
-int cli_excitation_load(const cli *c, const cli_excitation *x, sky_spectrum **s, sky_track_input *in)
+/* Band coverage of an estimate from a profile of step dx with segment nseg:
+ * the cabin resonance n_r = f0/v at each speed must lie PROFILE_RES_BINS bins
+ * above the lowest bin and below the Nyquist n = 1/(2 dx); a warning (one
+ * line on stderr, with the numbers and the segment length that would fix
+ * it) for the speeds where it does not. */
+void cli_check_coverage(const cli *c, const cli_excitation *x, const sky_params *p, const sky_range *sr)
+{
+    double dx = x->prof_dx;
+    size_t nseg = x->prof_nperseg, rows = x->prof_rows;
+    if (!x->proffile) return;
+    sky_derived d;
+    if (sky_derive(p, &d, NULL) || !(dx > 0)) return;
+    double f0 = d.omega0 / (2 * PI), dn = 1.0 / ((double)nseg * dx), nyq = 0.5 / dx;
+    double vlo = INFINITY, vhi = 0, wlo = INFINITY, whi = 0;
+    for (size_t k = 0; k < sr->count; k++) {
+        double kmh = sky_range_value(sr, k), v = kmh / 3.6;
+        if (!(v > 0)) continue;
+        double nr = f0 / v;
+        if (nr < PROFILE_RES_BINS * dn) { vlo = fmin(vlo, kmh); vhi = fmax(vhi, kmh); }
+        if (nr > nyq) { wlo = fmin(wlo, kmh); whi = fmax(whi, kmh); }
+    }
+    if (vhi > 0) {
+        double need = PROFILE_RES_BINS * vhi / 3.6 / (f0 * dx);
+        size_t fix = 256;
+        while ((double)fix < need && fix < ((size_t)1 << 30)) fix *= 2;
+        double lmax = (double)nseg * dx / PROFILE_RES_BINS;
+        if (rows && fix > rows)
+            fprintf(stderr, "skytrain: %s: warning: at %g-%g km/h the cabin resonance (wavelength up to %.4g m) "
+                    "lies below %d bins of the %zu-sample Welch segment (%.4g m resolved well up to %.4g m); "
+                    "it needs --nperseg %zu, more than the record's %zu samples: the figures at these speeds "
+                    "are not reliable\n", c->cmd, vlo, vhi, vhi / 3.6 / f0, PROFILE_RES_BINS, nseg,
+                    (double)nseg * dx, lmax, fix, rows);
+        else
+            fprintf(stderr, "skytrain: %s: warning: at %g-%g km/h the cabin resonance (wavelength up to %.4g m) "
+                    "lies below %d bins of the %zu-sample Welch segment (%.4g m, wavelengths resolved well up "
+                    "to %.4g m): rms_y and rms_phi are too low there; use --nperseg %zu\n", c->cmd, vlo, vhi,
+                    vhi / 3.6 / f0, PROFILE_RES_BINS, nseg, (double)nseg * dx, lmax, fix);
+    }
+    if (whi > 0)
+        fprintf(stderr, "skytrain: %s: warning: at %g-%g km/h the cabin resonance (wavelength down to %.4g m) is "
+                "shorter than the profile resolves (Nyquist wavelength 2 dx = %.4g m)\n", c->cmd, wlo, whi,
+                wlo / 3.6 / f0, 2 * dx);
+}
+
+int cli_excitation_load(const cli *c, cli_excitation *x, sky_spectrum **s, sky_track_input *in)
 {
     *s = NULL;
     int nsrc = !!x->spec + !!x->psdfile + !!x->proffile, rc;
@@ -560,9 +646,9 @@ int cli_excitation_load(const cli *c, const cli_excitation *x, sky_spectrum **s,
     sky_error e;
     sky_error_clear(&e);
     if (x->spec) {
-        if ((rc = cli_find_spectrum(c, x->spec, x->quantity, s))) return rc;
+        if ((rc = cli_find_spectrum(c, x->spec, x->quantity, x->rule, s))) return rc;
     } else if (x->psdfile) {
-        if (sky_spectrum_load_csv(x->psdfile, 0, (sky_quantity)x->quantity, s, &e))
+        if (sky_spectrum_load_table(x->psdfile, 0, (sky_quantity)x->quantity, (sky_table_rule)x->rule, s, &e))
             return cli_input_error(c, &e);
     } else if (x->proffile) {
         if ((rc = profile_spectrum(c, x, s))) return rc;
@@ -615,6 +701,7 @@ int cmd_rms(int argc, char **argv)
     sky_spectrum *s = NULL;
     sky_track_input in;
     if ((rc = cli_excitation_load(&c, &x, &s, &in))) return rc;
+    cli_check_coverage(&c, &x, &c.p, &sr);
     enum { NCOL = 7 };
     double *res = malloc(sr.count * NCOL * sizeof *res);
     if (!res) { rc = cli_error(&c, EXIT_RUNTIME, "out of memory"); goto out; }
@@ -733,7 +820,7 @@ int cmd_track(int argc, char **argv)
     size_t N = (size_t)ceil(q - 1e-9);
     if (N % 2) N++;
     sky_spectrum *s;
-    if ((rc = cli_find_spectrum(&c, spec, quantity, &s))) return rc;
+    if ((rc = cli_find_spectrum(&c, spec, quantity, SKY_TABLE_AUTO, &s))) return rc;
     if (isnan(nmin)) sky_spectrum_band(s, &nmin, &nmax);
     sky_quantity qt = sky_spectrum_quantity(s);
     size_t ncols = qt == SKY_Q_VERTICAL ? 2 : 1;
