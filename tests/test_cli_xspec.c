@@ -281,48 +281,53 @@ static void bad_input(void **state)
     free(help);
 }
 
-/* The simulation's own output fed back: a cross-level profile from
- * `skytrain track`, `simulate --track`, then tfestimate beta -> ay with the
- * model beta:acc.  Issue 10: within 1 % of the model wherever the coherence
- * exceeds 0.99.  Needs the simulate --track CSV with y_c and band-limited
- * derivatives (issue 10 item 4); skipped, saying so, when its CSV has no
- * yc_m column yet. */
+/* The simulation's own output fed back (issue 10): a 20 km cross-level
+ * profile from `skytrain track` (ORE low, wavelengths 0.5–80 m, 0.25 m
+ * steps), `simulate --track` at 50 km/h, then tfestimate beta -> ay with
+ * the model beta:acc: within 1 % of the model wherever the coherence
+ * exceeds 0.99, over the band the profile excites, v/80 m … v/0.5 m
+ * (0.174–27.8 Hz) less 4 bins at each end.  Conditions, each measured:
+ *  - the axle/bogie average is off (--axle-spacing 0 --bogie-spacing 0):
+ *    with it, β has notches (n = 1/(2 L_b): 1.16 Hz) and, like the band
+ *    ends, bins there hold only window leakage from neighbouring bins: the
+ *    coherence stays > 0.99 while H1 is a leakage-weighted mean of H over
+ *    the neighbours (10 % off at 29 Hz, 2.5 % at 1.1 Hz);
+ *  - nperseg 16384 (82 s) with 75 % overlap: the cabin's memory
+ *    1/(D ω0) = 2.8 s carries response to input from outside each segment,
+ *    which biases H1 near the 0.29 Hz resonance by ~τ/T and lowers the
+ *    coherence there to ~0.99; with 50 % overlap the worst bin is 1.2 %,
+ *    with nperseg 4096 2.9 %.  Measured here: 0.88 %. */
 static void simulation_round_trip(void **state)
 {
     (void)state;
     char prof[512], sim[512], args[2048];
     snprintf(prof, sizeof prof, "%s/track.csv", dir);
     snprintf(sim, sizeof sim, "%s/sim.csv", dir);
-    snprintf(args, sizeof args, "track --spectrum ore-low-crosslevel --length 4000 --dx 0.25 -o %s", prof);
+    snprintf(args, sizeof args, "track --spectrum ore-low-crosslevel --length 20000 --dx 0.25 -o %s", prof);
     free(tu_run_ok(args));
-    snprintf(args, sizeof args, "simulate --track %s -o %s", prof, sim);
+    snprintf(args, sizeof args, "simulate --track %s --speed 50 --axle-spacing 0 --bogie-spacing 0 -o %s", prof, sim);
     free(tu_run_ok(args));
-    char *s = tu_read_file(sim, NULL);
-    int has_ay = strstr(s, ",ay") || strstr(s, "ay,");
-    int new_csv = strstr(s, "yc_m") && strncmp(s, "t_s,beta_rad", 12) == 0;
-    free(s);
-    assert_true(has_ay);
-    if (!new_csv) {
-        print_message("simulate --track CSV is not the issue-10 one yet (t_s,beta_rad,...): round trip skipped\n");
-        skip();
-    }
-    snprintf(args, sizeof args, "tfestimate %s --input beta --output ay --model beta:acc --nperseg 4096", sim);
+    snprintf(args, sizeof args,
+             "tfestimate %s --input beta --output ay --model beta:acc --speed 50 --nperseg 16384 --noverlap 12288",
+             sim);
     char *out = tu_run_ok(args);
+    const double v = 50 / 3.6, fmin = v / 80.0, fmax = v / 0.5;
+    double df = tu_csv_field(out, 1, 0);
     size_t rows = 0, used = 0;
     double worst = 0, fworst = 0;
     for (char *p = strchr(out, '\n'); p && p[1]; p = strchr(p + 1, '\n')) rows++;
     for (size_t k = 1; k < rows; k++) {
-        double coh = tu_csv_field(out, (int)k, 7);
-        if (!(coh > 0.99)) continue;
+        double f = tu_csv_field(out, (int)k, 0), coh = tu_csv_field(out, (int)k, 7);
+        if (!(coh > 0.99) || f < fmin + 4 * df || f > fmax - 4 * df) continue;
         double complex h = CMPLX(tu_csv_field(out, (int)k, 1), tu_csv_field(out, (int)k, 2));
         double complex m = CMPLX(tu_csv_field(out, (int)k, 8), tu_csv_field(out, (int)k, 9));
         double e = cabs(h - m) / cabs(m);
-        if (e > worst) { worst = e; fworst = tu_csv_field(out, (int)k, 0); }
+        if (e > worst) { worst = e; fworst = f; }
         used++;
     }
-    print_message("round trip: %zu bins with coherence > 0.99, worst |H1 - H|/|H| %.3g at %.3g Hz\n", used, worst,
-                  fworst);
-    assert_true(used > 100);
+    print_message("round trip: %zu bins with coherence > 0.99 in the excited band, worst |H1 - H|/|H| %.3g at "
+                  "%.3g Hz\n", used, worst, fworst);
+    assert_true(used > 2000);   /* nearly all of the band's 2262 bins */
     assert_true(worst <= 0.01);
     free(out);
 }
