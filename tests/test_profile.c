@@ -326,17 +326,19 @@ static void malformed(void **state)
     expect_error("x_m,_mm\n0,1\n1,1\n", SKY_EPARSE, 1, "no name");
     expect_error("x_m,left_mm,left [m]\n0,1,2\n1,2,3\n", SKY_EPARSE, 1, "'left' appears twice");
     expect_error("x_m\n0\n1\n", SKY_EPARSE, 1, "no signal column");
-    expect_error("x_m;left_mm\n0;1\n", SKY_EPARSE, 1, "no signal column");
+    expect_error("x_m|left_mm\n0|1\n", SKY_EPARSE, 1, "no signal column");
     expect_error("x_m,a_mm,b_mm\n0,1,2\n1,2\n2,3,4\n", SKY_EPARSE, 3, "row has 2 fields");
     expect_error("x_m,a_mm,b_mm\r\n0,1,2\r\n1,2,3,\r\n", SKY_EPARSE, 3, "row has 4 fields");
     expect_error("x_m,a_mm,b_mm\n0,1,2\n# c\n\n1,2,abc\n", SKY_EPARSE, 5, "column 3 (b): 'abc' is not a number");
-    expect_error("x_m,a_mm\n0,1\n1,\n", SKY_EPARSE, 3, "column 2 (a): '' is not a number");
+    /* a missing value at the end is dropped (not interpolated): one row is left */
+    expect_error("x_m,a_mm\n0,1\n1,\n", SKY_EPARSE, 3, "only one row with a value in every column (2 data rows");
+    expect_error("x_m,a_mm\n0,\n1,NA\n", SKY_EPARSE, 3, "no row has a value in every column (2 data rows");
+    expect_error("x_m,a_mm\n0,1\n,1\n", SKY_EPARSE, 3, "column 1 (distance): '' is not a number");
+    expect_error("x_m,a_mm\n0,1\nnan,1\n", SKY_EPARSE, 3, "column 1 (distance): 'nan' is not finite");
     expect_error("x_m,a_mm\n0,1\n1,1.5.2\n", SKY_EPARSE, 3, "'1.5.2' is not a number");
     expect_error("x_m,a_mm\n0,1\n1,1 2\n", SKY_EPARSE, 3, "'1 2' is not a number");
     expect_error("x_m,a_mm\n0,1\n1,0x10\n", SKY_EPARSE, 3, "'0x10' is not a number");
     expect_error("x_m,a_mm\n0,1\nabc,1\n", SKY_EPARSE, 3, "column 1 (distance): 'abc' is not a number");
-    expect_error("x_m,a_mm\n0,1\n1,nan\n", SKY_EPARSE, 3, "'nan' is not finite");
-    expect_error("x_m,a_mm\n0,1\n1,NaN\n", SKY_EPARSE, 3, "'NaN' is not finite");
     expect_error("x_m,a_mm\n0,1\n1,-inf\n", SKY_EPARSE, 3, "'-inf' is not finite");
     expect_error("x_m,a_mm\n0,1\n1,Infinity\n", SKY_EPARSE, 3, "'Infinity' is not finite");
     expect_error("x_m,a_mm\n0,1\n1,1e400\n", SKY_EPARSE, 3, "'1e400' overflows");
@@ -344,8 +346,13 @@ static void malformed(void **state)
     expect_error("x_m,a_mm\n0,1\n1,1\n0.5,1\n", SKY_EPARSE, 4, "distance decreases");
     expect_error("x_m,a_mm\n0,1\n1,1\n1,1\n", SKY_EPARSE, 4, "repeats");
     expect_error("x_m,a_mm\n0,1\n0,1\n", SKY_EPARSE, 3, "repeats");
-    expect_error("x_m,a_mm\n0,1\n1,1\n2,1\n3.00001,1\n", SKY_EPARSE, 5, "non-uniform spacing");
-    expect_error("x_m,a_mm\r\n0,1\r\n0.25,1\r\n0.5,1\r\n0.8,1\r\n", SKY_EPARSE, 5, "non-uniform spacing");
+    /* more than a quarter of the step off the grid: not jitter */
+    expect_error("x_m,a_mm\n0,1\n1,1\n2,1\n3.4,1\n", SKY_EPARSE, 5,
+                 "non-uniform spacing: 3.4 m is 0.4 of the step 1 m off the uniform grid (next grid point 3 m)");
+    expect_error("x_m,a_mm\r\n0,1\r\n0.25,1\r\n0.5,1\r\n0.85,1\r\n", SKY_EPARSE, 5, "non-uniform spacing");
+    /* two rows in one step of the grid */
+    expect_error("x_m,a_mm\n0,1\n1,1\n2,1\n3,1\n3.2,1\n4,1\n5,1\n", SKY_EPARSE, 6,
+                 "3.2 m falls in the same step of 1 m as the row before");
     expect_error("x_m,a_mm\n# c\n5,1\n", SKY_EPARSE, 3, "only one data row");
     expect_error("\xEF\xBB\xBFx_m,a_mm\r\n5,1\r\n\r\n", SKY_EPARSE, 2, "only one data row");
     /* the first error only: line 3 is reported, not line 5 */

@@ -102,7 +102,7 @@ static void test_blocks_equal_whole(void **state)
 static void test_errors_same(void **state)
 {
     (void)state;
-    static const char *tails[] = {"1000.000,1,2\n", "625.125,nan,1\n", "625.125,1\n", "625.250,1,1\n"};
+    static const char *tails[] = {"625.200,1,2\n", "625.125,inf,1\n", "625.125,1\n", "624.000,1,1\n"};
     for (size_t t = 0; t < 4; t++) {
         char path[128];
         snprintf(path, sizeof path, "%s/bad%zu.csv", dir, t);

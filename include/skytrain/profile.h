@@ -18,18 +18,54 @@
 extern "C" {
 #endif
 
+/* The longest gap (in samples of one column, or missing rows) filled by
+ * linear interpolation unless the options say otherwise. */
+#define SKY_PROFILE_MAX_GAP 8
+
+/* What a reader did to the file, so far (complete after the end). */
+typedef struct sky_profile_stats {
+    size_t rows_read;         /* data rows in the file                                   */
+    size_t rows_out;          /* samples per column delivered                            */
+    size_t gaps_filled;       /* short gaps (runs of missing samples in one column) filled */
+    size_t samples_filled;    /* samples filled in them, all columns together            */
+    size_t rows_resampled;    /* rows off the uniform grid, interpolated onto it         */
+    size_t long_gaps;         /* gaps longer than the limit: each ends a piece           */
+    size_t pieces;            /* pieces delivered                                        */
+    size_t rows_trimmed;      /* rows dropped at the ends of the record or of a piece    */
+    double max_jitter;        /* largest |x − grid point| of a row [m, or s for time]     */
+    double max_jitter_frac;   /* the same as a fraction of dx                            */
+    double dx;                /* the nominal step [m or s] (set at the end)              */
+    double unit_factor;       /* the first column's unit in m or s (1000 for km, 0.001 for mm) */
+} sky_profile_stats;
+
 typedef struct sky_profile {
     size_t n;            /* samples per column                         */
     size_t ncols;        /* signal columns (without the distance)      */
     double x0, dx;       /* first distance and step [m]                */
     char **names;        /* ncols column names as in the header, without the unit */
     double *data;        /* ncols × n, column-major: data[c*n + k] [m] */
+    sky_profile_stats stats;   /* what the reader did                  */
+    size_t nnotes;       /* one-line notes for the user (gaps filled, jitter, mm labelled m…) */
+    char **notes;
 } sky_profile;
 
+/* Reading options: series mode (see sky_profile_open_series) and the gap
+ * limit.  Start from SKY_PROFILE_OPTIONS_INIT. */
+typedef struct sky_profile_options {
+    int series;          /* 0: a profile over distance; 1: series mode  */
+    size_t max_gap;      /* longest gap filled [samples]; 0 fills none   */
+} sky_profile_options;
+#define SKY_PROFILE_OPTIONS_INIT {0, SKY_PROFILE_MAX_GAP}
+
 /* Read a whole profile.  SKY_EIO, SKY_EPARSE ("FILE:LINE: what"),
- * SKY_ENOMEM.  Memory: the columns themselves (ncols × n doubles) while
- * growing by doubling, so up to 1.5× that at the peak. */
+ * SKY_ENOMEM.  Short gaps are filled and a jittered x resampled as the
+ * stream does (the notes and stats say so); a gap longer than the limit is
+ * refused ("FILE:LINE: the record resumes here after a gap longer than
+ * ..."), as the whole-file commands need one unbroken record.  Memory: the
+ * columns themselves (ncols × n doubles) while growing by doubling, so up to
+ * 1.5× that at the peak. */
 int sky_profile_read(const char *path, sky_profile **out, sky_error *err);
+int sky_profile_read_opts(const char *path, const sky_profile_options *opt, sky_profile **out, sky_error *err);
 
 /* Streaming: a profile of any length in blocks, memory independent of its
  * length (a file, a FIFO or /dev/stdin).  open reads and checks the header;
@@ -64,12 +100,33 @@ size_t sky_profile_reader_header_line(const sky_profile_reader *r);
 /* Name of signal column c (without its unit), NULL if c is out of range. */
 const char *sky_profile_reader_name(const sky_profile_reader *r, size_t c);
 int sky_profile_next(sky_profile_reader *r, double *const *cols, size_t max, size_t *got, sky_error *err);
+/* (The rows come on the uniform grid x0 + k·dx: short gaps filled, a
+ * jittered x resampled, rows dropped at the ends of pieces; the reader holds
+ * the first up to 1024 rows to estimate dx, then up to max_gap + 2 rows.) */
 /* So far: first distance x0 [m], step dx = (x_last − x0)/(n − 1) [m] (0
  * before two rows) and rows n; any pointer may be NULL. */
 void sky_profile_reader_step(const sky_profile_reader *r, double *x0, double *dx, size_t *n);
+/* Open with options (NULL: the defaults of sky_profile_open). */
+int sky_profile_open_opts(const char *path, const sky_profile_options *opt, sky_profile_reader **out,
+                          sky_error *err);
+/* The signal column of that name, matched without regard to case, '_',
+ * '-' and blanks ("cross_level", "Cross-Level" find "crosslevel"), or -1. */
+long sky_profile_reader_find(const sky_profile_reader *r, const char *name);
+/* True after a sky_profile_next call whose rows ended a piece: a gap longer
+ * than the limit follows, and the next call starts the next piece (on a new
+ * stretch of the same grid).  The last piece ends with the end (*got = 0). */
+int sky_profile_reader_piece_end(const sky_profile_reader *r);
+/* What the reader did so far (complete once sky_profile_next gave the end). */
+void sky_profile_reader_stats(const sky_profile_reader *r, sky_profile_stats *st);
+/* Notes for the user, one line each ("FILE: 3 short gaps (5 samples) filled
+ * by linear interpolation"), made at the end: 0 before. The library prints
+ * nothing; the program shows them. */
+size_t sky_profile_reader_nnotes(const sky_profile_reader *r);
+const char *sky_profile_reader_note(const sky_profile_reader *r, size_t i);   /* NULL out of range */
 void sky_profile_close(sky_profile_reader *r);    /* NULL is a no-op */
 void sky_profile_destroy(sky_profile *p);          /* NULL is a no-op */
-/* Index of the column with that name (as stored in names), or -1. */
+/* Index of the column with that name (matched as sky_profile_reader_find
+ * does), or -1. */
 int sky_profile_column(const sky_profile *p, const char *name);
 
 #ifdef __cplusplus
