@@ -1,0 +1,352 @@
+/* Measured track data (issue 10): PSD estimates integrated as bins, the
+ * automatic table rule, spectra from arrays, and rms/map --profile against
+ * the exact steady response of the profile itself. */
+#include "testutil.h"
+#include <fftw3.h>
+
+#define PI 3.14159265358979323846
+
+/* ---- the bins rule against scipy's QUADPACK ------------------------------ */
+
+/* tests/data/bins_table.csv: 40 bins of 0.0125 cycle/m (two empty, one with a
+ * line's power) as `skytrain psd` writes them.  Each bin's integral of |H|²
+ * by QUADPACK to 1e-13 (tests/oracle/gen_bins.py), skytrain's adaptive
+ * Gauss–Kronrod to 1e-12 over the whole band: 1e-10 relative leaves a factor
+ * 100 for the rounding of 40 summed bins (seen: ~1e-13). */
+static void bins_against_scipy(void **state)
+{
+    (void)state;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/tests/data/bins_table.csv", tu_top());
+    sky_spectrum *s;
+    sky_error e;
+    if (sky_spectrum_load_csv(path, 0, SKY_Q_CROSSLEVEL, &s, &e)) fail_msg("%s", e.msg);
+    assert_int_equal(sky_spectrum_rule(s), SKY_TABLE_BINS);
+    double edge0, dn, lo, hi;
+    assert_int_equal(sky_spectrum_bins(s, &edge0, &dn), 40);
+    assert_close(dn, 0.0125, 4 * EPS, 0);
+    assert_close(edge0, 0.00625, 4 * EPS, 0);
+    sky_spectrum_domain(s, &lo, &hi);
+    assert_close(hi, 40.5 * 0.0125, 8 * EPS, 0);
+    tu_table t = tu_load("bins_ref.txt");
+    double worst = 0;
+    for (size_t i = 0; i < t.nlines; i++) {
+        double v, D, La, Lb, ref[5];
+        if (sscanf(t.line[i], "%lf %lf %lf %lf %lf %lf %lf %lf %lf", &v, &D, &La, &Lb, &ref[0], &ref[1], &ref[2],
+                   &ref[3], &ref[4]) != 9)
+            fail_msg("bad line %zu of bins_ref.txt", i + 1);
+        sky_track_input in;
+        assert_int_equal(sky_track_input_init(&in, s, NULL), SKY_OK);
+        in.axle_spacing = La;
+        in.bogie_spacing = Lb;
+        sky_params p = sky_params_default();
+        p.speed = v / 3.6;
+        p.damping = D;
+        sky_rms r;
+        if (sky_rms_eval(&p, &in, &r, &e)) fail_msg("%s", e.msg);
+        const double got[5] = {r.acc, r.phi, r.yc, r.acc_wd, r.wz};
+        for (int c = 0; c < 5; c++) {
+            double rel = fabs(got[c] - ref[c]) / ref[c];
+            worst = fmax(worst, rel);
+            if (!(rel <= 1e-10))
+                fail_msg("v=%g D=%g La=%g output %d: %.15g vs scipy %.15g (rel %.2g)", v, D, La, c, got[c], ref[c],
+                         rel);
+        }
+    }
+    print_message("bins vs scipy: %zu cases, worst relative %.2g\n", t.nlines, worst);
+    tu_table_free(&t);
+    sky_spectrum_destroy(s);
+}
+
+/* The same table from arrays: the same spectrum bit for bit. */
+static void from_arrays(void **state)
+{
+    (void)state;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/tests/data/bins_table.csv", tu_top());
+    sky_spectrum *a, *b;
+    sky_error e;
+    if (sky_spectrum_load_csv(path, 0, SKY_Q_CROSSLEVEL, &a, &e)) fail_msg("%s", e.msg);
+    tu_table t = tu_load("bins_table.csv");   /* the header is one token line: skip it */
+    double n[64], G[64];
+    size_t m = 0;
+    for (size_t i = 0; i < t.nlines; i++)
+        if (sscanf(t.line[i], "%lf,%lf", &n[m], &G[m]) == 2) m++;
+    tu_table_free(&t);
+    assert_int_equal(m, 41);
+    if (sky_spectrum_from_table("bins", n, G, m, SKY_Q_CROSSLEVEL, SKY_TABLE_AUTO, &b, &e)) fail_msg("%s", e.msg);
+    assert_int_equal(sky_spectrum_rule(b), SKY_TABLE_BINS);
+    for (int k = 0; k <= 4000; k++) {
+        double x = 0.005 + k * (0.52 / 4000);
+        double ga = sky_spectrum_eval(a, x), gb = sky_spectrum_eval(b, x);
+        if (!(ga == gb || (isnan(ga) && isnan(gb)))) fail_msg("n = %g: %g vs %g", x, ga, gb);
+    }
+    /* piecewise constant: G at every point of bin k is row k's value */
+    assert_true(sky_spectrum_eval(b, 12 * 0.0125 - 0.0062) == G[12]);
+    assert_true(sky_spectrum_eval(b, 12 * 0.0125 + 0.0062) == G[12]);
+    assert_true(isnan(sky_spectrum_eval(b, 0.006)));    /* below the first bin */
+    assert_true(isnan(sky_spectrum_eval(b, 0.5066)));   /* above the last */
+    /* the kinks are the 41 bin edges */
+    double kink[41];
+    assert_int_equal(sky_spectrum_kinks(b, kink, 41), 41);
+    assert_close(kink[0], 0.00625, 4 * EPS, 0);
+    assert_close(kink[40], 0.50625, 8 * EPS, 0);
+    /* log-log asked for explicitly: the zero bins are refused, naming the row */
+    sky_spectrum *c = NULL;
+    assert_int_equal(sky_spectrum_from_table("bins", n, G, m, SKY_Q_CROSSLEVEL, SKY_TABLE_LOGLOG, &c, &e),
+                     SKY_EPARSE);
+    assert_non_null(strstr(e.msg, "bins:8: PSD must be > 0 for log-log interpolation"));
+    assert_null(c);
+    sky_spectrum_destroy(a);
+    sky_spectrum_destroy(b);
+}
+
+/* Which rule the automatic choice takes, and the refusals of an explicit one. */
+static void rules(void **state)
+{
+    (void)state;
+    sky_spectrum *s;
+    sky_error e;
+    /* a published table, a few points a decade: log-log */
+    const double n1[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2}, g1[] = {1e-3, 3e-4, 5e-5, 1e-5, 2e-6, 3e-7, 5e-8, 1e-8};
+    assert_int_equal(sky_spectrum_from_table("pub", n1, g1, 8, SKY_Q_VERTICAL, SKY_TABLE_AUTO, &s, &e), SKY_OK);
+    assert_int_equal(sky_spectrum_rule(s), SKY_TABLE_LOGLOG);
+    assert_int_equal(sky_spectrum_bins(s, NULL, NULL), 0);
+    assert_int_equal(sky_spectrum_kinks(s, NULL, 0), 8);
+    sky_spectrum_destroy(s);
+    /* uniform but only 7 rows: too few for an estimate, log-log */
+    const double n2[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8}, g2[] = {1, 1, 1, 1, 1, 1, 1, 1};
+    assert_int_equal(sky_spectrum_from_table("u7", n2, g2, 7, SKY_Q_VERTICAL, SKY_TABLE_AUTO, &s, &e), SKY_OK);
+    assert_int_equal(sky_spectrum_rule(s), SKY_TABLE_LOGLOG);
+    sky_spectrum_destroy(s);
+    /* 8 uniform rows from a whole multiple of the step: bins */
+    assert_int_equal(sky_spectrum_from_table("u8", n2, g2, 8, SKY_Q_VERTICAL, SKY_TABLE_AUTO, &s, &e), SKY_OK);
+    assert_int_equal(sky_spectrum_rule(s), SKY_TABLE_BINS);
+    sky_spectrum_destroy(s);
+    /* uniform from half a step (not an estimate's grid): log-log, unless asked */
+    const double n3[] = {0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75};
+    assert_int_equal(sky_spectrum_from_table("half", n3, g2, 8, SKY_Q_VERTICAL, SKY_TABLE_AUTO, &s, &e), SKY_OK);
+    assert_int_equal(sky_spectrum_rule(s), SKY_TABLE_LOGLOG);
+    sky_spectrum_destroy(s);
+    /* bins asked for on a table that is not uniform: refused at the row */
+    assert_int_equal(sky_spectrum_from_table("pub", n1, g1, 8, SKY_Q_VERTICAL, SKY_TABLE_BINS, &s, &e), SKY_EPARSE);
+    assert_non_null(strstr(e.msg, "pub:3: n 0.05 is off the uniform step 0.01 of the bins (expected 0.03)"));
+    /* the same through a CSV file, with its line */
+    char *path = tu_write_temp("n_cpm,psd\n0.01,1e-3\n0.02,3e-4\n0.05,5e-5\n", ".csv");
+    assert_int_equal(sky_spectrum_load_table(path, 0, SKY_Q_VERTICAL, SKY_TABLE_BINS, &s, &e), SKY_EPARSE);
+    char want[512];
+    snprintf(want, sizeof want, "%s:4: n 0.05 is off the uniform step", path);
+    if (!strstr(e.msg, want)) fail_msg("'%s' lacks '%s'", e.msg, want);
+    unlink(path);
+    free(path);
+    /* names of the rules */
+    assert_int_equal(sky_table_rule_parse("bins"), SKY_TABLE_BINS);
+    assert_int_equal(sky_table_rule_parse("loglog"), SKY_TABLE_LOGLOG);
+    assert_int_equal(sky_table_rule_parse("auto"), SKY_TABLE_AUTO);
+    assert_int_equal(sky_table_rule_parse("linear"), -1);
+    assert_string_equal(sky_table_rule_name(SKY_TABLE_BINS), "bins");
+}
+
+/* ---- a measured-like profile and its exact response ------------------------ */
+
+enum { NPROF = 80000 };            /* 20 km at 0.25 m */
+static const double DX = 0.25;
+
+/* left, right: ORE-low vertical on each rail (skytrain track's synthesis,
+ * seed 7) plus a 0.3 mm harmonic of wavelength 2 m on the left rail. */
+static char *write_profile(double *dz)
+{
+    sky_spectrum *s = tu_spectrum("ore-low-vertical");
+    double lo, hi, *x = malloc(2 * NPROF * sizeof *x);
+    sky_spectrum_band(s, &lo, &hi);
+    sky_error e;
+    if (sky_track_synthesize(s, 1.0, lo, hi, NPROF, DX, 7, 2, x, &e)) fail_msg("%s", e.msg);
+    sky_spectrum_destroy(s);
+    char tmpl[] = "/tmp/skytrain-measured-XXXXXX.csv";
+    int fd = mkstemps(tmpl, 4);
+    FILE *f = fdopen(fd, "w");
+    fputs("x_m,left_m,right_m\n", f);
+    for (size_t k = 0; k < NPROF; k++) {
+        double xk = (double)k * DX, l = x[k] + 3e-4 * cos(2 * PI * xk / 2.0), r = x[NPROF + k];
+        fprintf(f, "%.17g,%.17g,%.17g\n", xk, l, r);
+        dz[k] = l - r;
+    }
+    fclose(f);
+    free(x);
+    return strdup(tmpl);
+}
+
+/* The steady response of the profile's periodic extension (exact for it):
+ * β = Δz/(2a) by FFT, the four-axle average cos(πnL_a)cos(πnL_b), and the
+ * cabin's transfer functions written out here from the equation of motion
+ * ϕ'' + 2Dω0 ϕ' + ω0² ϕ = 2Dω0 β' − (ω0²/g) b β'', y_c = bβ + l_c ϕ,
+ * a = y_c''; Parseval gives the RMS (one-sided: the Nyquist line once).
+ * out: acc, phi, yc, acc_wd. */
+static void exact_rms(const double *dz, double v, double out[4])
+{
+    const sky_params p = sky_params_default();
+    double JB = p.inertia + p.mass * p.lc * p.lc, w0 = sqrt(p.mass * p.gravity * p.lc / JB), D = p.damping;
+    size_t nf = NPROF / 2 + 1;
+    double *in = fftw_malloc(NPROF * sizeof *in);
+    fftw_complex *B = fftw_malloc(nf * sizeof *B);
+    fftw_plan pl = fftw_plan_dft_r2c_1d(NPROF, in, B, FFTW_ESTIMATE);
+    for (size_t k = 0; k < NPROF; k++) in[k] = dz[k] / (2 * p.a);
+    fftw_execute(pl);
+    double s2[4] = {0, 0, 0, 0};
+    for (size_t k = 1; k < nf; k++) {
+        double n = (double)k / (NPROF * DX), om = 2 * PI * v * n;
+        double complex s = I * om, b = B[k] / NPROF;   /* fftw_complex is double complex here */
+        double complex hphi = (2 * D * w0 * s - (w0 * w0 / p.gravity) * p.b * s * s) / (s * s + 2 * D * w0 * s + w0 * w0);
+        double complex hyc = p.b + p.lc * hphi, ha = s * s * hyc;
+        double geo = cos(PI * n * 2.0) * cos(PI * n * 6.0), w = (k == nf - 1) ? 1.0 : 2.0;
+        double pw = w * geo * geo * (creal(b) * creal(b) + cimag(b) * cimag(b));
+        double a2 = creal(ha) * creal(ha) + cimag(ha) * cimag(ha);
+        s2[0] += a2 * pw;
+        s2[1] += (creal(hphi) * creal(hphi) + cimag(hphi) * cimag(hphi)) * pw;
+        s2[2] += (creal(hyc) * creal(hyc) + cimag(hyc) * cimag(hyc)) * pw;
+        s2[3] += a2 * sky_weighting_mag2(SKY_W_D, v * n) * pw;   /* Wd: tests/test_weighting.c vs ISO 8041 */
+    }
+    for (int c = 0; c < 4; c++) out[c] = sqrt(s2[c]);
+    fftw_destroy_plan(pl);
+    fftw_free(in);
+    fftw_free(B);
+}
+
+/* rms --profile within 1 % (the issue's bar) of the exact response at 20, 50
+ * and 80 km/h, for the default segment and 1024 … 8192: rms_acc and
+ * rms_acc_wd always; rms_phi and rms_y wherever the coverage check is silent
+ * (the resonance at least 8 bins up), and the check warns exactly where the
+ * resonance is lower.  The log-log rule of before misses rms_acc by > 5 %. */
+static void profile_exact(void **state)
+{
+    (void)state;
+    double *dz = malloc(NPROF * sizeof *dz);
+    char *path = write_profile(dz);
+    const double speeds[3] = {20, 50, 80};
+    double ex[3][4];
+    for (int i = 0; i < 3; i++) exact_rms(dz, speeds[i] / 3.6, ex[i]);
+    const size_t nps[] = {0, 1024, 2048, 4096, 8192};
+    double worst = 0, worst_res = 0;
+    sky_derived d;
+    sky_params p0 = sky_params_default();
+    assert_int_equal(sky_derive(&p0, &d, NULL), SKY_OK);
+    double f0 = d.omega0 / (2 * PI);
+    for (size_t j = 0; j < sizeof nps / sizeof nps[0]; j++) {
+        char args[1400], *out, *err;
+        size_t n = nps[j] ? nps[j] : 4096;   /* the default for 80 000 rows: rows/16 → 4096 */
+        if (nps[j]) snprintf(args, sizeof args, "rms --profile %s --speeds 20:80:30 --nperseg %zu", path, nps[j]);
+        else snprintf(args, sizeof args, "rms --profile %s --speeds 20:80:30", path);
+        assert_int_equal(tu_run(args, &out, &err), 0);
+        int warned_any = 0;
+        for (int i = 0; i < 3; i++) {
+            double nr = f0 / (speeds[i] / 3.6), bins = nr * (double)n * DX;
+            int covered = bins >= 8;
+            warned_any |= !covered;
+            const int col[4] = {1, 2, 3, 4};
+            for (int c = 0; c < 4; c++) {
+                double got = tu_csv_field(out, i, col[c]), rel = fabs(got - ex[i][c]) / ex[i][c];
+                int must = c == 0 || c == 3 || covered;
+                if (must) worst = fmax(worst, rel);
+                else worst_res = fmax(worst_res, rel);
+                if (must && !(rel <= 0.01))
+                    fail_msg("nperseg %zu, %g km/h, column %d: %.6g vs exact %.6g (%.2f %%)", n, speeds[i], col[c], got,
+                             ex[i][c], 100 * rel);
+            }
+        }
+        if (warned_any != (strstr(err, "warning: at") != NULL))
+            fail_msg("nperseg %zu: coverage warning %s expected; stderr: '%s'", n, warned_any ? "" : "not", err);
+        free(out);
+        free(err);
+    }
+    /* the former rule, log-log between the bins, loses a line's power */
+    char args[1400], *out;
+    snprintf(args, sizeof args, "rms --profile %s --speeds 50:50:1 --psd-rule loglog", path);
+    assert_int_equal(tu_run(args, &out, NULL), 0);
+    double rel = fabs(tu_csv_field(out, 0, 1) - ex[1][0]) / ex[1][0];
+    if (!(rel > 0.05)) fail_msg("log-log was expected > 5 %% off, is %.2f %%", 100 * rel);
+    free(out);
+    print_message("rms --profile vs exact: worst %.3f %% where checked; %.2f %% where the coverage check warns\n",
+                  100 * worst, 100 * worst_res);
+    /* map --profile gives rms's numbers (both print 12 digits) */
+    char *o1, *o2;
+    snprintf(args, sizeof args, "rms --profile %s --speeds 20:80:30", path);
+    assert_int_equal(tu_run(args, &o1, NULL), 0);
+    snprintf(args, sizeof args, "map --profile %s --speeds 20:80:30", path);
+    assert_int_equal(tu_run(args, &o2, NULL), 0);
+    for (int i = 0; i < 3; i++) {
+        assert_close(tu_csv_field(o2, i, 1), tu_csv_field(o1, i, 1), 1e-9, 0);   /* rms_acc    */
+        assert_close(tu_csv_field(o2, i, 2), tu_csv_field(o1, i, 4), 1e-9, 0);   /* rms_acc_wd */
+    }
+    free(o1);
+    free(o2);
+    unlink(path);
+    free(path);
+    free(dz);
+}
+
+/* A big noisy estimate: `psd --nperseg 32768` of the profile, 16385 bins,
+ * integrated under both rules without a convergence failure. */
+static void big_table(void **state)
+{
+    (void)state;
+    double *dz = malloc(NPROF * sizeof *dz);
+    char *path = write_profile(dz);
+    char table[] = "/tmp/skytrain-measured-psd-XXXXXX.csv", args[1400], *out, *err;
+    close(mkstemps(table, 4));
+    /* the cross-level column alone, so that psd writes one PSD */
+    char cl[] = "/tmp/skytrain-measured-cl-XXXXXX.csv";
+    FILE *f = fdopen(mkstemps(cl, 4), "w");
+    fputs("x_m,crosslevel_m\n", f);
+    for (size_t k = 0; k < NPROF; k++) fprintf(f, "%.17g,%.17g\n", (double)k * DX, dz[k]);
+    fclose(f);
+    snprintf(args, sizeof args, "psd %s --nperseg 32768 -o %s", cl, table);
+    assert_int_equal(tu_run(args, NULL, NULL), 0);
+    const char *rule[2] = {"bins", "loglog"};
+    for (int r = 0; r < 2; r++) {
+        snprintf(args, sizeof args, "rms --psd %s --psd-rule %s --speeds 5:100:5", table, rule[r]);
+        int st = tu_run(args, &out, &err);
+        if (st != 0) fail_msg("%s: exit %d: %s", rule[r], st, err);
+        for (int i = 0; i < 20; i++) assert_true(isfinite(tu_csv_field(out, i, 1)) && tu_csv_field(out, i, 1) > 0);
+        free(out);
+        free(err);
+    }
+    unlink(table);
+    unlink(cl);
+    unlink(path);
+    free(path);
+    free(dz);
+}
+
+/* --psd-rule takes three words; a bins table asked of a published one fails
+ * naming FILE:LINE (exit 2, nothing written). */
+static void cli_rules(void **state)
+{
+    (void)state;
+    char *err, args[1400];
+    assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --psd-rule linear", NULL, &err), 2);
+    assert_string_equal(err, "skytrain: rms: --psd-rule must be auto, bins or loglog (got 'linear')\n");
+    free(err);
+    char *path = tu_write_temp("n_cpm,psd\n0.01,1e-3\n0.02,3e-4\n0.05,5e-5\n", ".csv");
+    char outp[] = "/tmp/skytrain-measured-out-XXXXXX";
+    assert_non_null(mkdtemp(outp));
+    snprintf(args, sizeof args, "rms --psd %s --psd-rule bins -o %s/r.csv", path, outp);
+    assert_int_equal(tu_run(args, NULL, &err), 2);
+    char want[600];
+    snprintf(want, sizeof want, "skytrain: rms: %s:4: n 0.05 is off the uniform step 0.01 of the bins", path);
+    if (strncmp(err, want, strlen(want)) != 0) fail_msg("'%s' does not start with '%s'", err, want);
+    free(err);
+    snprintf(args, sizeof args, "%s/r.csv", outp);
+    assert_int_equal(access(args, F_OK), -1);
+    rmdir(outp);
+    unlink(path);
+    free(path);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(bins_against_scipy), cmocka_unit_test(from_arrays), cmocka_unit_test(rules),
+        cmocka_unit_test(profile_exact),      cmocka_unit_test(big_table),   cmocka_unit_test(cli_rules),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
