@@ -318,7 +318,7 @@ void sky_track_run_free(sky_track_run *run)
 {
     if (!run) return;
     sky_free(run->beta);
-    run->beta = run->dbeta = run->phi = run->dphi = run->yc = run->acc = NULL;
+    run->beta = run->dbeta = run->ddbeta = run->phi = run->dphi = run->yc = run->acc = NULL;
     run->rows = 0;
 }
 
@@ -352,11 +352,12 @@ int sky_track_simulate(const sky_params *p, const sky_profile *prof, double La, 
         return sky_fail(err, SKY_EINVAL, "the profile (%.6g m) is not longer than the vehicle's axle span (%.6g m)",
                         (double)(n - 1) * dx, 2 * reach);
     size_t rows = (size_t)floor(last) - i0 + 1;
-    double *mem = sky_malloc(6 * rows * sizeof *mem);
+    double *mem = sky_malloc(7 * rows * sizeof *mem);
     if (!mem) return sky_fail(err, SKY_ENOMEM, "out of memory for %zu samples of the simulation", rows);
     run->beta = mem;
     run->dbeta = mem + rows;
-    run->acc = mem + 2 * rows;   /* holds β'' until the run overwrites it */
+    run->ddbeta = mem + 2 * rows;
+    run->acc = mem + 6 * rows;
     run->phi = mem + 3 * rows;
     run->dphi = mem + 4 * rows;
     run->yc = mem + 5 * rows;
@@ -369,12 +370,11 @@ int sky_track_simulate(const sky_params *p, const sky_profile *prof, double La, 
     run->f_low = v / P;
     cabin cb;
     if ((rc = cabin_init(p, run->dt, &cb, err)) ||
-        (rc = band_beta(L, R, n, dx, p->a, La, Lb, v, M, i0, rows, run->beta, run->dbeta, run->acc, err))) {
+        (rc = band_beta(L, R, n, dx, p->a, La, Lb, v, M, i0, rows, run->beta, run->dbeta, run->ddbeta, err))) {
         sky_track_run_free(run);
         return rc;
     }
-    /* acc[k] is read (as β'') before it is written at the same k */
-    cabin_run(&cb, run->beta, run->dbeta, run->acc, rows, run->dbeta[0], 0, rows, run->phi, run->dphi, run->acc,
+    cabin_run(&cb, run->beta, run->dbeta, run->ddbeta, rows, run->dbeta[0], 0, rows, run->phi, run->dphi, run->acc,
               run->yc);
     return SKY_OK;
 }

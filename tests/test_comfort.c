@@ -360,6 +360,36 @@ static void reader_accepts(void **state)
     free(buf);
 }
 
+/* Columns whose names carry a unit suffix comfort does not read (as in the CSV
+ * of simulate --track: phi_rad, y_m, beta_rad, …) are skipped, unread (even a
+ * non-number there): the figures are those of the file without them, bit for bit. */
+static void reader_skips_unit_columns(void **state)
+{
+    (void)state;
+    const int n = 200 * 12;
+    char *a = malloc((size_t)n * 64 + 100), *b = malloc((size_t)n * 96 + 100), *pa = a, *pb = b;
+    pa += sprintf(pa, "t_s,ay\n");
+    pb += sprintf(pb, "t_s,phi_rad,ay,y_m,beta_rad,v_kmh\n");
+    for (int k = 0; k < n; k++) {
+        double y = 0.3 * sin(2 * M_PI * 2.4 * k / 200.0);
+        pa += sprintf(pa, "%.3f,%.17g\n", k / 200.0, y);
+        pb += sprintf(pb, "%.3f,%d,%.17g,%s,-1,50\n", k / 200.0, k, y, k == 7 ? "abc" : "0.5");
+    }
+    char *fa = tu_write_temp(a, ".csv"), *fb = tu_write_temp(b, ".csv");
+    sky_comfort_report *ra, *rb;
+    sky_error e;
+    if (sky_comfort_file(fa, 0, &ra, &e) || sky_comfort_file(fb, 0, &rb, &e)) fail_msg("%s", e.msg);
+    assert_true(!rb->info.has[0] && rb->info.has[1] && !rb->info.has[2]);
+    assert_int_equal(rb->info.n, (size_t)n);
+    assert_int_equal(rb->nwin, ra->nwin);
+    assert_true(rb->rms[1] == ra->rms[1] && rb->a95[1] == ra->a95[1] && rb->wz[1] == ra->wz[1]);
+    assert_memory_equal(rb->series[1], ra->series[1], ra->nwin * sizeof(double));
+    sky_comfort_report_destroy(ra);
+    sky_comfort_report_destroy(rb);
+    unlink(fa); unlink(fb);
+    free(fa); free(fb); free(a); free(b);
+}
+
 /* Every rejected input, with its line. */
 static char *rows(const char *header, int n, double dt, const char *extra_at, int at)
 {
@@ -382,6 +412,10 @@ static void reader_rejects(void **state)
         {strdup("time,ax\n0,1\n"), 0, SKY_EPARSE, ":1: the first column must be t_s"},
         {strdup("t_s\n0\n"), 0, SKY_EPARSE, ":1: no acceleration column"},
         {strdup("t_s,ax,vx\n0,1,2\n"), 0, SKY_EPARSE, ":1: column 3 'vx' is not ax, ay or az"},
+        /* unit-suffixed columns are skipped, but they are not accelerations */
+        {strdup("t_s,phi_rad,y_m\n0,1,2\n"), 0, SKY_EPARSE, ":1: no acceleration column"},
+        {strdup("t_s,ay_mps2\n0,1\n"), 0, SKY_EPARSE, ":1: column 2 'ay_mps2' is not ax, ay or az"},
+        {strdup("t_s,ay,_rad\n0,1,2\n"), 0, SKY_EPARSE, ":1: column 3 '_rad' is not ax, ay or az"},
         {strdup("t_s,ay,ay\n0,1,2\n"), 0, SKY_EPARSE, ":1: column ay appears twice"},
         {strdup("t_s,ax,ay\n"), 0, SKY_EPARSE, ":1: header only"},
         {strdup("t_s,ax,ay\n0,1,2\n"), 0, SKY_EPARSE, ":2: only one data row"},
@@ -536,6 +570,7 @@ int main(void)
         cmocka_unit_test(percentile),        cmocka_unit_test(sine_closed_form), cmocka_unit_test(axis_streaming),
         cmocka_unit_test(wz_psd_delta),      cmocka_unit_test(wz_sine),          cmocka_unit_test(file_matches_signal),
         cmocka_unit_test(lateral_only),      cmocka_unit_test(reader_accepts),   cmocka_unit_test(reader_rejects),
+        cmocka_unit_test(reader_skips_unit_columns),
         cmocka_unit_test(reader_chunks),     cmocka_unit_test(weighting_command),
         cmocka_unit_test(comfort_command_usage),
     };

@@ -70,7 +70,7 @@ int sky_sim_track(const sky_params *p, const double *beta, size_t n, double dt, 
  * FFT-friendly size, and M > n).  The cabin then runs on that grid with the
  * exact first-order-hold discretisation (as sky_sim_track), from rest at
  * the first point whose four axles lie on the record, to the last such
- * point.  Memory: 6 doubles per output row plus the FFT buffers (≈ 3 M
+ * point.  Memory: 7 doubles per output row plus the FFT buffers (≈ 3 M
  * doubles). */
 
 /* Samples per period of the profile's highest frequency v/(2Δx) in the rate rule. */
@@ -88,6 +88,7 @@ typedef struct sky_track_run {
     double f_low;       /* its lowest harmonic, v/(nΔx) [Hz]                      */
     double *beta;       /* β [rad]                                               */
     double *dbeta;      /* β' [rad/s]                                            */
+    double *ddbeta;     /* β'' [rad/s²]                                          */
     double *phi;        /* ϕ [rad]                                               */
     double *dphi;       /* ϕ' [rad/s]                                            */
     double *yc;         /* y_c = bβ + l_c ϕ [m]  (y = bβ, y' = bβ')              */

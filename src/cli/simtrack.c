@@ -40,11 +40,22 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
     sky_error e;
     sky_error_clear(&e);
     if (sky_profile_read(path, &prof, &e)) return cli_input_error(c, &e);
+    if (sky_profile_column(prof, "crosslevel") < 0 &&
+        (sky_profile_column(prof, "left") < 0 || sky_profile_column(prof, "right") < 0)) {
+        size_t line = 1;   /* the header's line, from the reader that looks at it */
+        sky_profile_reader *pr;
+        if (sky_profile_open(path, &pr, NULL) == SKY_OK) {
+            line = sky_profile_reader_header_line(pr);
+            sky_profile_close(pr);
+        }
+        sky_profile_destroy(prof);
+        return cli_error(c, EXIT_USAGE, "%s:%zu: needs a 'crosslevel' column or 'left' and 'right' columns", path, line);
+    }
     const double v = c->p.speed, dx = prof->dx;
     /* the fine grid: the Wd filter's minimum rate, and the rate rule of the library */
     const double fs_min = sky_wfilter_min_rate(SKY_W_D);
     double rows_est = sky_track_rate(v, dx, fs_min) * (double)prof->n * dx / v;
-    int rc = cli_check_memory(c, rows_est * 10 * sizeof(double), "the resampled simulation");
+    int rc = cli_check_memory(c, rows_est * 12 * sizeof(double), "the resampled simulation");
     if (rc) { sky_profile_destroy(prof); return rc; }
     sky_track_run r;
     rc = sky_track_simulate(&c->p, prof, La, Lb, fs_min, &r, &e);
