@@ -382,13 +382,26 @@ static const char simulate_help[] =
     "\n"
     "With --track FILE the cabin runs at --speed over a track profile instead (CSV with\n"
     "x in m and a crosslevel column, or left and right columns; e.g. from skytrain\n"
-    "track): the bogie roll beta = Dz/(2a), averaged over the four axles, drives the\n"
-    "cabin-only model, discretised exactly with first-order hold between samples\n"
-    "(dt = dx/v; beta' and beta'' by 4th-order central differences).  --json then adds,\n"
-    "over the last 90 % of the run: rms_acc (m/s^2), rms_phi (rad), rms_y (m, CG\n"
-    "displacement y_c), and the EN 12299 lateral figures rms_acc_wd (Wd-weighted RMS,\n"
-    "m/s^2), rms_5s (the RMS of consecutive 5 s windows, m/s^2), a_y95 (their 95th\n"
-    "percentile, m/s^2) and n_mv_lateral (6 a_y95, the lateral part of N_MV).\n"
+    "track).  The profile is taken as band-limited (its periodic extension, harmonics up\n"
+    "to 1/(2 dx) cycles/m) and resampled by FFT to a rate of at least 200 Hz (the EN\n"
+    "12299 Wd filter's) and 4 samples per period of its highest frequency v/(2 dx); the\n"
+    "bogie roll beta = Dz/(2a), averaged over the four axles (x cos(pi n La) cos(pi n Lb)\n"
+    "per harmonic), and beta', beta'' come from the FFT exactly; the cabin-only model is\n"
+    "then discretised exactly with first-order hold at that step, from rest where the\n"
+    "four axles first lie on the profile.  So the result is right at any sampling that\n"
+    "resolves the profile: within 0.2 % of the exact steady-state RMS at 0.25 m and 1 m,\n"
+    "20-120 km/h (docs/model.md, \"Resampling a measured profile\").  A warning (stderr)\n"
+    "says, with the numbers, when the samples cannot carry the cabin resonance or the Wd\n"
+    "plateau (up to 2 Hz) at this speed, or the record is shorter than two resonance\n"
+    "periods.  CSV columns: t_s (s), ay (lateral CG acceleration, m/s^2), phi_rad,\n"
+    "phidot_radps, y_m (joint, b beta), ydot_mps, yc_m (CG, b beta + l_c phi), beta_rad;\n"
+    "`skytrain comfort` reads it (t_s, ay; it skips the unit-suffixed columns).  --json:\n"
+    "steps, dt (s), fs (Hz), f_top (Hz, v/(2 dx)), settled_from (s), and over the settled\n"
+    "part (the last 90 % of the run's time): rms_acc (m/s^2), rms_phi (rad), rms_y (m,\n"
+    "CG displacement y_c), and the EN 12299 lateral figures rms_acc_wd (Wd-weighted RMS,\n"
+    "m/s^2; the filter runs over the whole run), rms_5s (the RMS of consecutive 5 s\n"
+    "windows, m/s^2), a_y95 (their 95th percentile, m/s^2) and n_mv_lateral (6 a_y95,\n"
+    "the lateral part of N_MV); steady_amplitude, peak (max |ay|, m/s^2) as above.\n"
     "  --track FILE       the profile to drive the cabin with\n"
     "  --axle-spacing M   axle distance L_a in a bogie; 0 = off  [2]\n"
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
@@ -422,7 +435,7 @@ int cmd_simulate(int argc, char **argv)
     if ((rc = cli_finish(&c, argc, argv))) return rc;
     if (!(La >= 0) || !(Lb >= 0)) return cli_error(&c, EXIT_USAGE, "--axle-spacing and --bogie-spacing must be >= 0 m");
     if (track) {
-        if (timing) return cli_error(&c, EXIT_USAGE, "--track sets the time step (dx/v) and duration itself: drop --dt/--duration");
+        if (timing) return cli_error(&c, EXIT_USAGE, "--track sets the time step (resampled, see --help) and duration itself: drop --dt/--duration");
         return cli_simulate_track(&c, track, La, Lb);
     }
     if (!(dt > 0)) return cli_error(&c, EXIT_USAGE, "--dt must be > 0 s (got %g)", dt);
