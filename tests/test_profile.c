@@ -290,6 +290,232 @@ static void time_and_series(void **state)
     free(path);
 }
 
+/* Read `text` whole with options (NULL: defaults) or fail the test. */
+static sky_profile *read_opts_ok(const char *text, const sky_profile_options *o)
+{
+    char *path = tu_write_temp(text, ".csv");
+    sky_profile *p = NULL;
+    sky_error e;
+    sky_error_clear(&e);
+    int rc = sky_profile_read_opts(path, o, &p, &e);
+    if (rc != SKY_OK) fail_msg("read failed (%d): %s", rc, e.msg);
+    unlink(path);
+    free(path);
+    return p;
+}
+
+/* Does some note of p contain `what`? */
+static int has_note(const sky_profile *p, const char *what)
+{
+    for (size_t i = 0; i < p->nnotes; i++)
+        if (strstr(p->notes[i], what)) return 1;
+    return 0;
+}
+
+/* Names match without regard to case, '_', '-' and blanks; the stored name
+ * stays as written. */
+static void names_case_aliases(void **state)
+{
+    (void)state;
+    sky_profile_reader *r = open_ok("x_m,CrossLevel_mm,Left [mm],right_m\n0,1,2,3\n1,1,2,3\n", 0, NULL);
+    assert_string_equal(sky_profile_reader_name(r, 0), "CrossLevel");
+    static const char *cl[] = {"crosslevel", "cross_level", "cross-level", "CrossLevel", "CROSS LEVEL"};
+    for (size_t i = 0; i < 5; i++) assert_int_equal(sky_profile_reader_find(r, cl[i]), 0);
+    assert_int_equal(sky_profile_reader_find(r, "left"), 1);
+    assert_int_equal(sky_profile_reader_find(r, "RIGHT"), 2);
+    assert_int_equal(sky_profile_reader_find(r, "right_mm"), -1);   /* a unit is not part of the name */
+    assert_int_equal(sky_profile_reader_find(r, "cross"), -1);
+    assert_int_equal(sky_profile_reader_find(r, NULL), -1);
+    sky_profile_close(r);
+    sky_profile *p = read_ok("x_m,cross_level_mm\n0,1\n1,2\n");
+    assert_string_equal(p->names[0], "cross_level");
+    assert_int_equal(sky_profile_column(p, "crosslevel"), 0);
+    assert_int_equal(sky_profile_column(p, "Cross-Level"), 0);
+    sky_profile_destroy(p);
+    expect_error("x_m,Left_mm,left [m]\n0,1,2\n1,2,3\n", SKY_EPARSE, 1,
+                 "column names 'Left' (column 2) and 'left' (column 3) are the same name");
+}
+
+/* Separators from the header; decimal commas with ';' and tabs. */
+static void separators(void **state)
+{
+    (void)state;
+    static const char *texts[] = {
+        "x_m;left_mm;right_mm\n0;0.25;1.5\n0.5;-1;2e-1\n1;3;4\n",
+        "x_m;left_mm;right_mm\n0;0,25;1,5\n0,5;-1;2e-1\n1;3;4\n",
+        "x_m\tleft_mm\tright_mm\n0\t0.25\t1.5\n0.5\t-1\t2e-1\n1\t3\t4\n",
+        "x_m\tleft_mm\tright_mm\r\n0\t0,25\t 1,5 \r\n0,5\t-1\t2e-1\r\n1\t3\t4\r\n",
+        "\"x [m]\" ; \"left (mm)\" ; right_mm\n0 ; 0,25 ; 1.5\n0.5;-1;0,2\n1;3;4\n",
+    };
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+        sky_profile *p = read_ok(texts[i]);
+        assert_int_equal(p->n, 3);
+        assert_int_equal(p->ncols, 2);
+        assert_string_equal(p->names[1], "right");
+        assert_true(p->x0 == 0 && p->dx == 0.5);
+        /* "0,25" is read as "0.25": the same double, divided by 1000 once */
+        assert_true(p->data[0] == 0.25 / 1000 && p->data[1] == -1.0 / 1000 && p->data[2] == 3.0 / 1000);
+        assert_true(p->data[3] == 1.5 / 1000 && p->data[4] == 0.2 / 1000);
+        sky_profile_destroy(p);
+    }
+    expect_error("x_m;a_mm;b_mm\n0;1;2\n1,2,3\n", SKY_EPARSE, 3, "row is separated by ',' but the header (line 1) by ';'");
+    expect_error("x_m,a_mm,b_mm\n0,1,2\n1\t2\t3\n", SKY_EPARSE, 3, "row is separated by tab but the header (line 1) by ','");
+    expect_error("x_m\ta_mm\n0\t1\n1;2\n", SKY_EPARSE, 3, "row is separated by ';' but the header (line 1) by tab");
+    expect_error("x_m,a_mm\n0,1\n0,25,1,5\n", SKY_EPARSE, 3,
+                 "row has 4 fields, the header (line 1) has 2; if these are decimal commas ('0,25,...'), they cannot "
+                 "be told from the separator: separate the fields with ';' or tabs");
+    expect_error("x_m;a_mm\n0;1\n1;1,000,5\n", SKY_EPARSE, 3, "column 2 (a): '1,000,5' is not a number");
+    expect_error("x_m;a_mm\n0;1\n1;1.000,5\n", SKY_EPARSE, 3, "column 2 (a): '1.000,5' is not a number");
+}
+
+/* A line a + b·x is reproduced by linear interpolation: a gap filled from
+ * its neighbours differs from the line by rounding only (a few ε of the
+ * values, |v| <= 10 here, so 1e-14). */
+static void gaps_filled(void **state)
+{
+    (void)state;
+    /* left: NaN, NA, empty and a 3-sample run; right: full; rows 7 and 8 missing (x 1.75, 2.0) */
+    const char *text = "x_m,left_mm,right_mm\n"
+                       "0,1,0\n0.25,nan,1\n0.5,2,2\n0.75,NA,3\n1,3,4\n1.25,,5\n1.5,4,6\n"
+                       "2.25,5.5,9\n2.5,NaN,10\n2.75,-nan,11\n3,N/A,12\n3.25,7.5,13\n";
+    char *path;
+    sky_profile_reader *r = open_ok(text, 0, &path);
+    (void)r;
+    sky_profile_close(r);
+    unlink(path);
+    free(path);
+    /* N/A is not a missing value: refused with its line */
+    expect_error(text, SKY_EPARSE, 12, "column 2 (left): 'N/A' is not a number");
+    char fixed[512];
+    snprintf(fixed, sizeof fixed, "%s", text);
+    char *na = strstr(fixed, "N/A");
+    memcpy(na, "na ", 3);
+    sky_profile *p = read_ok(fixed);
+    assert_int_equal(p->n, 14);   /* x = 0 .. 3.25 by 0.25 */
+    assert_true(p->x0 == 0 && p->dx == 0.25);
+    for (size_t k = 0; k < p->n; k++) {
+        double x = 0.25 * (double)k;
+        assert_close(p->data[k], (1 + 2 * x) / 1000, 8 * EPS, 0);   /* left = 1 + 2x [mm] */
+        assert_close(p->data[p->n + k], 4 * x / 1000, 8 * EPS, 1e-30);   /* right = 4x [mm] */
+    }
+    /* left: gaps of 1, 1, 1, 2 (the missing rows) and 3 (NaN, -nan, na); right: 2 (the missing rows) */
+    assert_int_equal(p->stats.rows_read, 12);
+    assert_int_equal(p->stats.rows_out, 14);
+    assert_int_equal(p->stats.gaps_filled, 6);
+    assert_int_equal(p->stats.samples_filled, 3 + 2 + 3 + 2);
+    assert_int_equal(p->stats.long_gaps, 0);
+    assert_int_equal(p->stats.pieces, 1);
+    assert_int_equal(p->stats.rows_resampled, 0);
+    assert_true(has_note(p, ": 6 short gaps (10 samples) filled by linear interpolation"));
+    sky_profile_destroy(p);
+
+    /* the limit: a gap of 3 is long with max_gap 2, short with 3 */
+    sky_profile_options o = SKY_PROFILE_OPTIONS_INIT;
+    assert_int_equal(o.max_gap, SKY_PROFILE_MAX_GAP);
+    o.max_gap = 3;
+    p = read_opts_ok("x_m,a_mm\n0,0\n1,1\n2,nan\n3,nan\n4,nan\n5,5\n6,6\n", &o);
+    assert_int_equal(p->n, 7);
+    assert_close(p->data[3], 3.0 / 1000, 4 * EPS, 0);
+    sky_profile_destroy(p);
+    o.max_gap = 2;
+    char *bad = tu_write_temp("x_m,a_mm\n0,0\n1,1\n2,nan\n3,nan\n4,nan\n5,5\n6,6\n", ".csv");
+    sky_error e;
+    assert_int_equal(sky_profile_read_opts(bad, &o, &p, &e), SKY_EPARSE);
+    char want[600];
+    snprintf(want, sizeof want, "%s:7: the record resumes here after a gap longer than the 2 samples that are "
+             "filled by interpolation (the last row before it: line 3); this command needs one unbroken record: "
+             "cut the file at the gap, or fill it", bad);
+    assert_string_equal(e.msg, want);
+    unlink(bad);
+    free(bad);
+    /* missing rows: x jumps 10 steps (9 missing > 8) */
+    expect_error("x_m,a_mm\n0,0\n1,1\n2,2\n12,3\n13,4\n", SKY_EPARSE, 5, "the record resumes here after a gap");
+}
+
+/* Gaps at the very start or end are dropped, not interpolated. */
+static void ends_trimmed(void **state)
+{
+    (void)state;
+    sky_profile *p = read_ok("x_m,a_mm,b_mm\n0,nan,1\n1,,2\n2,2,3\n3,3,4\n4,4,nan\n5,5,NA\n");
+    assert_int_equal(p->n, 2);
+    assert_true(p->x0 == 2 && p->dx == 1);
+    assert_true(p->data[0] == 2.0 / 1000 && p->data[1] == 3.0 / 1000 && p->data[3] == 4.0 / 1000);
+    assert_int_equal(p->stats.rows_trimmed, 4);
+    assert_int_equal(p->stats.samples_filled, 0);
+    assert_true(has_note(p, ": 4 rows dropped at the ends"));
+    sky_profile_destroy(p);
+}
+
+/* A slow sinusoid f = A sin(2πx/λ) sampled at x_k = k·dx + j_k, |j_k| <=
+ * 0.2 dx, resampled onto k·dx: linear interpolation between neighbours
+ * h <= 1.4 dx apart errs by at most h²/8·max|f''| = (1.4 dx)²/8 · A(2π/λ)²
+ * (the remainder of linear interpolation), plus the print rounding of the
+ * values (%.12g of |f| <= 1: 1e-12). */
+static void jitter_resampled(void **state)
+{
+    (void)state;
+    const double dx = 0.25, A = 2.0, lam = 40.0;
+    const int n = 3000;
+    size_t cap = (size_t)n * 64 + 64;
+    char *text = malloc(cap), *q = text;
+    q += sprintf(q, "x_m,z_mm\n");
+    double jmax = 0;
+    unsigned s = 12345;
+    for (int k = 0; k < n; k++) {
+        s = s * 1103515245u + 12345u;   /* a fixed LCG: jitter in [−0.2, 0.2]·dx */
+        double j = k == 0 ? 0 : (((double)(s >> 8) / 16777216.0) * 0.4 - 0.2) * dx;
+        double x = k * dx + j;
+        char xs[40];
+        snprintf(xs, sizeof xs, "%.17g", x);
+        double xr = strtod(xs, NULL);
+        if (fabs(xr - k * dx) > jmax) jmax = fabs(xr - k * dx);
+        q += sprintf(q, "%s,%.12g\n", xs, A * sin(2 * M_PI * xr / lam));
+    }
+    sky_profile *p = read_ok(text);
+    assert_int_equal(p->n, n);
+    assert_true(p->x0 == 0);
+    assert_close(p->dx, dx, 1e-12, 0);   /* the estimate rounded to 0.25; the stored step (x_last − x0)/(n−1) */
+    double bound = (1.4 * dx) * (1.4 * dx) / 8 * A * pow(2 * M_PI / lam, 2) + 1e-12, worst = 0;
+    for (int k = 0; k < n; k++) {
+        double err = fabs(p->data[k] * 1000 - A * sin(2 * M_PI * k * dx / lam));
+        if (err > worst) worst = err;
+    }
+    print_message("  jitter ±0.2 dx: worst resampling error %.3g mm, bound %.3g mm\n", worst, bound);
+    if (!(worst <= bound)) fail_msg("worst resampling error %.3g mm > bound %.3g mm", worst, bound);
+    assert_true(worst > 0.01 * bound);   /* it did interpolate */
+    assert_close(p->stats.max_jitter, jmax, 0, 1e-13);   /* |x − k·dx| of the rows, as written */
+    assert_close(p->stats.max_jitter_frac, jmax / dx, 0, 1e-12);
+    assert_true(p->stats.rows_resampled >= (size_t)n - 10);
+    assert_true(p->stats.dx == dx);
+    char want[200];
+    snprintf(want, sizeof want, "x jitter up to %.3g m (%.0f %% of the 0.25 m step)", jmax, 100 * jmax / dx);
+    assert_true(has_note(p, want));
+    sky_profile_destroy(p);
+    free(text);
+
+    /* exactly uniform input: no note, the values as written */
+    p = read_ok("x_m,z_mm\n0,1\n0.1,2\n0.2,3\n0.30000001,4\n");
+    assert_int_equal(p->nnotes, 0);
+    assert_int_equal(p->stats.rows_resampled, 0);
+    assert_true(p->data[3] == 4.0 / 1000);
+    sky_profile_destroy(p);
+}
+
+/* Millimetres labelled m: a note above 0.05 m standard deviation (sample
+ * standard deviation of 0, 2, 4 is 2). */
+static void mm_labelled_m(void **state)
+{
+    (void)state;
+    sky_profile *p = read_ok("x_m,left_m,right_mm,cl [cm]\n0,0,0,0\n1,2,2000,200\n2,4,4000,400\n");
+    assert_int_equal(p->nnotes, 1);
+    assert_non_null(strstr(p->notes[0], ": column 'left' is labelled m but its standard deviation is 2 m: "
+                                        "millimetres labelled m?"));
+    sky_profile_destroy(p);
+    p = read_ok("x_m,left_m\n0,0\n1,0.02\n2,0.04\n");   /* 0.02 m: plausible */
+    assert_int_equal(p->nnotes, 0);
+    sky_profile_destroy(p);
+}
+
 static void malformed(void **state)
 {
     (void)state;
@@ -369,6 +595,12 @@ int main(void)
         cmocka_unit_test(spacing_tolerance),
         cmocka_unit_test(distance_units),
         cmocka_unit_test(time_and_series),
+        cmocka_unit_test(names_case_aliases),
+        cmocka_unit_test(separators),
+        cmocka_unit_test(gaps_filled),
+        cmocka_unit_test(ends_trimmed),
+        cmocka_unit_test(jitter_resampled),
+        cmocka_unit_test(mm_labelled_m),
         cmocka_unit_test(malformed),
     };
     return cmocka_run_group_tests_name("profile", tests, NULL, NULL);

@@ -131,6 +131,100 @@ static void test_errors_same(void **state)
     }
 }
 
+/* A record in three pieces: 1000 rows; left missing for 20 rows (a long
+ * gap; right's values there are dropped); 980 rows with jitter and short
+ * gaps; 50 rows missing and the grid 0.4 of a step off (a new grid); 950
+ * rows.  Every block size gives the same rows, bit for bit, and the same
+ * piece ends; the whole-file reader refuses the first long gap with the line
+ * where the record resumes. */
+static void write_pieces(const char *path)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("# pieces\nx_m,left_mm,right [mm]\n", f);
+    for (long i = 0; i < 3000; i++) {
+        if (i >= 2000 && i < 2050) continue;
+        double x = 0.25 * (double)i + (i >= 2050 ? 0.1 : 0.0);
+        if (i > 1030 && i < 1990) x += 0.05 * sin(1.7 * (double)i);   /* jitter up to 0.2 of the step */
+        double l = sin(0.01 * (double)i), rr = cos(0.013 * (double)i);
+        if (i >= 1000 && i < 1020) fprintf(f, "%.6f,nan,%.6f\n", x, rr);
+        else if (i > 1030 && i < 1990 && i % 97 == 0) fprintf(f, "%.6f,,%.6f\n", x, rr);   /* short gaps */
+        else if (i > 2060 && i % 89 == 0) fprintf(f, "%.6f,%.6f,NA\n", x, l);
+        else fprintf(f, "%.6f,%.6f,%.6f\n", x, l, rr);
+    }
+    fclose(f);
+}
+
+static void test_pieces_blocks(void **state)
+{
+    (void)state;
+    char path[128];
+    snprintf(path, sizeof path, "%s/pieces.csv", dir);
+    write_pieces(path);
+    static const size_t blocks[] = {100000, 1, 7, 64, 1000, 980};
+    const size_t total = 1000 + 980 + 950;
+    double *ref = NULL;
+    sky_profile_stats st0;
+    for (size_t b = 0; b < sizeof blocks / sizeof blocks[0]; b++) {
+        sky_profile_reader *r;
+        sky_error e;
+        assert_int_equal(sky_profile_open(path, &r, &e), SKY_OK);
+        double *out = malloc(2 * (total + 1) * sizeof *out), *c0 = malloc(blocks[b] * sizeof *c0),
+               *c1 = malloc(blocks[b] * sizeof *c1), *cols[2] = {c0, c1};
+        size_t n = 0, got, ends[4], nends = 0;
+        for (;;) {
+            assert_int_equal(sky_profile_next(r, cols, blocks[b], &got, &e), SKY_OK);
+            if (!got) break;
+            assert_true(n + got <= total);
+            memcpy(out + n, c0, got * sizeof *c0);
+            memcpy(out + total + 1 + n, c1, got * sizeof *c1);
+            n += got;
+            if (sky_profile_reader_piece_end(r)) {
+                assert_true(nends < 4);
+                ends[nends++] = n;
+            }
+        }
+        assert_int_equal(n, total);
+        assert_int_equal(nends, 2);
+        assert_int_equal(ends[0], 1000);
+        assert_int_equal(ends[1], 1980);
+        sky_profile_stats st;
+        sky_profile_reader_stats(r, &st);
+        assert_int_equal(st.rows_read, 2950);
+        assert_int_equal(st.rows_out, total);
+        assert_int_equal(st.pieces, 3);
+        assert_int_equal(st.long_gaps, 2);
+        assert_int_equal(st.rows_trimmed, 20);
+        assert_true(st.dx == 0.25);
+        assert_true(st.max_jitter > 0.04 && st.max_jitter <= 0.05 + 1e-9);
+        assert_true(sky_profile_reader_nnotes(r) >= 3);
+        if (b == 0) {
+            ref = out;
+            st0 = st;
+        } else {
+            assert_memory_equal(out, ref, total * sizeof *out);
+            assert_memory_equal(out + total + 1, ref + total + 1, total * sizeof *out);
+            assert_memory_equal(&st, &st0, sizeof st);
+            free(out);
+        }
+        sky_profile_close(r);
+        free(c0);
+        free(c1);
+    }
+    /* a row written on the grid comes out as written */
+    char want[32];
+    snprintf(want, sizeof want, "%.6f", sin(0.01 * 5.0));
+    assert_true(ref[5] == strtod(want, NULL) / 1000);
+    free(ref);
+    sky_profile *p = (sky_profile *)&p;
+    sky_error e;
+    assert_int_equal(sky_profile_read(path, &p, &e), SKY_EPARSE);
+    assert_null(p);
+    char msg[400];
+    snprintf(msg, sizeof msg, "%s:1023: the record resumes here after a gap longer than the 8 samples", path);
+    if (strncmp(e.msg, msg, strlen(msg)) != 0) fail_msg("'%s' does not start '%s'", e.msg, msg);
+}
+
 /* sky_welch_plan_set_fs after the pushes = a plan made with that fs. */
 static void test_set_fs(void **state)
 {
@@ -267,6 +361,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_blocks_equal_whole),
         cmocka_unit_test(test_errors_same),
+        cmocka_unit_test(test_pieces_blocks),
         cmocka_unit_test(test_set_fs),
         cmocka_unit_test(test_psd_pipe),
         cmocka_unit_test(test_rms_profile_pipe),
