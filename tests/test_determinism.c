@@ -203,6 +203,9 @@ static void simulate_threads(void **state)
     same_bytes("simulate-track", fmt, NULL);
     snprintf(fmt, sizeof fmt, "simulate --track %s --speed 50 --json -o %%s", profile);
     same_bytes("simulate-track-json", fmt, NULL);
+    /* a 1 m profile resampled to 200 Hz (36 x its native rate v/dx at 20 km/h) */
+    snprintf(fmt, sizeof fmt, "simulate --track %s/tests/data/simtrack_p100.csv --speed 20 --json -o %%s", tu_top());
+    same_bytes("simulate-track-1m-json", fmt, NULL);
     same_bytes("simulate-eq10", "simulate --duration 5 --dt 1e-4 -o %s", NULL);
 }
 
