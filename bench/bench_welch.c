@@ -6,9 +6,12 @@
  * time reported apart.  sky_welch_estimate uses the processors online (or
  * SKYTRAIN_THREADS); it is also timed with one thread, and the streaming
  * push path (always one thread) beside it.
+ * Then the cross-spectral estimator (sky_welch_pair, coherence, H1/H2: what
+ * skytrain csd and tfestimate compute) beside scipy.signal.csd.
  *   build/bench/bench_welch [--quick]      (--quick: 2^20 samples, 3 runs)
  */
 #define _POSIX_C_SOURCE 200809L
+#include <complex.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -82,6 +85,128 @@ static int run_scipy(const char *xpath, const char *psdpath, const sky_welch_con
     }
     printf("baseline: scipy %s, numpy %s (%s)\n", spv, npv, PYTHON);
     return 0;
+}
+
+/* scipy.signal.csd(x, y) on the samples in xpath, ypath, and what a
+ * transfer-function estimate needs from scipy (csd + welch of x and of y,
+ * scipy having no tfestimate): t[0] csd median, t[1] csd + 2 welch median;
+ * the csd's real and imaginary parts to pxypath. */
+static int run_scipy_csd(const char *xpath, const char *ypath, const char *pxypath, const sky_welch_config *c,
+                         int reps, double t[2])
+{
+    if (access(PYTHON, X_OK) != 0) return -1;
+    char cmd[3072];
+    snprintf(cmd, sizeof cmd,
+             "%s -c \"\n"
+             "import sys, time\n"
+             "try:\n"
+             "    import numpy as np, scipy.signal as ss\n"
+             "except ImportError as e:\n"
+             "    print('missing', e); sys.exit(0)\n"
+             "x = np.fromfile('%s', dtype=np.float64); y = np.fromfile('%s', dtype=np.float64)\n"
+             "kw = dict(fs=%.17g, window='%s', nperseg=%zu, noverlap=%zu, detrend='%s', average='%s')\n"
+             "f, p = ss.csd(x, y, **kw)\n"
+             "a, b = [], []\n"
+             "for i in range(%d):\n"
+             "    t0 = time.perf_counter(); f, p = ss.csd(x, y, **kw); t1 = time.perf_counter()\n"
+             "    ss.welch(x, **kw); ss.welch(y, **kw); t2 = time.perf_counter()\n"
+             "    a.append(t1 - t0); b.append(t2 - t0)\n"
+             "np.column_stack([p.real, p.imag]).astype(np.float64).tofile('%s')\n"
+             "a.sort(); b.sort()\n"
+             "print('ok', a[len(a) // 2], b[len(b) // 2])\n"
+             "\" 2>&1",
+             PYTHON, xpath, ypath, c->fs, sky_window_name(c->window), c->nperseg, c->noverlap,
+             sky_detrend_name(c->detrend), sky_average_name(c->average), reps, pxypath);
+    FILE *p = popen(cmd, "r");
+    if (!p) return -1;
+    char line[512] = "";
+    char *got = fgets(line, sizeof line, p);
+    pclose(p);
+    return got && sscanf(line, "ok %lf %lf", &t[0], &t[1]) == 2 ? 0 : -1;
+}
+
+/* Write n doubles to a fresh temporary file (path into tmpl); 0 or -1. */
+static int write_temp(char *tmpl, const double *v, size_t n)
+{
+    int fd = mkstemp(tmpl);
+    if (fd < 0) return -1;
+    FILE *f = fdopen(fd, "wb");
+    size_t wrote = fwrite(v, sizeof *v, n, f);
+    fclose(f);
+    return wrote == n ? 0 : -1;
+}
+
+/* The cross-spectral estimator: sky_welch_pair over x, y in 64 Ki chunks,
+ * then the coherence and H1, H2 (what skytrain csd / tfestimate compute),
+ * beside scipy.signal.csd (and csd + 2 welch for a transfer function). */
+static void bench_pair(const sky_welch_config *cfg, const double *x, size_t N, int reps)
+{
+    size_t nf = cfg->nperseg / 2 + 1;
+    double *y = malloc(N * sizeof *y), *pxx = malloc(nf * sizeof *pxx), *pyy = malloc(nf * sizeof *pyy);
+    double *coh = malloc(nf * sizeof *coh), *ri = malloc(2 * nf * sizeof *ri);
+    double complex *pxy = malloc(nf * sizeof *pxy), *h1 = malloc(nf * sizeof *h1), *h2 = malloc(nf * sizeof *h2);
+    if (!y || !pxx || !pyy || !coh || !ri || !pxy || !h1 || !h2) { printf("bench_pair: out of memory\n"); return; }
+    y[0] = x[0];
+    for (size_t i = 1; i < N; i++) y[i] = 0.5 * x[i] + 0.3 * x[i - 1];   /* a known FIR */
+    double t_csd[16], t_tf[16];
+    sky_welch_plan *plan;
+    sky_welch_plan_create(cfg, &plan, NULL);
+    for (int k = 0; k < reps; k++) {
+        sky_welch_pair *w;
+        sky_welch_pair_create(plan, &w, NULL);
+        double t0 = bench_now();
+        for (size_t pos = 0; pos < N; pos += 65536)
+            sky_welch_pair_push(w, x + pos, y + pos, N - pos < 65536 ? N - pos : 65536, NULL);
+        sky_welch_pair_result(w, pxx, pyy, pxy, NULL);
+        sky_welch_coherence(pxx, pyy, pxy, nf, coh);
+        double t1 = bench_now();
+        sky_tfestimate(pxx, pyy, pxy, nf, h1, h2);
+        t_csd[k] = t1 - t0;
+        t_tf[k] = bench_now() - t0;
+        sky_welch_pair_destroy(w);
+    }
+    sky_welch_plan_destroy(plan);
+    double csd_s = bench_median(t_csd, reps), tf_s = bench_median(t_tf, reps);
+    double t_py[2];
+    int have = -1;
+    char xp[] = "/tmp/skytrain-bench-csdx-XXXXXX", yp[] = "/tmp/skytrain-bench-csdy-XXXXXX";
+    char pp[64] = "";
+    if (write_temp(xp, x, N) == 0 && write_temp(yp, y, N) == 0) {
+        snprintf(pp, sizeof pp, "%s.pxy", xp);
+        have = run_scipy_csd(xp, yp, pp, cfg, reps, t_py);
+    }
+    unlink(xp);
+    unlink(yp);
+    double agree = NAN;
+    if (have == 0) {
+        FILE *f = fopen(pp, "rb");
+        if (f && fread(ri, sizeof *ri, 2 * nf, f) == 2 * nf) {
+            double peak = 0;
+            for (size_t k = 0; k < nf; k++) peak = fmax(peak, sqrt(pxx[k] * pyy[k]));
+            agree = 0;
+            for (size_t k = 0; k < nf; k++)
+                agree = fmax(agree, cabs(pxy[k] - CMPLX(ri[2 * k], ri[2 * k + 1])) / sqrt(pxx[k] * pyy[k]));
+        }
+        if (f) fclose(f);
+        unlink(pp);
+    }
+    printf("\nCross spectra, the same %zu samples and y = 0.5 x[i] + 0.3 x[i-1]; median of %d runs, 1 thread\n", N,
+           reps);
+    printf("%-40s %12s %14s %10s\n", "", "time [s]", "samples/s", "vs scipy");
+    if (have == 0) {
+        printf("%-40s %12.4f %14.4g %9.1fx\n", "skytrain csd (pair push + coherence)", csd_s, (double)N / csd_s,
+               t_py[0] / csd_s);
+        printf("%-40s %12.4f %14.4g %9.1fx\n", "skytrain tfestimate (+ H1, H2)", tf_s, (double)N / tf_s,
+               t_py[1] / tf_s);
+        printf("%-40s %12.4f %14.4g\n", "scipy.signal.csd", t_py[0], (double)N / t_py[0]);
+        printf("%-40s %12.4f %14.4g\n", "scipy csd + welch(x) + welch(y)", t_py[1], (double)N / t_py[1]);
+        printf("max |Pxy - scipy| / sqrt(Pxx Pyy) over the bins: %.2g\n", agree);
+    } else {
+        printf("%-40s %12.4f %14.4g\n", "skytrain csd (pair push + coherence)", csd_s, (double)N / csd_s);
+        printf("%-40s %12.4f %14.4g\n", "skytrain tfestimate (+ H1, H2)", tf_s, (double)N / tf_s);
+        printf("scipy baseline skipped\n");
+    }
+    free(y); free(pxx); free(pyy); free(coh); free(ri); free(pxy); free(h1); free(h2);
 }
 
 int main(int argc, char **argv)
@@ -213,6 +338,7 @@ int main(int argc, char **argv)
         printf("max relative difference to scipy (bins >= 1e-10 of the peak): %.2g\n", agree);
     }
     printf("one call (threads), one call (1 thread) and chunked push agree bit for bit: %s\n", same ? "yes" : "NO");
+    bench_pair(&cfg, x, N, REPS);
     free(x);
     free(psd);
     free(ref);

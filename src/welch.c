@@ -84,6 +84,26 @@ static void planner_lock(void) {}
 static void planner_unlock(void) {}
 #endif
 
+/* The hot loops are compiled twice, for AVX2 and for the baseline x86-64,
+ * and the processor's best is chosen when the library loads (GCC function
+ * multi-versioning, target_clones).  Both do the same operations in the same
+ * order: the build uses -std=c11, which keeps GCC from contracting a·b + c
+ * into an FMA (-ffp-contract=off), and without -ffast-math no sum is
+ * reassociated.  Checked when this was written: a build with
+ * -DSKYTRAIN_NO_CLONES (baseline code only) gives the same bytes for 24
+ * single and pair estimates on 2^20 samples (3 detrends × 2 averages × 4
+ * segment lengths).  (Across machines the bits may differ anyway: FFTW picks
+ * its own SIMD codelets by processor.)  Measured on the 2-core development
+ * machine: one-thread sky_welch_estimate at nperseg 4096 2.4e8 -> 3.4e8
+ * samples/s.  Batching the segments through fftw_plan_many_dft_r2c was
+ * measured too and dropped: 3.82 µs per 4096-point transform alone,
+ * 3.78 µs in batches of 8, slower in batches of 16 or more. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && !defined(SKYTRAIN_NO_CLONES)
+#define HOT __attribute__((target_clones("avx2", "default")))
+#else
+#define HOT
+#endif
+
 /* ------------------------------------------------------------------ names */
 static const char *const window_names[] = {"hann", "hamming", "blackman", "boxcar"};
 static const char *const detrend_names[] = {"none", "constant", "linear"};
@@ -142,7 +162,7 @@ struct sky_welch_plan {
 /* Pairwise sum: halves down to leaves of at most 512 terms, each summed in
  * 16 interleaved lanes (so that the additions pipeline); error
  * O((32 + log2 n) ε) against O(n ε) for a plain loop. */
-static double pairwise_sum(const double *a, size_t n)
+HOT static double pairwise_sum(const double *a, size_t n)
 {
     if (n < 16) {
         double s = 0.0;
@@ -365,7 +385,7 @@ static double ramp_dot(const double *restrict x, double c, size_t n)
 }
 
 /* dst[k] (+)= |X[k]|² (re² + im², as numpy's conj(X)·X). */
-static void power_add(double *restrict dst, const double *restrict X, size_t nf)
+HOT static void power_add(double *restrict dst, const double *restrict X, size_t nf)
 {
     size_t k = 0;
     for (; k + 2 <= nf; k += 2) {
@@ -375,7 +395,7 @@ static void power_add(double *restrict dst, const double *restrict X, size_t nf)
     for (; k < nf; k++) dst[k] += X[2 * k] * X[2 * k] + X[2 * k + 1] * X[2 * k + 1];
 }
 
-static void power_set(double *restrict dst, const double *restrict X, size_t nf)
+HOT static void power_set(double *restrict dst, const double *restrict X, size_t nf)
 {
     size_t k = 0;
     for (; k + 2 <= nf; k += 2) {
@@ -431,7 +451,7 @@ static void workspace_free(workspace *ws)
 
 /* One whole segment seg[0..nperseg): detrend, window into ws->in and
  * transform into ws->spec. */
-static void transform(const sky_welch_plan *p, workspace *ws, const double *seg)
+HOT static void transform(const sky_welch_plan *p, workspace *ws, const double *seg)
 {
     size_t n = p->cfg.nperseg;
     double *in = ws->in;
@@ -468,7 +488,7 @@ static void periodogram(const sky_welch_plan *p, workspace *ws, const double *se
 /* The cross periodogram of a pair from its two transforms X, Y (as left by
  * transform), unscaled, into q (4 rows of nf: |X|², |Y|², Re and Im of
  * conj(X)·Y, scipy's csd convention), set (add = 0) or added (add = 1). */
-static void cross_power(double *restrict q, const double *restrict X, const double *restrict Y, size_t nf,
+HOT static void cross_power(double *restrict q, const double *restrict X, const double *restrict Y, size_t nf,
                         int add)
 {
     double *restrict xx = q, *restrict yy = q + nf, *restrict re = q + 2 * nf, *restrict im = q + 3 * nf;
@@ -490,7 +510,7 @@ static void cross_power(double *restrict q, const double *restrict X, const doub
 }
 
 /* acc[k] += blk[k] */
-static void add_into(double *restrict acc, const double *restrict blk, size_t nf)
+HOT static void add_into(double *restrict acc, const double *restrict blk, size_t nf)
 {
     for (size_t k = 0; k < nf; k++) acc[k] += blk[k];
 }
