@@ -112,7 +112,10 @@ static void welch_of_synthesis(void **state)
     sky_spectrum_destroy(s);
 }
 
-/* Time-domain RMS of a long random run against the frequency-domain RMS (3 %). */
+/* Time-domain RMS of a long random run (sky_track_simulate) against the
+ * frequency-domain RMS of the spectrum (3 %: one 26 km realisation of a
+ * random profile; the statistical scatter of its RMS, not the simulation,
+ * sets the bound — tests/test_simtrack.c checks the simulation to 0.14 %). */
 static void time_vs_frequency_domain(void **state)
 {
     (void)state;
@@ -135,19 +138,18 @@ static void time_vs_frequency_domain(void **state)
     for (int i = 0; i < 3; i++) {
         sky_params p = sky_params_default();
         p.speed = speeds[i] / 3.6;
-        double *beta, x0;
-        size_t nb;
-        assert_int_equal(sky_track_beta(&prof, p.a, 2, 6, &beta, &nb, &x0, NULL), SKY_OK);
-        assert_close(x0, 4.0, 0, 1e-12);
-        size_t m = nb - 4;
-        double *X = malloc(4 * m * sizeof *X), *acc = malloc(m * sizeof *acc), *yc = malloc(m * sizeof *yc);
-        assert_int_equal(sky_sim_track(&p, beta, nb, dx / p.speed, X, acc, yc, NULL), SKY_OK);
+        /* the band-limited simulation at max(200 Hz, 4 v/(2dx)) */
+        sky_track_run run;
+        sky_error e;
+        if (sky_track_simulate(&p, &prof, 2, 6, sky_wfilter_min_rate(SKY_W_D), &run, &e)) fail_msg("%s", e.msg);
+        assert_close(run.x_first, 4.0, 0, p.speed * run.dt);
+        size_t m = run.rows;
         double s2[3] = {0, 0, 0};
         size_t from = m / 10;
         for (size_t k = from; k < m; k++) {
-            s2[0] += acc[k] * acc[k];
-            s2[1] += X[4 * k] * X[4 * k];
-            s2[2] += yc[k] * yc[k];
+            s2[0] += run.acc[k] * run.acc[k];
+            s2[1] += run.phi[k] * run.phi[k];
+            s2[2] += run.yc[k] * run.yc[k];
         }
         double cnt = (double)(m - from);
         sky_track_input in;
@@ -155,27 +157,24 @@ static void time_vs_frequency_domain(void **state)
         sky_rms r;
         assert_int_equal(sky_rms_eval(&p, &in, &r, NULL), SKY_OK);
         double t_acc = sqrt(s2[0] / cnt), t_phi = sqrt(s2[1] / cnt), t_yc = sqrt(s2[2] / cnt);
-        print_message("v = %g km/h: rms_acc time %.5g / freq %.5g, phi %.5g / %.5g, y_c %.5g / %.5g\n",
-                      speeds[i], t_acc, r.acc, t_phi, r.phi, t_yc, r.yc);
+        print_message("v = %g km/h (fs %.5g Hz): rms_acc time %.5g / freq %.5g, phi %.5g / %.5g, y_c %.5g / %.5g\n",
+                      speeds[i], run.fs, t_acc, r.acc, t_phi, r.phi, t_yc, r.yc);
         assert_close(t_acc, r.acc, 0.03, 0);
         assert_close(t_phi, r.phi, 0.03, 0);
         assert_close(t_yc, r.yc, 0.03, 0);
         /* the Wd-weighted RMS: the digital EN 12299 filter on the simulated signal
-         * against the analog weighting in the frequency integral (issue 4) */
-        if (p.speed / dx < sky_wfilter_min_rate(SKY_W_D)) { /* 20 km/h: 111 Hz, below the filter's rate */
-            free(beta); free(X); free(acc); free(yc);
-            continue;
-        }
+         * against the analog weighting in the frequency integral (issue 4); the
+         * resampled rate reaches the filter's 200 Hz at every speed (issue 10) */
+        assert_true(run.fs >= sky_wfilter_min_rate(SKY_W_D));
         wd_checked++;
         sky_comfort_axis_result cr;
-        sky_error e;
-        if (sky_comfort_signal(SKY_W_D, p.speed / dx, acc + from, m - from, NULL, &cr, &e))
+        if (sky_comfort_signal(SKY_W_D, run.fs, run.acc + from, m - from, NULL, &cr, &e))
             fail_msg("%s", e.msg);
         print_message("v = %g km/h: Wd-weighted rms time %.5g / freq %.5g\n", speeds[i], cr.rms, r.acc_wd);
         assert_close(cr.rms, r.acc_wd, 0.03, 0);
-        free(beta); free(X); free(acc); free(yc);
+        sky_track_run_free(&run);
     }
-    assert_int_equal(wd_checked, 2);
+    assert_int_equal(wd_checked, 3);
     free(prof.data);
     sky_spectrum_destroy(s);
 }
