@@ -226,7 +226,7 @@ struct sky_profile_reader {
     size_t nmiss;             /* missing slots still to push before it      */
     int queued;               /* pend is to be pushed after nmiss slots     */
     double *orow;             /* nc: the row produced                       */
-    size_t piece_rows, last_emit_line, resume_line, gap_from_line;
+    size_t piece_rows, last_emit_line, resume_line, decide_line, gap_from_line;
     double out_first_x, out_last_x;
     /* the caller's view */
     int at_end, piece_end, held, deferred;
@@ -842,8 +842,9 @@ static void emit_head(sky_profile_reader *pr, const double *orow)
     pr->out_last_x = x;
     if (pr->piece_rows == 0) {
         pr->st.pieces++;
-        if (pr->st.pieces == 2) {
+        if (pr->st.pieces == 2) {   /* decided with the rows up to decide_line (the step estimate's too) */
             pr->resume_line = pr->sline[i];
+            pr->decide_line = pr->last_row_line;
             pr->gap_from_line = pr->last_emit_line;
         }
     }
@@ -1093,10 +1094,14 @@ int sky_profile_read_opts(const char *path, const sky_profile_options *opt, sky_
         if (got == 0) break;
         n += got;
         if (pr->st.pieces > 1) {   /* a whole-file read is one piece */
-            rc = sky_fail(err, SKY_EPARSE, "%s:%zu: the record resumes here after a gap longer than the %zu "
+            /* named at the line that decided it (so the file cut there fails alike): the row that resumes
+               the record, or a later one when the step estimate or the interpolation needed that */
+            char where[64] = "here";
+            if (pr->decide_line != pr->resume_line) snprintf(where, sizeof where, "at line %zu", pr->resume_line);
+            rc = sky_fail(err, SKY_EPARSE, "%s:%zu: the record resumes %s after a gap longer than the %zu "
                           "samples that are filled by interpolation (the last row before it: line %zu); this "
                           "command needs one unbroken record: cut the file at the gap, or fill it", path,
-                          pr->resume_line, pr->max_gap, pr->gap_from_line);
+                          pr->decide_line, where, pr->max_gap, pr->gap_from_line);
             goto done;
         }
     }

@@ -422,14 +422,16 @@ static void gaps_filled(void **state)
     sky_error e;
     assert_int_equal(sky_profile_read_opts(bad, &o, &p, &e), SKY_EPARSE);
     char want[600];
-    snprintf(want, sizeof want, "%s:7: the record resumes here after a gap longer than the 2 samples that are "
-             "filled by interpolation (the last row before it: line 3); this command needs one unbroken record: "
-             "cut the file at the gap, or fill it", bad);
+    /* named at line 8, the last row: the step estimate used every row (a file cut after line 7 has
+       another estimate, so line 7 alone does not decide it) */
+    snprintf(want, sizeof want, "%s:8: the record resumes at line 7 after a gap longer than the 2 samples that "
+             "are filled by interpolation (the last row before it: line 3); this command needs one unbroken "
+             "record: cut the file at the gap, or fill it", bad);
     assert_string_equal(e.msg, want);
     unlink(bad);
     free(bad);
     /* missing rows: x jumps 10 steps (9 missing > 8) */
-    expect_error("x_m,a_mm\n0,0\n1,1\n2,2\n12,3\n13,4\n", SKY_EPARSE, 5, "the record resumes here after a gap");
+    expect_error("x_m,a_mm\n0,0\n1,1\n2,2\n12,3\n13,4\n", SKY_EPARSE, 6, "the record resumes at line 5 after a gap");
 }
 
 /* Gaps at the very start or end are dropped, not interpolated. */

@@ -221,7 +221,8 @@ static void test_pieces_blocks(void **state)
     assert_int_equal(sky_profile_read(path, &p, &e), SKY_EPARSE);
     assert_null(p);
     char msg[400];
-    snprintf(msg, sizeof msg, "%s:1023: the record resumes here after a gap longer than the 8 samples", path);
+    /* the resuming row (line 1023) is among the 1025 rows of the step estimate: named at its last, line 1027 */
+    snprintf(msg, sizeof msg, "%s:1027: the record resumes at line 1023 after a gap longer than the 8 samples", path);
     if (strncmp(e.msg, msg, strlen(msg)) != 0) fail_msg("'%s' does not start '%s'", e.msg, msg);
 }
 
