@@ -205,11 +205,12 @@ static void oracle(void **state)
             if (q < 4) worst_rms = fmax(worst_rms, fabs(rel)); else worst_a95 = fmax(worst_a95, fabs(rel));
             assert_close(got[q], want[q], 0.01, 0);
         }
-        /* n_mv_lateral = 6 a_y95; as many 5 s windows as the exact 5 s split */
+        /* n_mv_lateral = 6 a_y95; as many 5 s windows as the exact 5 s split, or one more:
+         * EN 12299 windows of round(5 fs) samples may be up to 0.5/fs shorter than 5 s */
         assert_close(tu_json_number(out, "n_mv_lateral"), 6 * got[4], 1e-14, 0);
-        size_t nw = 0;
+        size_t nw = 1;
         for (const char *p = strstr(out, "\"rms_5s\": [") + 11; *p && *p != ']'; p++) nw += *p == ',';
-        assert_int_equal(nw + 1, (size_t)nwin);
+        assert_true(nw == (size_t)nwin || nw == (size_t)nwin + 1);
         /* the CSV's ay over the same window: the same number to its print rounding (12 digits) */
         snprintf(csv, sizeof csv, "%s/s.csv", tmpdir);
         snprintf(args, sizeof args, "simulate --track %s/tests/data/%s --speed %g -o %s", tu_top(), file, kmh, csv);
