@@ -328,7 +328,7 @@ void sky_welch_freqs(const sky_welch_plan *p, double *freq)
  * pointers so that the compiler can pair them into SIMD instructions at -O2;
  * each lane does exactly what the one-at-a-time tail does, so the results do
  * not depend on n or on where a segment starts. */
-static void window_only(double *restrict out, const double *restrict x, const double *restrict w, size_t n)
+HOT static void window_only(double *restrict out, const double *restrict x, const double *restrict w, size_t n)
 {
     size_t i = 0;
     for (; i + 4 <= n; i += 4) {
@@ -340,7 +340,7 @@ static void window_only(double *restrict out, const double *restrict x, const do
     for (; i < n; i++) out[i] = w[i] * x[i];
 }
 
-static void window_minus_mean(double *restrict out, const double *restrict x, const double *restrict w,
+HOT static void window_minus_mean(double *restrict out, const double *restrict x, const double *restrict w,
                               double m, size_t n)
 {
     size_t i = 0;
@@ -354,7 +354,7 @@ static void window_minus_mean(double *restrict out, const double *restrict x, co
 }
 
 /* out = w (x − m − b (i − c)) */
-static void window_minus_line(double *restrict out, const double *restrict x, const double *restrict w,
+HOT static void window_minus_line(double *restrict out, const double *restrict x, const double *restrict w,
                               double m, double b, double c, size_t n)
 {
     size_t i = 0;
@@ -369,7 +369,7 @@ static void window_minus_line(double *restrict out, const double *restrict x, co
 }
 
 /* Σ (i − c) x_i in four interleaved partial sums. */
-static double ramp_dot(const double *restrict x, double c, size_t n)
+HOT static double ramp_dot(const double *restrict x, double c, size_t n)
 {
     double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
     size_t i = 0;
