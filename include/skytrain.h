@@ -18,6 +18,7 @@
 #include "skytrain/rms.h"
 #include "skytrain/profile.h"
 #include "skytrain/welch.h"
+#include "skytrain/measure.h"
 #include "skytrain/track.h"
 #include "skytrain/weighting.h"
 #include "skytrain/comfort.h"

@@ -129,7 +129,7 @@ enum {
     OPT_SPECTRUM = OPT_FIRST_OWN + 60, OPT_PSD, OPT_PROFILE, OPT_BAND, OPT_PERIODIC, OPT_PERIODIC_ONLY,
     OPT_SPEEDS, OPT_AXLE, OPT_BOGIE, OPT_QUANTITY, OPT_NMIN, OPT_NMAX, OPT_POINTS2, OPT_NPERSEG,
     OPT_NOVERLAP, OPT_WINDOW, OPT_DETREND, OPT_AVERAGE, OPT_LENGTH, OPT_DX, OPT_SEED, OPT_WEIGHTING,
-    OPT_PSD_RULE
+    OPT_PSD_RULE, OPT_COLUMN
 };
 
 typedef struct welch_opts {
@@ -160,6 +160,7 @@ typedef struct cli_excitation {
     double La, Lb;                           /* --axle-spacing, --bogie-spacing [m]   */
     int periodic, quantity, weighting, weighting_given;
     int rule;                                /* --psd-rule: sky_table_rule            */
+    const char *column;                      /* --column: Δz, or LEFT,RIGHT           */
     welch_opts welch;                        /* for --profile                         */
     /* set by cli_excitation_load from --profile: */
     double prof_dx;                          /* the profile's step [m]                */
@@ -189,6 +190,7 @@ void cli_check_coverage(const cli *c, const cli_excitation *x, const sky_params 
     {"quantity", required_argument, NULL, OPT_QUANTITY},                                \
     {"weighting", required_argument, NULL, OPT_WEIGHTING},                              \
     {"psd-rule", required_argument, NULL, OPT_PSD_RULE},                                \
+    {"column", required_argument, NULL, OPT_COLUMN},                                    \
     WELCH_OPTIONS
 
 void cli_excitation_init(cli_excitation *x);
@@ -201,6 +203,15 @@ int cli_excitation_load(const cli *c, cli_excitation *x, sky_spectrum **s, sky_t
 int cli_speeds(const cli *c, const char *arg, sky_range *sr);
 int welch_option(const cli *c, int opt, const char *arg, welch_opts *w);
 size_t cli_spectra_dirs(const char **dirs);
+/* FILE:COLUMN: when arg is not an existing file and has a ':' with text on
+ * both sides, the file into path and *column at the text after the last ':'
+ * (returns 1); else arg itself into path and *column NULL (returns 0). */
+int cli_file_column(const char *arg, char *path, size_t cap, const char **column);
+/* The measured-data pipeline (sky_measure_run) with the Welch options, a
+ * memory check, the row count on a terminal, and the reader's notes on
+ * stderr ("skytrain: CMD: note: …"); 0 or an exit status. */
+int cli_measure(const cli *c, const welch_opts *w, const char *path, sky_measure_kind kind,
+                const char *const *columns, size_t ncolumns, int series, sky_measure **m);
 /* A spectrum by name, .spec path, or .csv table (read with the table rule). */
 int cli_find_spectrum(const cli *c, const char *name, int quantity, int rule, sky_spectrum **s);
 int cli_simulate_track(cli *c, const char *path, double La, double Lb);

@@ -121,108 +121,55 @@ int welch_option(const cli *c, int opt, const char *arg, welch_opts *w)
 }
 
 
-/* Welch PSD of a profile file, streamed in blocks: memory O(columns ×
- * (block + nperseg)) whatever the length.  Every signal column (crosslevel
- * 0), or the one series Δz = the "crosslevel" column or "left" − "right"
- * (crosslevel 1).  The plan starts with fs = 1 and gets fs = 1/dx at the
- * end, when the step is known (the same bits as a plan made with it).  On
- * success *prof is the finished reader (for the column names), psd[*nseries]
- * of nf bins and freq[nf] malloc'd. */
-static int welch_stream(const cli *c, const welch_opts *w, const char *path, int crosslevel,
-                        sky_profile_reader **prof, double **freq, double ***psd, size_t *nseries, size_t *nf)
+/* The running row count, on a terminal only. */
+static void show_rows(size_t rows, void *ctx)
 {
-    enum { BLOCK = 65536 };
-    if (strcmp(path, "-") == 0) path = "/dev/stdin";
-    sky_welch_config cfg = w->cfg;
-    cfg.fs = 1.0;
+    const char *const *what = ctx;   /* command, path */
+    fprintf(stderr, "\rskytrain %s: %.1f million rows of %s read", what[0], (double)rows / 1e6, what[1]);
+}
+
+int cli_file_column(const char *arg, char *path, size_t cap, const char **column)
+{
+    *column = NULL;
+    const char *colon = strrchr(arg, ':');
+    if (!colon || colon == arg || !colon[1] || access(arg, F_OK) == 0 || strlen(arg) >= cap) {
+        snprintf(path, cap, "%s", arg);
+        return 0;
+    }
+    memcpy(path, arg, (size_t)(colon - arg));
+    path[colon - arg] = '\0';
+    *column = colon + 1;
+    return 1;
+}
+
+int cli_measure(const cli *c, const welch_opts *w, const char *path, sky_measure_kind kind,
+                const char *const *columns, size_t ncolumns, int series, sky_measure **m)
+{
     /* the window, plan arrays and each estimator's segment, spectrum and
      * sums: about 64 bytes a point per series, and one more set for the plan */
     char what[96];
-    snprintf(what, sizeof what, "a Welch segment of %zu points", cfg.nperseg);
-    int mrc = cli_check_memory(c, 64.0 * (double)cfg.nperseg * (double)(crosslevel ? 2 : 3), what);
-    if (mrc) return mrc;
-    if (!w->have_noverlap) cfg.noverlap = cfg.nperseg / 2;
+    snprintf(what, sizeof what, "a Welch segment of %zu points", w->cfg.nperseg);
+    int rc = cli_check_memory(c, 64.0 * (double)w->cfg.nperseg * (kind == SKY_MEASURE_COLUMNS ? 3.0 : 2.0), what);
+    if (rc) return rc;
+    sky_measure_request q = sky_measure_default();
+    q.kind = kind;
+    q.columns = columns;
+    q.ncolumns = ncolumns;
+    q.welch = w->cfg;
+    if (!w->have_noverlap) q.welch.noverlap = q.welch.nperseg / 2;
+    q.profile.series = series;
+    const char *ctx[2] = {c->cmd, path};
+    int tty = isatty(2);
+    if (tty) { q.progress = show_rows; q.progress_ctx = ctx; }
     sky_error e;
     sky_error_clear(&e);
-    sky_welch_plan *plan = NULL;
-    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_lib_error(c, &e);
-    if (sky_profile_open(path, prof, &e)) {
-        sky_welch_plan_destroy(plan);
-        return cli_input_error(c, &e);
-    }
-    size_t nc = sky_profile_reader_ncols(*prof), ns = crosslevel ? 1 : nc, n = 0;
-    long cl = -1, il = -1, ir = -1;   /* the columns of Δz */
-    for (size_t j = 0; crosslevel && j < nc; j++) {
-        const char *name = sky_profile_reader_name(*prof, j);
-        if (strcmp(name, "crosslevel") == 0) cl = (long)j;
-        if (strcmp(name, "left") == 0) il = (long)j;
-        if (strcmp(name, "right") == 0) ir = (long)j;
-    }
-    *nf = sky_welch_nfreq(plan);
-    *nseries = ns;
-    sky_welch **est = calloc(ns, sizeof *est);
-    double **col = calloc(nc, sizeof *col), *buf = malloc((nc + 1) * (size_t)BLOCK * sizeof *buf);
-    double *dz = buf ? buf + nc * (size_t)BLOCK : NULL;
-    *psd = calloc(ns, sizeof **psd);
-    *freq = malloc(*nf * sizeof **freq);
-    int rc = 0;
-    if (crosslevel && cl < 0 && (il < 0 || ir < 0)) {
-        rc = cli_error(c, EXIT_USAGE, "%s:%zu: needs a 'crosslevel' column or 'left' and 'right' columns", path,
-                       sky_profile_reader_header_line(*prof));
-        goto out;
-    }
-    if (!est || !col || !buf || !*psd || !*freq) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
-    for (size_t j = 0; j < nc; j++) col[j] = buf + j * (size_t)BLOCK;
-    for (size_t j = 0; j < ns; j++)
-        if (sky_welch_create(plan, &est[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
-    int tty = isatty(2);   /* a running count of rows, only on a terminal */
-    size_t shown = 0;
-    for (size_t got;;) {
-        int bad_read = sky_profile_next(*prof, col, BLOCK, &got, &e) != SKY_OK, bad_push = 0;
-        if (!bad_read && crosslevel) {
-            for (size_t k = 0; k < got; k++) dz[k] = cl >= 0 ? col[cl][k] : col[il][k] - col[ir][k];
-            bad_push = sky_welch_push(est[0], dz, got, &e) != SKY_OK;
-        }
-        for (size_t j = 0; !crosslevel && !bad_read && !bad_push && j < nc; j++)
-            bad_push = sky_welch_push(est[j], col[j], got, &e) != SKY_OK;
-        if (shown && (bad_read || bad_push || got == 0)) fputs("\r\033[K", stderr);   /* clear the count */
-        if (bad_read || bad_push) { rc = bad_read ? cli_input_error(c, &e) : cli_lib_error(c, &e); goto out; }
-        if (got == 0) break;
-        n += got;
-        if (tty && n - shown >= 1000000) {
-            fprintf(stderr, "\rskytrain %s: %.1f million rows of %s read", c->cmd, (double)n / 1e6, path);
-            shown = n;
-        }
-    }
-    double dx;
-    sky_profile_reader_step(*prof, NULL, &dx, NULL);
-    if (n < cfg.nperseg) {
-        rc = cli_error(c, EXIT_USAGE, "%s: %zu samples, fewer than one segment (--nperseg %zu)", path, n,
-                       cfg.nperseg);
-        goto out;
-    }
-    if (sky_welch_plan_set_fs(plan, 1.0 / dx, &e)) { rc = cli_lib_error(c, &e); goto out; }
-    sky_welch_freqs(plan, *freq);
-    for (size_t j = 0; j < ns; j++) {
-        if (!((*psd)[j] = malloc(*nf * sizeof ***psd))) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
-        if (sky_welch_result(est[j], (*psd)[j], &e)) { rc = cli_lib_error(c, &e); goto out; }
-    }
-out:
-    for (size_t j = 0; est && j < ns; j++) sky_welch_destroy(est[j]);
-    free(est);
-    free(col);
-    free(buf);
-    sky_welch_plan_destroy(plan);
-    if (rc) {
-        for (size_t j = 0; *psd && j < ns; j++) free((*psd)[j]);
-        free(*psd);
-        free(*freq);
-        *psd = NULL;
-        *freq = NULL;
-        sky_profile_close(*prof);
-        *prof = NULL;
-    }
-    return rc;
+    int bad = sky_measure_run(path, &q, m, &e) != SKY_OK;
+    if (tty) fputs("\r\033[K", stderr);   /* clear the count */
+    if (bad) return e.code == SKY_ENOMEM ? cli_lib_error(c, &e) : cli_input_error(c, &e);
+    const sky_profile_reader *r = sky_measure_reader(*m);
+    for (size_t i = 0; i < sky_profile_reader_nnotes(r); i++)
+        fprintf(stderr, "skytrain: %s: note: %s\n", c->cmd, sky_profile_reader_note(r, i));
+    return 0;
 }
 
 /* --------------------------------------------------------------- spectrum */
@@ -379,7 +326,12 @@ static const char psd_help[] =
     "same settings and fs = 1/dx.  The profile is CSV: a header row, distance in m in the\n"
     "first column, then signal columns whose header names the unit (left_mm, right [m], …).\n"
     "CSV out: n_cpm (cycles/m), then NAME_psd per signal column in m^2/(cycle/m).\n"
+    "The file format (units, separators, gaps, jitter) is docs/profiles.md; notes on\n"
+    "what the reader mended (gaps filled, jitter resampled) go to stderr.  Fed back to\n"
+    "rms --psd, the table is integrated as bins (docs/spectra.md).\n"
     "\n"
+    "  --column NAME      only this signal column (any case; repeat for more;\n"
+    "                     or PROFILE.csv:NAME)                   [all]\n"
     WELCH_HELP
     "  --plot FILE        log-log plot of the PSDs: .png .svg .pdf\n"
     "\n"
@@ -389,31 +341,46 @@ int cmd_psd(int argc, char **argv)
 {
     cli c;
     struct option opts[64];
-    const struct option own[] = {WELCH_OPTIONS, {"plot", required_argument, NULL, OPT_PLOT}, {0, 0, 0, 0}};
+    const struct option own[] = {WELCH_OPTIONS, {"plot", required_argument, NULL, OPT_PLOT},
+                                 {"column", required_argument, NULL, OPT_COLUMN}, {0, 0, 0, 0}};
     cli_init(&c, "psd", psd_help, own, opts);
     welch_opts w = {sky_welch_default(), 0, 0};
+    enum { MAXCOL = 64 };
+    const char *cols[MAXCOL];
+    size_t ncol = 0;
     int rc;
     for (int opt; (opt = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1;) {
         if (opt == OPT_PLOT) { c.plot = optarg; continue; }
+        if (opt == OPT_COLUMN) {
+            if (ncol == MAXCOL) return cli_error(&c, EXIT_USAGE, "--column: at most %d columns", MAXCOL);
+            cols[ncol++] = optarg;
+            continue;
+        }
         if ((rc = welch_option(&c, opt, optarg, &w)) >= 0) { if (rc) return rc; continue; }
         if ((rc = cli_common(&c, opt, optarg, argv)) >= 0) return rc;
     }
     if (optind >= argc) return cli_error(&c, EXIT_USAGE, "needs a PROFILE.csv (see skytrain psd --help)");
     const char *path = argv[optind++];
     if ((rc = cli_finish(&c, argc, argv))) return rc;
-    sky_profile_reader *prof = NULL;
-    size_t nf = 0, nc = 0;
-    double *freq = NULL, **psd = NULL;
-    if ((rc = welch_stream(&c, &w, path, 0, &prof, &freq, &psd, &nc, &nf))) return rc;
+    char file[4096];
+    const char *fcol;
+    if (cli_file_column(path, file, sizeof file, &fcol)) {
+        if (ncol) return cli_error(&c, EXIT_USAGE, "give the columns as FILE:COLUMN or with --column, not both");
+        cols[ncol++] = fcol;
+    }
+    sky_measure *m = NULL;
+    if ((rc = cli_measure(&c, &w, file, SKY_MEASURE_COLUMNS, cols, ncol, 0, &m))) return rc;
+    size_t nf = sky_measure_nfreq(m), nc = sky_measure_nseries(m);
+    const double *freq = sky_measure_freq(m);
     sky_atomic_file *f;
-    if (!rc && !(rc = cli_open_output(&c, &f))) {
+    if (!(rc = cli_open_output(&c, &f))) {
         FILE *o = sky_atomic_stream(f);
         fputs("n_cpm", o);
-        for (size_t j = 0; j < nc; j++) fprintf(o, ",%s_psd", sky_profile_reader_name(prof, j));
+        for (size_t j = 0; j < nc; j++) fprintf(o, ",%s_psd", sky_measure_name(m, j));
         fputc('\n', o);
         for (size_t k = 0; k < nf; k++) {
             cli_csv_num(o, freq[k]);
-            for (size_t j = 0; j < nc; j++) { fputc(',', o); cli_csv_num(o, psd[j][k]); }
+            for (size_t j = 0; j < nc; j++) { fputc(',', o); cli_csv_num(o, sky_measure_psd(m, j)[k]); }
             fputc('\n', o);
         }
         rc = cli_commit_output(&c, f);
@@ -422,15 +389,12 @@ int cmd_psd(int argc, char **argv)
         sky_plot_series ser[8];
         size_t ns = nc < 8 ? nc : 8;
         for (size_t j = 0; j < ns; j++)
-            ser[j] = (sky_plot_series){freq + 1, psd[j] + 1, nf - 1, sky_profile_reader_name(prof, j)};
+            ser[j] = (sky_plot_series){freq + 1, sky_measure_psd(m, j) + 1, nf - 1, sky_measure_name(m, j)};
         sky_plot_panel pan = {"spatial frequency n [cycles/m]", "one-sided PSD [m²/(cycle/m)]",
                               "Welch estimate of the profile PSD", 1, 1, NAN, NAN, NAN, NAN, ser, ns, 0, 0};
         rc = cli_plot(&c, c.plot, &pan, 1);
     }
-    for (size_t j = 0; j < nc; j++) free(psd[j]);
-    free(psd);
-    free(freq);
-    sky_profile_close(prof);
+    sky_measure_destroy(m);
     return rc;
 }
 
@@ -456,11 +420,20 @@ static const char rms_help[] =
     "  --spectrum NAME    a standard spectrum (skytrain spectrum list), a .spec file,\n"
     "                     or a tabulated PSD (.csv, like --psd)\n"
     "  --psd FILE         a tabulated PSD, CSV n_cpm,psd (m^2/(cycle/m)) or n_radpm,psd\n"
+    "  --psd-rule R       how a table is read between its rows: bins (an estimate:\n"
+    "                     each row the density over its bin, so a line's power is\n"
+    "                     kept), loglog (a published table), or auto: bins when n is\n"
+    "                     uniform from a multiple of its step, as psd writes [auto]\n"
     "  --quantity Q       what a .csv PSD holds: crosslevel or vertical  [crosslevel]\n"
-    "  --profile FILE     a measured profile (crosslevel column, or left and right):\n"
-    "                     its Welch PSD as a table (log-log between the bins above 0;\n"
-    "                     default band: the bins')\n"
+    "  --profile FILE     a measured profile (docs/profiles.md): Delta z from its\n"
+    "                     crosslevel column, or left - right; its Welch PSD as bins\n"
+    "                     (default band: the bins'); a warning names the speeds\n"
+    "                     whose cabin resonance the bins do not resolve\n"
+    "  --column C         with --profile: the cross-level column, or LEFT,RIGHT\n"
+    "                     (also as FILE:C)\n"
     WELCH_HELP
+    "                     (with --profile: --nperseg the longest power of two the\n"
+    "                     record holds 16 times, --noverlap 3/4 of it)\n"
     "  --band LMIN:LMAX   wavelength band in m                   [the spectrum's own]\n"
     "  --periodic         add the paper's harmonic (--wavelength, --amplitude) as a line\n"
     "  --periodic-only    the harmonic alone: |H(Omega)| y0/sqrt(2)\n"
@@ -506,6 +479,7 @@ int cli_excitation_option(const cli *c, int opt, const char *arg, cli_excitation
         if ((x->quantity = sky_quantity_parse(arg)) < 0)
             return cli_error(c, EXIT_USAGE, "--quantity must be crosslevel or vertical (got '%s')", arg);
         return 0;
+    case OPT_COLUMN: x->column = arg; return 0;
     case OPT_PSD_RULE:
         if ((x->rule = sky_table_rule_parse(arg)) < 0)
             return cli_error(c, EXIT_USAGE, "--psd-rule must be auto, bins or loglog (got '%s')", arg);
@@ -552,38 +526,57 @@ size_t cli_default_nperseg(size_t rows)
  * 3/4.  Sets x->prof_dx, prof_nperseg, prof_rows. */
 static int profile_spectrum(const cli *c, cli_excitation *x, sky_spectrum **s)
 {
-    sky_profile_reader *prof;
-    double *bn = NULL, **bg = NULL;
-    size_t nb = 0, ns = 0;
+    char file[4096];
+    const char *fcol, *cols[2];
+    size_t ncol = 0;
+    if (cli_file_column(x->proffile, file, sizeof file, &fcol)) {
+        if (x->column) return cli_error(c, EXIT_USAGE, "give the column as FILE:COLUMN or with --column, not both");
+    } else {
+        fcol = x->column;
+    }
+    /* COLUMN is the cross-level Δz, or LEFT,RIGHT two rails */
+    char two[256];
+    if (fcol) {
+        const char *comma = strchr(fcol, ',');
+        if (comma && (size_t)(comma - fcol) < sizeof two) {
+            memcpy(two, fcol, (size_t)(comma - fcol));
+            two[comma - fcol] = '\0';
+            cols[ncol++] = two;
+            cols[ncol++] = comma + 1;
+        } else {
+            cols[ncol++] = fcol;
+        }
+    }
     welch_opts w = x->welch;
-    x->prof_rows = count_rows(x->proffile);
+    x->prof_rows = count_rows(file);
     if (!w.have_nperseg) w.cfg.nperseg = cli_default_nperseg(x->prof_rows);
     x->prof_nperseg = w.cfg.nperseg;
     /* 3/4 overlap: the squared Hann windows then sum to a constant, so every
      * stretch of the record weighs the same in the estimate (at 1/2 they
      * ripple by a third, and the figures move by ~2 % on a 20 km record) */
     if (!w.have_noverlap) { w.cfg.noverlap = 3 * w.cfg.nperseg / 4; w.have_noverlap = 1; }
-    int rc = welch_stream(c, &w, x->proffile, 1, &prof, &bn, &bg, &ns, &nb);
+    sky_measure *m = NULL;
+    int rc = cli_measure(c, &w, file, SKY_MEASURE_CROSSLEVEL, cols, ncol, 0, &m);
     if (rc) return rc;
-    sky_profile_reader_step(prof, NULL, &x->prof_dx, NULL);
+    x->prof_dx = sky_measure_step(m);
+    size_t nb = sky_measure_nfreq(m);
+    const double *bn0 = sky_measure_freq(m), *bg0 = sky_measure_psd(m, 0);
+    sky_table_rule rule = x->rule == SKY_TABLE_AUTO ? SKY_TABLE_BINS : (sky_table_rule)x->rule;
+    const char *base = strrchr(file, '/');
+    base = base ? base + 1 : file;
+    double *bn = malloc(nb * sizeof *bn), *bg = malloc(nb * sizeof *bg);
+    if (!bn || !bg) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
+    size_t k2 = 0;
+    for (size_t k = 0; k < nb; k++)   /* log-log needs PSD > 0: then the positive bins only */
+        if (rule != SKY_TABLE_LOGLOG || bg0[k] > 0) { bn[k2] = bn0[k]; bg[k2] = bg0[k]; k2++; }
     sky_error e;
     sky_error_clear(&e);
-    sky_table_rule rule = x->rule == SKY_TABLE_AUTO ? SKY_TABLE_BINS : (sky_table_rule)x->rule;
-    const char *base = strrchr(x->proffile, '/');
-    base = base ? base + 1 : x->proffile;
-    if (rule == SKY_TABLE_LOGLOG) {   /* log-log needs PSD > 0: the positive bins */
-        size_t m = 0;
-        for (size_t k = 0; k < nb; k++)
-            if (bg[0][k] > 0) { bn[m] = bn[k]; bg[0][m] = bg[0][k]; m++; }
-        nb = m;
-    }
-    if (sky_spectrum_from_table(base, bn, bg[0], nb, SKY_Q_CROSSLEVEL, rule, s, &e))
-        rc = cli_error(c, e.code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s: its Welch PSD: %s", x->proffile,
-                       e.msg);
+    if (sky_spectrum_from_table(base, bn, bg, k2, SKY_Q_CROSSLEVEL, rule, s, &e))
+        rc = cli_error(c, e.code == SKY_ENOMEM ? EXIT_RUNTIME : EXIT_USAGE, "%s: its Welch PSD: %s", file, e.msg);
+out:
     free(bn);
-    free(bg[0]);
     free(bg);
-    sky_profile_close(prof);
+    sky_measure_destroy(m);
     return rc;
 }
 

@@ -1,0 +1,244 @@
+/* Measured data in one pass (include/skytrain/measure.h): a profile or
+ * signal file streamed into Welch estimates. */
+#include <math.h>
+#include <string.h>
+#include "internal.h"
+#include "skytrain/measure.h"
+
+enum { BLOCK = 65536, PROGRESS_ROWS = 1 << 20 };
+
+struct sky_measure {
+    sky_profile_reader *reader;
+    size_t nf, ns;
+    double *freq;
+    double **psd;
+    double complex *csd;
+    char **name;
+    const char **unit;
+    double step;
+    size_t segments;
+};
+
+sky_measure_request sky_measure_default(void)
+{
+    sky_measure_request r;
+    memset(&r, 0, sizeof r);
+    r.kind = SKY_MEASURE_COLUMNS;
+    r.welch = sky_welch_default();
+    sky_profile_options o = SKY_PROFILE_OPTIONS_INIT;
+    r.profile = o;
+    return r;
+}
+
+void sky_measure_destroy(sky_measure *m)
+{
+    if (!m) return;
+    for (size_t i = 0; m->psd && i < m->ns; i++) sky_free(m->psd[i]);
+    for (size_t i = 0; m->name && i < m->ns; i++) sky_free(m->name[i]);
+    sky_free(m->psd);
+    sky_free(m->name);
+    sky_free(m->unit);
+    sky_free(m->freq);
+    sky_free(m->csd);
+    sky_profile_close(m->reader);
+    sky_free(m);
+}
+
+size_t sky_measure_nfreq(const sky_measure *m) { return m ? m->nf : 0; }
+const double *sky_measure_freq(const sky_measure *m) { return m ? m->freq : NULL; }
+size_t sky_measure_nseries(const sky_measure *m) { return m ? m->ns : 0; }
+const double *sky_measure_psd(const sky_measure *m, size_t i) { return m && i < m->ns ? m->psd[i] : NULL; }
+const char *sky_measure_name(const sky_measure *m, size_t i) { return m && i < m->ns ? m->name[i] : NULL; }
+const char *sky_measure_unit(const sky_measure *m, size_t i) { return m && i < m->ns ? m->unit[i] : NULL; }
+const double complex *sky_measure_csd(const sky_measure *m) { return m ? m->csd : NULL; }
+double sky_measure_step(const sky_measure *m) { return m ? m->step : NAN; }
+size_t sky_measure_segments(const sky_measure *m) { return m ? m->segments : 0; }
+const sky_profile_reader *sky_measure_reader(const sky_measure *m) { return m ? m->reader : NULL; }
+sky_profile_axis sky_measure_axis(const sky_measure *m)
+{
+    return m && m->reader ? sky_profile_reader_axis(m->reader) : SKY_AXIS_DISTANCE;
+}
+
+/* The column called name, or a "FILE:LINE: no column" error naming them all. */
+static int find(const char *path, const sky_profile_reader *r, const char *name, long *col, sky_error *err)
+{
+    *col = sky_profile_reader_find(r, name);
+    if (*col >= 0) return SKY_OK;
+    char list[512] = "";
+    size_t used = 0, nc = sky_profile_reader_ncols(r);
+    for (size_t j = 0; j < nc && used + 1 < sizeof list; j++)
+        used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", j ? ", " : "", sky_profile_reader_name(r, j));
+    return sky_fail(err, SKY_EPARSE, "%s:%zu: no column '%.60s' (columns: %s)", path,
+                    sky_profile_reader_header_line(r), name, list);
+}
+
+/* The series of the request as column indices: src[i] (and, for a
+ * difference, sub[i] >= 0). */
+static int resolve(const char *path, const sky_measure_request *q, const sky_profile_reader *r, long *src, long *sub,
+                   size_t *ns, sky_error *err)
+{
+    size_t nc = sky_profile_reader_ncols(r);
+    int rc = SKY_OK;
+    switch (q->kind) {
+    case SKY_MEASURE_COLUMNS:
+        *ns = q->ncolumns ? q->ncolumns : nc;
+        for (size_t i = 0; i < *ns && !rc; i++) {
+            sub[i] = -1;
+            if (q->ncolumns) rc = find(path, r, q->columns[i], &src[i], err);
+            else src[i] = (long)i;
+        }
+        return rc;
+    case SKY_MEASURE_CROSSLEVEL:
+        *ns = 1;
+        sub[0] = -1;
+        if (q->ncolumns == 1) return find(path, r, q->columns[0], &src[0], err);
+        if (q->ncolumns == 2) {
+            if ((rc = find(path, r, q->columns[0], &src[0], err))) return rc;
+            return find(path, r, q->columns[1], &sub[0], err);
+        }
+        if ((src[0] = sky_profile_reader_find(r, "crosslevel")) >= 0) return SKY_OK;
+        src[0] = sky_profile_reader_find(r, "left");
+        sub[0] = sky_profile_reader_find(r, "right");
+        if (src[0] < 0 || sub[0] < 0)
+            return sky_fail(err, SKY_EPARSE, "%s:%zu: needs a 'crosslevel' column or 'left' and 'right' columns", path,
+                            sky_profile_reader_header_line(r));
+        return SKY_OK;
+    default: /* SKY_MEASURE_PAIR */
+        *ns = 2;
+        sub[0] = sub[1] = -1;
+        if ((rc = find(path, r, q->columns[0], &src[0], err))) return rc;
+        return find(path, r, q->columns[1], &src[1], err);
+    }
+}
+
+static int check_request(const sky_measure_request *q, sky_error *err)
+{
+    if ((unsigned)q->kind > SKY_MEASURE_PAIR) return sky_fail(err, SKY_EINVAL, "unknown measure kind %d", (int)q->kind);
+    if (q->ncolumns && !q->columns) return sky_fail(err, SKY_EINVAL, "NULL column names");
+    for (size_t i = 0; i < q->ncolumns; i++)
+        if (!q->columns[i] || !*q->columns[i]) return sky_fail(err, SKY_EINVAL, "empty column name");
+    if (q->kind == SKY_MEASURE_CROSSLEVEL && q->ncolumns > 2)
+        return sky_fail(err, SKY_EINVAL, "the cross-level takes one column or two (left, right), not %zu", q->ncolumns);
+    if (q->kind == SKY_MEASURE_PAIR && q->ncolumns != 2)
+        return sky_fail(err, SKY_EINVAL, "a pair takes two columns (x, y), not %zu", q->ncolumns);
+    return SKY_OK;
+}
+
+int sky_measure_run(const char *path, const sky_measure_request *req, sky_measure **out, sky_error *err)
+{
+    if (!out) return sky_fail(err, SKY_EINVAL, "NULL output pointer");
+    *out = NULL;
+    if (!path || !req) return sky_fail(err, SKY_EINVAL, "NULL path or request");
+    int rc = check_request(req, err);
+    if (rc) return rc;
+    if (strcmp(path, "-") == 0) path = "/dev/stdin";
+    sky_welch_config cfg = req->welch;
+    cfg.fs = 1.0;   /* set once the step is known: the same bits as a plan made with it */
+    sky_welch_plan *plan = NULL;
+    if ((rc = sky_welch_plan_create(&cfg, &plan, err))) return rc;
+    sky_measure *m = sky_calloc(1, sizeof *m);
+    if (!m) { sky_welch_plan_destroy(plan); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
+    sky_welch **est = NULL;
+    sky_welch_pair *pair = NULL;
+    int is_pair = req->kind == SKY_MEASURE_PAIR;
+    size_t nest = 0;   /* single-series estimators (0 for a pair) */
+    double *buf = NULL, **col = NULL, *dz = NULL;
+    long *src = NULL, *sub = NULL;
+    if ((rc = sky_profile_open_opts(path, &req->profile, &m->reader, err))) goto out;
+    size_t nc = sky_profile_reader_ncols(m->reader), cap = nc > req->ncolumns ? nc : req->ncolumns;
+    src = sky_malloc((cap + 2) * sizeof *src);
+    sub = sky_malloc((cap + 2) * sizeof *sub);
+    if (!src || !sub) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
+    if ((rc = resolve(path, req, m->reader, src, sub, &m->ns, err))) goto out;
+    m->nf = sky_welch_nfreq(plan);
+    nest = is_pair ? 0 : m->ns;
+    est = sky_calloc(nest ? nest : 1, sizeof *est);
+    col = sky_malloc(nc * sizeof *col);
+    buf = sky_malloc((nc + 1) * (size_t)BLOCK * sizeof *buf);
+    m->psd = sky_calloc(m->ns, sizeof *m->psd);
+    m->name = sky_calloc(m->ns, sizeof *m->name);
+    m->unit = sky_calloc(m->ns, sizeof *m->unit);
+    m->freq = sky_malloc(m->nf * sizeof *m->freq);
+    if (!est || !col || !buf || !m->psd || !m->name || !m->unit || !m->freq) {
+        rc = sky_fail(err, SKY_ENOMEM, "out of memory");
+        goto out;
+    }
+    dz = buf + nc * (size_t)BLOCK;
+    for (size_t j = 0; j < nc; j++) col[j] = buf + j * (size_t)BLOCK;
+    for (size_t i = 0; i < m->ns; i++) {
+        const char *nm = sky_profile_reader_name(m->reader, (size_t)src[i]);
+        char both[160];
+        if (sub[i] >= 0) {
+            snprintf(both, sizeof both, "%s-%s", nm, sky_profile_reader_name(m->reader, (size_t)sub[i]));
+            nm = both;
+        }
+        if (!(m->name[i] = sky_strdup(nm))) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
+        m->unit[i] = sky_profile_reader_unit(m->reader, (size_t)src[i]);
+    }
+    if (is_pair) rc = sky_welch_pair_create(plan, &pair, err);
+    for (size_t i = 0; !rc && i < nest; i++) rc = sky_welch_create(plan, &est[i], err);
+    if (rc) goto out;
+    size_t rows = 0, shown = 0;
+    for (size_t got;;) {
+        if ((rc = sky_profile_next(m->reader, col, BLOCK, &got, err))) goto out;
+        if (got == 0) break;
+        if (is_pair) {
+            rc = sky_welch_pair_push(pair, col[src[0]], col[src[1]], got, err);
+        } else {
+            for (size_t i = 0; !rc && i < m->ns; i++) {
+                const double *x = col[src[i]];
+                if (sub[i] >= 0) {
+                    for (size_t k = 0; k < got; k++) dz[k] = col[src[i]][k] - col[sub[i]][k];
+                    x = dz;
+                }
+                rc = sky_welch_push(est[i], x, got, err);
+            }
+        }
+        if (rc) goto out;
+        if (sky_profile_reader_piece_end(m->reader)) {   /* a long gap: the next samples start a segment */
+            if (is_pair) sky_welch_pair_restart(pair);
+            for (size_t i = 0; i < nest; i++) sky_welch_restart(est[i]);
+        }
+        rows += got;
+        if (req->progress && rows - shown >= PROGRESS_ROWS) {
+            req->progress(rows, req->progress_ctx);
+            shown = rows;
+        }
+    }
+    m->segments = is_pair ? sky_welch_pair_segments(pair) : sky_welch_segments(est[0]);
+    if (m->segments == 0) {
+        rc = sky_fail(err, SKY_EINVAL, "%s: %zu samples, fewer than one segment (--nperseg %zu)", path, rows,
+                      cfg.nperseg);
+        goto out;
+    }
+    sky_profile_stats st;
+    sky_profile_reader_stats(m->reader, &st);
+    /* one unbroken record: (x_last − x0)/(n − 1) as before; in pieces the
+     * reader's nominal step */
+    sky_profile_reader_step(m->reader, NULL, &m->step, NULL);
+    if (st.long_gaps > 0 && st.dx > 0) m->step = st.dx;
+    if ((rc = sky_welch_plan_set_fs(plan, 1.0 / m->step, err))) goto out;
+    sky_welch_freqs(plan, m->freq);
+    for (size_t i = 0; i < m->ns; i++)
+        if (!(m->psd[i] = sky_malloc(m->nf * sizeof *m->psd[i]))) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
+    if (is_pair) {
+        if (!(m->csd = sky_malloc(m->nf * sizeof *m->csd))) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
+        rc = sky_welch_pair_result(pair, m->psd[0], m->psd[1], m->csd, err);
+    }
+    for (size_t i = 0; !rc && i < nest; i++) rc = sky_welch_result(est[i], m->psd[i], err);
+out:
+    for (size_t i = 0; est && i < nest; i++) sky_welch_destroy(est[i]);
+    sky_free(est);
+    sky_welch_pair_destroy(pair);
+    sky_free(col);
+    sky_free(buf);
+    sky_free(src);
+    sky_free(sub);
+    sky_welch_plan_destroy(plan);
+    if (rc) {
+        sky_measure_destroy(m);
+        return rc;
+    }
+    *out = m;
+    return SKY_OK;
+}
