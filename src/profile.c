@@ -618,7 +618,7 @@ static int fit_line(const double *win, size_t stride, size_t m, const double *k,
     return *dx > 0 && isfinite(*dx);
 }
 
-static double est_step(const double *win, size_t stride, size_t m, double *scratch)
+static double est_step(const double *win, size_t stride, size_t m, size_t max_gap, double *scratch)
 {
     for (size_t i = 0; i + 1 < m; i++) scratch[i] = win[(i + 1) * stride] - win[i * stride];
     qsort(scratch, m - 1, sizeof *scratch, cmp_double);
@@ -627,7 +627,9 @@ static double est_step(const double *win, size_t stride, size_t m, double *scrat
     double k = 0;
     scratch[0] = 0;
     for (size_t i = 1; i < m; i++) {
-        k += nearbyint((win[i * stride] - win[(i - 1) * stride]) / med);
+        double q = nearbyint((win[i * stride] - win[(i - 1) * stride]) / med);
+        if (q > (double)max_gap + 1) { m = i; break; }   /* the fit stays before the first long gap */
+        k += q;
         scratch[i] = k;
     }
     double dx, a, se, dx2, a2, se2;
@@ -725,7 +727,7 @@ static int fill_window(sky_profile_reader *pr, sky_error *err)
     double *scratch = sky_malloc(pr->wn * sizeof *scratch);
     if (!scratch) return sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory", pr->path, pr->r.lineno);
     size_t m = pr->wn, f;
-    double dx = est_step(pr->win, w, m, scratch);
+    double dx = est_step(pr->win, w, m, pr->max_gap, scratch);
     char why[400], why2[400];
     if (!check_rows(pr, m, dx, &f, why, sizeof why)) {
         sky_free(scratch);
@@ -734,7 +736,7 @@ static int fill_window(sky_profile_reader *pr, sky_error *err)
     }
     while (f + 1 < m) {
         size_t m2 = f + 1, f2;
-        double dx2 = est_step(pr->win, w, m2, scratch);
+        double dx2 = est_step(pr->win, w, m2, pr->max_gap, scratch);
         if (!check_rows(pr, m2, dx2, &f2, why2, sizeof why2)) break;
         m = m2;
         f = f2;
@@ -840,7 +842,8 @@ static void emit_head(sky_profile_reader *pr, const double *orow)
     double x = on ? xr : xg;
     if (pr->st.rows_out == 0) pr->out_first_x = x;
     pr->out_last_x = x;
-    if (pr->piece_rows == 0) {
+    if (pr->piece_rows == 0) {   /* a long gap counts when a piece follows it */
+        if (pr->st.pieces) pr->st.long_gaps++;
         pr->st.pieces++;
         if (pr->st.pieces == 2) {   /* decided with the rows up to decide_line (the step estimate's too) */
             pr->resume_line = pr->sline[i];
@@ -863,7 +866,6 @@ static void emit_head(sky_profile_reader *pr, const double *orow)
 static void end_piece(sky_profile_reader *pr)
 {
     pr->piece_rows = 0;
-    pr->st.long_gaps++;
     memset(pr->hasL, 0, pr->nc);
 }
 
