@@ -480,9 +480,11 @@ int sky_profile_open_series(const char *path, sky_profile_reader **out, sky_erro
 /* A missing value: empty, NA or NaN (any case, with a sign or not). */
 static int missing(const char *s)
 {
+    if (*s == '\0') return 1;
     if (*s == '+' || *s == '-') s++;
+    if (*s != 'n' && *s != 'N') return 0;   /* the common case: a number */
     size_t n = strlen(s);
-    return n == 0 || ieq(s, n, "nan") || ieq(s, n, "na");
+    return ieq(s, n, "nan") || ieq(s, n, "na");
 }
 
 /* ------------------------------------------------------------ stage 1
