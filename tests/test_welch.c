@@ -4,6 +4,7 @@
 #include "testutil.h"
 #include <threads.h>
 #include "skytrain/welch.h"
+#include "../src/internal.h"   /* sky_fault_arm: the allocation-failure sweep of the pair */
 
 /* Tolerance against scipy.  Both sides compute the same sums in a different
  * order (FFTW vs pocketfft, our detrend vs lstsq, our averaging vs numpy's):
@@ -720,6 +721,67 @@ static void pair_invalid(void **state)
     sky_welch_plan_destroy(p);
 }
 
+/* Allocation failures of the pair (tests/test_faults.c does the others):
+ * for k = 1, 2, … the k-th resource request of plan + pair + push + result
+ * fails; each run returns SKY_ENOMEM with a message, or, once the k-th
+ * request is never reached, the bits of the unfailed run.  Mean and median
+ * (whose store grows while pushing).  Leaks on these paths fail make
+ * sanitize / make valgrind. */
+static int pair_once(const sky_welch_config *cfg, const double *x, const double *y, size_t n, double *pxx,
+                     double *pyy, double complex *pxy, sky_error *e)
+{
+    sky_welch_plan *p = NULL;
+    sky_welch_pair *w = NULL;
+    int rc = sky_welch_plan_create(cfg, &p, e);
+    if (!rc) rc = sky_welch_pair_create(p, &w, e);
+    for (size_t pos = 0; !rc && pos < n; pos += 700)
+        rc = sky_welch_pair_push(w, x + pos, y + pos, n - pos < 700 ? n - pos : 700, e);
+    if (!rc) rc = sky_welch_pair_result(w, pxx, pyy, pxy, e);
+    sky_welch_pair_destroy(w);
+    sky_welch_plan_destroy(p);
+    return rc;
+}
+
+static void pair_faults(void **state)
+{
+    (void)state;
+    const size_t n = 6000;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    rng_state = 31;
+    for (size_t i = 0; i < n; i++) x[i] = rng_uniform();
+    for (size_t i = 0; i < n; i++) y[i] = rng_uniform() + 0.5 * x[i];
+    for (int a = 0; a < 2; a++) {
+        sky_welch_config cfg = sky_welch_default();
+        cfg.nperseg = 64;
+        cfg.noverlap = 32;
+        cfg.average = (sky_average)a;
+        double rxx[33], ryy[33], pxx[33], pyy[33];
+        double complex rxy[33], pxy[33];
+        assert_int_equal(pair_once(&cfg, x, y, n, rxx, ryy, rxy, NULL), SKY_OK);
+        long k;
+        for (k = 1; k < 10000; k++) {
+            sky_error e;
+            sky_error_clear(&e);
+            sky_fault_arm(k);
+            int rc = pair_once(&cfg, x, y, n, pxx, pyy, pxy, &e);
+            int fired = sky_fault_fired();
+            sky_fault_arm(0);
+            if (!fired) {
+                assert_int_equal(rc, SKY_OK);
+                assert_memory_equal(pxx, rxx, sizeof rxx);
+                assert_memory_equal(pyy, ryy, sizeof ryy);
+                assert_memory_equal(pxy, rxy, sizeof rxy);
+                break;
+            }
+            if (rc != SKY_ENOMEM) fail_msg("%s, request %ld failed: rc %d (%s)", sky_average_name(cfg.average), k, rc, e.msg);
+            assert_non_null(strstr(e.msg, "out of memory"));
+        }
+        assert_true(k > 5 && k < 10000);   /* plan, pair (4 + median growth), result: all reached */
+    }
+    free(x);
+    free(y);
+}
+
 static void expect_einval(const sky_welch_config *cfg, const char *word)
 {
     sky_welch_plan *p = (sky_welch_plan *)1;
@@ -842,6 +904,7 @@ int main(void)
         cmocka_unit_test(tf_known_fir),
         cmocka_unit_test(restart_edges),
         cmocka_unit_test(pair_invalid),
+        cmocka_unit_test(pair_faults),
         cmocka_unit_test(invalid),
         cmocka_unit_test(names_defaults),
     };
