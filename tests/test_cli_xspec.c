@@ -201,6 +201,65 @@ static void known_system(void **state)
     assert_true(exists(png));
 }
 
+/* A record with a long gap (20 missing rows in both signals): two pieces,
+ * the segmentation restarts after the gap, and csd averages the segments of
+ * both — equal to the library's pair pushed piece by piece with
+ * sky_welch_pair_restart between (12 printed digits: 1e-11 relative to
+ * √(Pxx Pyy), ample for 5e-12 rounding of the print). */
+static void gap_restarts(void **state)
+{
+    (void)state;
+    const size_t n1 = 1000, gap = 20, n2 = 2000;
+    double *x = malloc((n1 + n2) * sizeof *x), *y = malloc((n1 + n2) * sizeof *y);
+    uint64_t z = 99;
+    for (size_t i = 0; i < n1 + n2; i++) {
+        z = z * 6364136223846793005ULL + 1442695040888963407ULL;
+        x[i] = (double)(z >> 11) * 0x1.0p-53 - 0.5;
+        y[i] = 0.7 * x[i] + (i ? 0.2 * x[i - 1] : 0.0);
+    }
+    char path[512], args[1024];
+    snprintf(path, sizeof path, "%s/gap.csv", dir);
+    FILE *f = fopen(path, "w");
+    fprintf(f, "t_s,x,y\n");
+    for (size_t i = 0, j = 0; i < n1 + gap + n2; i++) {
+        if (i >= n1 && i < n1 + gap) { fprintf(f, "%.17g,,\n", 0.01 * (double)i); continue; }
+        fprintf(f, "%.17g,%.17g,%.17g\n", 0.01 * (double)i, x[j], y[j]);
+        j++;
+    }
+    fclose(f);
+    snprintf(args, sizeof args, "csd %s --x x --y y", path);
+    char *out = NULL, *err = NULL;
+    assert_int_equal(tu_run(args, &out, &err), 0);
+    assert_non_null(strstr(err, "note:"));   /* the reader says it split the record */
+    sky_welch_config cfg = sky_welch_default();
+    cfg.fs = 100.0;
+    sky_welch_plan *p;
+    sky_welch_pair *w;
+    assert_int_equal(sky_welch_plan_create(&cfg, &p, NULL), SKY_OK);
+    assert_int_equal(sky_welch_pair_create(p, &w, NULL), SKY_OK);
+    assert_int_equal(sky_welch_pair_push(w, x, y, n1, NULL), SKY_OK);
+    sky_welch_pair_restart(w);
+    assert_int_equal(sky_welch_pair_push(w, x + n1, y + n1, n2, NULL), SKY_OK);
+    assert_int_equal(sky_welch_pair_segments(w), (n1 - 128) / 128 + (n2 - 128) / 128);
+    double pxx[129], pyy[129], coh[129];
+    double complex pxy[129];
+    assert_int_equal(sky_welch_pair_result(w, pxx, pyy, pxy, NULL), SKY_OK);
+    sky_welch_coherence(pxx, pyy, pxy, 129, coh);
+    for (size_t k = 0; k < 129; k++) {
+        double g = sqrt(pxx[k] * pyy[k]);
+        assert_close(tu_csv_field(out, (int)k, 0), (double)k * 100.0 / 256.0, 1e-12, 0);
+        assert_close(tu_csv_field(out, (int)k, 1), creal(pxy[k]), 0, 1e-11 * g);
+        assert_close(tu_csv_field(out, (int)k, 2), cimag(pxy[k]), 0, 1e-11 * g);
+        assert_close(tu_csv_field(out, (int)k, 3), coh[k], 1e-11, 1e-11);
+    }
+    sky_welch_pair_destroy(w);
+    sky_welch_plan_destroy(p);
+    free(out);
+    free(err);
+    free(x);
+    free(y);
+}
+
 /* Bad input: one line naming what is wrong and where, exit 2, no output. */
 static void bad_input(void **state)
 {
@@ -224,9 +283,9 @@ static void bad_input(void **state)
     fclose(g);
     fclose(h);
     struct { const char *fmt; const char *msg; } cases[] = {
-        {"csd %s --x in --y nope -o %s", "skytrain: csd: %s:1: --y: no column 'nope' (signal columns: in, out)\n"},
+        {"csd %s --x in --y nope -o %s", "skytrain: csd: %s:1: no column 'nope' (columns: in, out)\n"},
         {"tfestimate %s --input nope --output out -o %s",
-         "skytrain: tfestimate: %s:1: --input: no column 'nope' (signal columns: in, out)\n"},
+         "skytrain: tfestimate: %s:1: no column 'nope' (columns: in, out)\n"},
         {"csd %s --x in -o %s", "skytrain: csd: needs --x NAME and --y NAME (the two signal columns)\n"},
         {"tfestimate %s --input in -o %s",
          "skytrain: tfestimate: needs --input NAME and --output NAME (the two signal columns)\n"},
@@ -337,6 +396,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(against_scipy),
         cmocka_unit_test(known_system),
+        cmocka_unit_test(gap_restarts),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(simulation_round_trip),
     };

@@ -7,123 +7,51 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 #include "cli.h"
 
 /* ------------------------------------------------------------ shared part */
 
-/* The pair read from FILE, and its Welch estimates. */
+/* The pair read from FILE, and its Welch estimates (the shared pipeline
+ * sky_measure_run through cli_measure: columns by name in any case, units,
+ * gaps — the segmentation restarts at every long one —, fs from the step). */
 typedef struct xspec {
-    sky_profile_reader *prof;
+    sky_measure *m;
     int time;                   /* first column a time: f in Hz, else n in cycles/m */
-    size_t nf, nseg, rows;
-    double dx;                  /* step: s or m */
-    double *freq, *pxx, *pyy, *coh;
-    double complex *pxy;
+    size_t nf, nseg;
+    const double *freq, *pxx, *pyy;
+    const double complex *pxy;
+    double *coh;
     const char *xunit, *yunit;  /* the columns' units after conversion ("" for none) */
 } xspec;
 
 static void xspec_free(xspec *s)
 {
-    sky_profile_close(s->prof);
-    free(s->freq);
-    free(s->pxx);
-    free(s->pyy);
+    sky_measure_destroy(s->m);
     free(s->coh);
-    free(s->pxy);
 }
 
-/* The signal column called name (without regard to case), or a message
- * naming the header line and the columns there are. */
-static int find_column(const cli *c, const char *path, const sky_profile_reader *r, const char *opt,
-                       const char *name, size_t *col)
+static int xspec_read(const cli *c, const welch_opts *w, const char *path, const char *xname, const char *yname,
+                      xspec *s)
 {
-    size_t nc = sky_profile_reader_ncols(r);
-    for (size_t j = 0; j < nc; j++)
-        if (strcasecmp(sky_profile_reader_name(r, j), name) == 0) {
-            *col = j;
-            return 0;
-        }
-    char list[512] = "";
-    for (size_t j = 0, used = 0; j < nc && used < sizeof list - 8; j++)
-        used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", j ? ", " : "", sky_profile_reader_name(r, j));
-    return cli_error(c, EXIT_USAGE, "%s:%zu: %s: no column '%s' (signal columns: %s)", path,
-                     sky_profile_reader_header_line(r), opt, name, list);
-}
-
-/* Read the columns xname and yname of path (streamed: memory O(block +
- * nperseg)) into one cross-spectral Welch estimate. */
-static int xspec_read(const cli *c, const welch_opts *w, const char *path, const char *xopt, const char *xname,
-                      const char *yopt, const char *yname, xspec *s)
-{
-    enum { BLOCK = 65536 };
     memset(s, 0, sizeof *s);
-    if (strcmp(path, "-") == 0) path = "/dev/stdin";
-    sky_welch_config cfg = w->cfg;
-    cfg.fs = 1.0;
-    if (!w->have_noverlap) cfg.noverlap = cfg.nperseg / 2;
-    char what[96];
-    snprintf(what, sizeof what, "a Welch segment of %zu points", cfg.nperseg);
-    /* the plan, two transforms and the pair's four sums: ~64 bytes a point each */
-    int rc = cli_check_memory(c, 64.0 * 6.0 * (double)cfg.nperseg, what);
+    const char *cols[2] = {xname, yname};
+    int rc = cli_measure(c, w, path, SKY_MEASURE_PAIR, cols, 2, 1, &s->m);
     if (rc) return rc;
-    sky_error e;
-    sky_error_clear(&e);
-    sky_welch_plan *plan = NULL;
-    sky_welch_pair *est = NULL;
-    double *buf = NULL, **col = NULL;
-    if (sky_welch_plan_create(&cfg, &plan, &e)) return cli_lib_error(c, &e);
-    if (sky_profile_open_series(path, &s->prof, &e)) {
-        sky_welch_plan_destroy(plan);
-        return cli_input_error(c, &e);
-    }
-    size_t ix, iy, nc = sky_profile_reader_ncols(s->prof);
-    if ((rc = find_column(c, path, s->prof, xopt, xname, &ix)) || (rc = find_column(c, path, s->prof, yopt, yname, &iy)))
-        goto out;
-    s->time = sky_profile_reader_axis(s->prof) == SKY_AXIS_TIME;
-    s->xunit = sky_profile_reader_unit(s->prof, ix);
-    s->yunit = sky_profile_reader_unit(s->prof, iy);
-    s->nf = sky_welch_nfreq(plan);
-    buf = malloc(nc * (size_t)BLOCK * sizeof *buf);
-    col = malloc(nc * sizeof *col);
-    s->freq = malloc(s->nf * sizeof *s->freq);
-    s->pxx = malloc(s->nf * sizeof *s->pxx);
-    s->pyy = malloc(s->nf * sizeof *s->pyy);
-    s->coh = malloc(s->nf * sizeof *s->coh);
-    s->pxy = malloc(s->nf * sizeof *s->pxy);
-    if (!buf || !col || !s->freq || !s->pxx || !s->pyy || !s->coh || !s->pxy) {
-        rc = cli_error(c, EXIT_RUNTIME, "out of memory");
-        goto out;
-    }
-    for (size_t j = 0; j < nc; j++) col[j] = buf + j * (size_t)BLOCK;
-    if (sky_welch_pair_create(plan, &est, &e)) { rc = cli_lib_error(c, &e); goto out; }
-    for (size_t got;;) {
-        if (sky_profile_next(s->prof, col, BLOCK, &got, &e)) { rc = cli_input_error(c, &e); goto out; }
-        if (got == 0) break;
-        if (sky_welch_pair_push(est, col[ix], col[iy], got, &e)) { rc = cli_lib_error(c, &e); goto out; }
-        s->rows += got;
-    }
-    if (s->rows < cfg.nperseg) {
-        rc = cli_error(c, EXIT_USAGE, "%s: %zu samples, fewer than one segment (--nperseg %zu)", path, s->rows,
-                       cfg.nperseg);
-        goto out;
-    }
-    sky_profile_reader_step(s->prof, NULL, &s->dx, NULL);
-    if (sky_welch_plan_set_fs(plan, 1.0 / s->dx, &e)) { rc = cli_lib_error(c, &e); goto out; }
-    sky_welch_freqs(plan, s->freq);
-    if (sky_welch_pair_result(est, s->pxx, s->pyy, s->pxy, &e)) { rc = cli_lib_error(c, &e); goto out; }
-    s->nseg = sky_welch_pair_segments(est);
-    sky_welch_coherence(s->pxx, s->pyy, s->pxy, s->nf, s->coh);
-out:
-    sky_welch_pair_destroy(est);
-    sky_welch_plan_destroy(plan);
-    free(buf);
-    free(col);
-    if (rc) {
+    s->time = sky_measure_axis(s->m) == SKY_AXIS_TIME;
+    s->nf = sky_measure_nfreq(s->m);
+    s->nseg = sky_measure_segments(s->m);
+    s->freq = sky_measure_freq(s->m);
+    s->pxx = sky_measure_psd(s->m, 0);
+    s->pyy = sky_measure_psd(s->m, 1);
+    s->pxy = sky_measure_csd(s->m);
+    s->xunit = sky_measure_unit(s->m, 0);
+    s->yunit = sky_measure_unit(s->m, 1);
+    if (!(s->coh = malloc(s->nf * sizeof *s->coh))) {
         xspec_free(s);
-        memset(s, 0, sizeof *s);
+        return cli_error(c, EXIT_RUNTIME, "out of memory");
     }
-    return rc;
+    sky_welch_coherence(s->pxx, s->pyy, s->pxy, s->nf, s->coh);
+    return 0;
 }
 
 /* The option loop shared by both commands: Welch options, --plot, the two
@@ -204,7 +132,7 @@ int cmd_csd(int argc, char **argv)
     if (!xn || !yn) return cli_error(&c, EXIT_USAGE, "needs --x NAME and --y NAME (the two signal columns)");
     if (c.plot && (rc = cli_check_plot_path(&c, c.plot))) return rc;
     xspec s;
-    if ((rc = xspec_read(&c, &w, path, "--x", xn, "--y", yn, &s))) return rc;
+    if ((rc = xspec_read(&c, &w, path, xn, yn, &s))) return rc;
     sky_atomic_file *f;
     if (!(rc = cli_open_output(&c, &f))) {
         FILE *o = sky_atomic_stream(f);
@@ -318,7 +246,7 @@ int cmd_tfestimate(int argc, char **argv)
     }
     if (c.plot && (rc = cli_check_plot_path(&c, c.plot))) return rc;
     xspec s;
-    if ((rc = xspec_read(&c, &w, path, "--input", in_name, "--output", out_name, &s))) return rc;
+    if ((rc = xspec_read(&c, &w, path, in_name, out_name, &s))) return rc;
     size_t nf = s.nf;
     double complex *h1 = malloc(nf * sizeof *h1), *h2 = malloc(nf * sizeof *h2), *hm = malloc(nf * sizeof *hm);
     double *fz = malloc(nf * sizeof *fz);
