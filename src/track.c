@@ -194,13 +194,30 @@ static size_t fft_size(size_t m)
     return 0;
 }
 
-/* β of the profile's periodic extension (period P = n dx), band-limited to
- * |n| <= 1/(2dx) and averaged over the four axles exactly (each harmonic
- * times cos(πnL_a)cos(πnL_b)), on the grid x0 + i P/M (M >= n): rows
- * i = i0 … i0+rows−1 into beta, and with v > 0 its time derivatives along
- * x = x0 + v t into d1 (β') and d2 (β'') (NULL: not wanted).  An even n's
- * Nyquist harmonic is the cosine through its samples (half its bin on each
- * side of the spectrum). */
+/* The record's ends are joined as they are unless their difference is
+ * clearly not a step of the record: more than SKY_TRACK_END_STEPS times the
+ * RMS of its sample-to-sample steps.  Then the straight line through the end
+ * points is taken out before the FFT (and its exact response added back), so
+ * that a trend or a cant change does not become a jump of the periodic
+ * extension, whose β'' would ring (Gibbs) near both ends.  Returns 1 and the
+ * line z0 + s j (j in samples) when it is taken out. */
+static int end_line(const double *z, size_t n, double *z0, double *s)
+{
+    double ss = 0;
+    for (size_t k = 0; k + 1 < n; k++) ss += (z[k + 1] - z[k]) * (z[k + 1] - z[k]);
+    double jump = z[n - 1] - z[0], rms = sqrt(ss / (double)(n - 1));
+    *z0 = z[0];
+    *s = jump / (double)(n - 1);
+    return fabs(jump) > SKY_TRACK_END_STEPS * rms;
+}
+
+/* β of the profile's periodic extension (period P = n dx; after end_line),
+ * band-limited to |n| <= 1/(2dx) and averaged over the four axles exactly
+ * (each harmonic times cos(πnL_a)cos(πnL_b); a straight line is its own
+ * average), on the grid x0 + i P/M (M >= n): rows i = i0 … i0+rows−1 into
+ * beta, and with v > 0 its time derivatives along x = x0 + v t into d1 (β')
+ * and d2 (β'') (NULL: not wanted).  An even n's Nyquist harmonic is the
+ * cosine through its samples (half its bin on each side of the spectrum). */
 static int band_beta(const double *L, const double *R, size_t n, double dx, double a, double La, double Lb,
                      double v, size_t M, size_t i0, size_t rows, double *beta, double *d1, double *d2,
                      sky_error *err)
@@ -218,6 +235,10 @@ static int band_beta(const double *L, const double *R, size_t n, double dx, doub
         return sky_fail(err, SKY_ENOMEM, "out of memory for the spectrum of a %zu-sample profile on %zu points", n, M);
     }
     for (size_t k = 0; k < n; k++) x[k] = L[k] - (R ? R[k] : 0);
+    double z0, sl;
+    int line = end_line(x, n, &z0, &sl);
+    if (line)
+        for (size_t k = 0; k < n; k++) x[k] -= z0 + sl * (double)k;
     fftw_execute(fw);
     /* x_fine(i) = Σ_k Y_k e^{2πi ik/M} (c2r, unnormalised) with Y_k = H_geo(n_k) Z_k / (n · 2a) */
     const double P = (double)n * dx, scale = 1.0 / ((double)n * 2 * a);
@@ -241,6 +262,11 @@ static int band_beta(const double *L, const double *R, size_t n, double dx, doub
         if (q == 1 && M == n && n % 2 == 0) Y[n / 2][0] = Y[n / 2][1] = 0;
         fftw_execute(bw);
         memcpy(dst[q], x + i0, rows * sizeof *x);
+        if (line && q == 0)   /* the line back, at sample position (i0 + i) n/M */
+            for (size_t i = 0; i < rows; i++)
+                dst[q][i] += (z0 + sl * (double)(i0 + i) * (double)n / (double)M) / (2 * a);
+        if (line && q == 1)
+            for (size_t i = 0; i < rows; i++) dst[q][i] += sl / dx * v / (2 * a);
     }
     fftw_destroy_plan(fw);
     fftw_destroy_plan(bw);

@@ -142,6 +142,75 @@ static void axle_average_exact(void **state)
     free(d);
 }
 
+/* A record whose ends do not meet (a trend, a cant change): the straight line
+ * through its end points is taken out before the FFT and added back exactly
+ * (SKY_TRACK_END_STEPS), instead of becoming a jump of the periodic extension.
+ * A harmonic whose end samples are equal (θ = πk/n), plus a 50 mm ramp: β, β'
+ * and β'' are the harmonic's plus the ramp's own (line/(2a), slope·v/(2a), 0),
+ * to rounding (64 ε log2 M of the largest term, as above). */
+static void trend_is_not_a_jump(void **state)
+{
+    (void)state;
+    const size_t n = 4000, k = 321;
+    const double dx = 0.5, P = (double)n * dx, A = 1e-3, ramp = 0.05, th = M_PI * (double)k / (double)n;
+    double *zh = malloc(n * sizeof *zh), *zr = malloc(n * sizeof *zr);
+    for (size_t j = 0; j < n; j++) {
+        zh[j] = A * cos(2 * M_PI * (double)((k * j) % n) / (double)n + th);
+        zr[j] = zh[j] + ramp * (double)j / (double)(n - 1);
+    }
+    assert_true(fabs(zh[n - 1] - zh[0]) < 1e-18);
+    sky_profile ph = column_profile("crosslevel", n, dx, zh), pr = ph;
+    pr.data = zr;
+    sky_params p = sky_params_default();
+    sky_track_run a, b;
+    sky_error e;
+    if (sky_track_simulate(&p, &ph, 2, 6, 200, &a, &e) || sky_track_simulate(&p, &pr, 2, 6, 200, &b, &e))
+        fail_msg("%s", e.msg);
+    assert_int_equal(a.rows, b.rows);
+    const double h = p.speed * a.dt, slope = ramp / ((double)(n - 1) * dx), wt = 2 * M_PI * a.f_top;
+    const double tol = 64 * EPS * log2(P / h) * (A + ramp) / (2 * p.a);
+    double worst[3] = {0, 0, 0};
+    for (size_t i = 0; i < a.rows; i++) {
+        double x = a.x_first + (double)i * h;
+        worst[0] = fmax(worst[0], fabs(b.beta[i] - a.beta[i] - slope * x / (2 * p.a)));
+        worst[1] = fmax(worst[1], fabs(b.dbeta[i] - a.dbeta[i] - slope * p.speed / (2 * p.a)));
+        worst[2] = fmax(worst[2], fabs(b.ddbeta[i] - a.ddbeta[i]));
+    }
+    print_message("ramp: |err| beta %.2g, beta' %.2g (/w_top), beta'' %.2g (/w_top^2); tol %.2g\n", worst[0],
+                  worst[1] / wt, worst[2] / (wt * wt), tol);
+    assert_true(worst[0] <= tol && worst[1] <= tol * wt && worst[2] <= tol * wt * wt);
+    sky_track_run_free(&a);
+    sky_track_run_free(&b);
+    free(zh);
+    free(zr);
+    /* the program: the 0.25 m test profile plus a 20 mm cross-level ramp over its 3 km gives the
+     * same rms_acc (the ramp's own acceleration is only the decaying start-up of the constant roll
+     * offset 2Dω0β'/ω0² it asks for, e^{-Dω0 t} ≤ e^{-2.6} by the settled part and 1e-5 of
+     * the signal there); taken as periodic as it stands, it was 25 % high */
+    char path[512], args[2048];
+    snprintf(path, sizeof path, "%s/ramp.csv", tmpdir);
+    snprintf(args, sizeof args, "%s/tests/data/simtrack_p025.csv", tu_top());
+    FILE *in = fopen(args, "r"), *out = fopen(path, "w");
+    char line[256];
+    assert_non_null(fgets(line, sizeof line, in));
+    fputs(line, out);
+    while (fgets(line, sizeof line, in)) {
+        double x, l, r;
+        if (sscanf(line, "%lf,%lf,%lf", &x, &l, &r) != 3) fail_msg("bad line %s", line);
+        fprintf(out, "%.9g,%.17g,%.17g\n", x, l + 0.02 * x / 3000, r);
+    }
+    fclose(in);
+    fclose(out);
+    snprintf(args, sizeof args, "simulate --track %s/tests/data/simtrack_p025.csv --speed 80 --json", tu_top());
+    char *j0 = tu_run_ok(args);
+    snprintf(args, sizeof args, "simulate --track %s --speed 80 --json", path);
+    char *j1 = tu_run_ok(args);
+    assert_close(tu_json_number(j1, "rms_acc"), tu_json_number(j0, "rms_acc"), 1e-5, 0);
+    assert_close(tu_json_number(j1, "rms_acc_wd"), tu_json_number(j0, "rms_acc_wd"), 1e-5, 0);
+    free(j0);
+    free(j1);
+}
+
 /* RMS over the settled part (last 90 % of the time span) of CSV column col. */
 static double csv_settled_rms(const char *path, int col, size_t *rows)
 {
@@ -322,7 +391,8 @@ static void bad_input(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(derivatives_exact), cmocka_unit_test(axle_average_exact), cmocka_unit_test(oracle),
+        cmocka_unit_test(derivatives_exact), cmocka_unit_test(axle_average_exact), cmocka_unit_test(trend_is_not_a_jump),
+        cmocka_unit_test(oracle),
         cmocka_unit_test(csv_for_comfort),   cmocka_unit_test(band_warnings),      cmocka_unit_test(bad_input),
     };
     return cmocka_run_group_tests_name("simtrack", tests, setup, teardown);

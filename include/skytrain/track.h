@@ -38,8 +38,9 @@ int sky_track_variance(const sky_spectrum *s, double gain, double nmin, double n
 /* Bogie roll seen by the cabin from a profile: β = Δz/(2a), Δz = left − right
  * (columns "left" and "right") or the column "crosslevel", averaged over the
  * four axle positions x ± L_b/2 ± L_a/2 exactly for the band-limited profile
- * (the periodic extension of the record, harmonics up to 1/(2Δx), each
- * multiplied by cos(πnL_a)cos(πnL_b) in the FFT domain; no interpolation).
+ * (the periodic extension of the record, after SKY_TRACK_END_STEPS' rule,
+ * harmonics up to 1/(2Δx), each multiplied by cos(πnL_a)cos(πnL_b) in the
+ * FFT domain; no interpolation).
  * Samples whose axles leave the profile are dropped: beta gets *count values
  * starting at distance *x_first.  The caller frees *beta. */
 int sky_track_beta(const sky_profile *prof, double a, double La, double Lb, double **beta,
@@ -61,7 +62,8 @@ int sky_sim_track(const sky_params *p, const double *beta, size_t n, double dt, 
  * "Resampling a measured profile") ----
  *
  * The profile is taken as band-limited: the periodic extension of the
- * record (period n Δx), harmonics up to its Nyquist 1/(2Δx) cycles/m.  Its
+ * record (period n Δx; see SKY_TRACK_END_STEPS for records whose ends do not
+ * meet), harmonics up to its Nyquist 1/(2Δx) cycles/m.  Its
  * spectrum (one FFT) is multiplied by the axle/bogie average
  * cos(πnL_a)cos(πnL_b) and by 1/(2a), then zero-padded to M points over the
  * period and transformed back three times: β, β' = F⁻¹[jω β̂] and
@@ -72,6 +74,14 @@ int sky_sim_track(const sky_params *p, const double *beta, size_t n, double dt, 
  * the first point whose four axles lie on the record, to the last such
  * point.  Memory: 7 doubles per output row plus the FFT buffers (≈ 3 M
  * doubles). */
+
+/* A record whose end points differ by more than this many RMS sample steps
+ * is not taken as periodic as it stands: the straight line through its end
+ * points is taken out before the FFT and its exact response added back (a
+ * line is its own axle average; β' = its slope × v, β'' = 0), so that a
+ * trend or a cant change does not become a jump of the periodic extension
+ * (whose β'' would ring near both ends).  Also in sky_track_beta. */
+#define SKY_TRACK_END_STEPS 3.0
 
 /* Samples per period of the profile's highest frequency v/(2Δx) in the rate rule. */
 #define SKY_TRACK_OVERSAMPLE 4.0

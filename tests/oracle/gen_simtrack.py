@@ -16,7 +16,10 @@ record is not periodic (as a measured one is not).  The 1 m profile is every fou
 (rounded) values.
 
 The exact reference for a profile and a speed v: the steady response of the profile's periodic
-extension (period n dx).  With Z_k the DFT of the cross-level dz = left - right, n_k = k/(n dx),
+extension (period n dx); when the record's end points differ by more than 3 RMS sample steps (the
+0.25 m record here: 2.0 mm against 0.29 mm; not the 1 m one: 2.0 against 0.97 mm), the straight line
+through them is taken out first and its own exact steady response added (see end_line), so that the
+jump does not ring through beta'' near the ends.  With Z_k the DFT of the cross-level dz = left - right, n_k = k/(n dx),
 omega_k = 2 pi v n_k:
     beta_k = Z_k cos(pi n_k L_a) cos(pi n_k L_b) / (2a)        (L_a = 2 m, L_b = 6 m)
     a_CG   = IFFT[H_ab(j omega_k) beta_k],  H_ab = -omega^2 (b w0^2 - b r omega^2 + j 2 D w0 (b + l_c) omega)
@@ -82,9 +85,21 @@ def write_profile(path, x, left, right):
     return back[:, 1], back[:, 2]
 
 
+def end_line(dz):
+    """The end rule of sky_track_simulate (SKY_TRACK_END_STEPS = 3): a record whose end points differ
+    by more than 3 RMS sample steps is not periodic as it stands; the straight line through its end
+    points is taken out, and its own exact response added back."""
+    jump = dz[-1] - dz[0]
+    rms = np.sqrt(np.mean(np.diff(dz) ** 2))
+    return abs(jump) > 3 * rms, dz[0], jump / (dz.size - 1)
+
+
 def steady(dz, dx, v):
     n = dz.size
     P = n * dx
+    line, z0, sl = end_line(dz)
+    if line:
+        dz = dz - (z0 + sl * np.arange(n))
     Z = np.fft.rfft(dz)
     k = np.arange(Z.size)
     nk = k / P
@@ -109,8 +124,17 @@ def steady(dz, dx, v):
             Y[n // 2] *= 0.5
         return np.fft.irfft(Y * Q, Q)
 
-    return {"acc": series(Hacc), "phi": series(Hphi), "yc": series(B + LC * Hphi),
-            "wd": series(Hacc * Hwd)}, P / Q
+    out = {"acc": series(Hacc), "phi": series(Hphi), "yc": series(B + LC * Hphi), "wd": series(Hacc * Hwd)}
+    if line:
+        # beta = (z0 + sl x/dx)/(2a), x = v t: the cabin's steady response to a ramp of slope
+        # beta1 = sl v/(dx 2a) is the constant phi = 2 D w0 beta1 / w0^2 (phi'' = phi' = 0 in
+        # phi'' + 2 D w0 phi' + w0^2 phi = 2 D w0 beta' - kappa b beta''), no acceleration
+        xq = np.arange(Q) * (P / Q)
+        beta_l = (z0 + sl * xq / dx) / (2 * A)
+        phi_l = 2 * D * w0 * (sl * v / (dx * 2 * A)) / w0**2
+        out["phi"] = out["phi"] + phi_l
+        out["yc"] = out["yc"] + B * beta_l + LC * phi_l
+    return out, P / Q
 
 
 def main():
