@@ -94,6 +94,8 @@ static const char csd_help[] =
     "'x [km]', 'x_mm', ...) or a time ('t_s', 'time [s]', 't' in s), uniformly\n"
     "sampled, then signal columns of any unit ('left_mm', 'beta_rad', 'ay').\n"
     "Columns are picked by name, without regard to case; FILE '-' is standard input.\n"
+    "Short gaps are interpolated; at a long gap the Welch segments restart and the\n"
+    "estimate averages the segments of every piece (docs/profiles.md).\n"
     "\n"
     "CSV out: n_cpm (spatial frequency, cycles/m; f_hz, Hz, when the first column is a\n"
     "time), csd_re, csd_im (one-sided cross-spectral density, [x unit][y unit] per\n"
