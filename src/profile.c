@@ -503,25 +503,17 @@ static int read_raw(sky_profile_reader *pr, sky_error *err)
         return sky_fail(err, SKY_EPARSE, "%s:%zu: line contains a NUL byte", path, line);
     size_t nf = split_sep(r->line, pr->sep, pr->fields, pr->width);
     if (nf != pr->width) {
-        /* split_sep wrote NULs at the separators: count again on a copy of the text is not possible, so
-           look at the fields we have (the first min(nf, width)) joined back in thought */
-        size_t other[3] = {0, 0, 0};
+        /* too few fields: would another separator give the header's count?  (split_sep cut the line at
+           the separator, so count the other one inside the nf fields) */
         static const char seps[3] = {',', ';', '\t'};
-        size_t shown = nf < pr->width ? nf : pr->width;
-        for (int s = 0; s < 3; s++) {
+        for (int s = 0; s < 3 && nf < pr->width; s++) {
             if (seps[s] == pr->sep) continue;
-            size_t k = nf;   /* fields beyond width were not stored: then the counts cannot be exact */
-            if (nf <= pr->width) {
-                k = 0;
-                for (size_t f = 0; f < shown; f++) k += count_sep(pr->fields[f], seps[s]) - 1;
-                k += 1;
-            }
-            other[s] = k;
-            if (nf <= pr->width && k == pr->width && pr->width > 1)
+            size_t k = 1;
+            for (size_t f = 0; f < nf; f++) k += count_sep(pr->fields[f], seps[s]) - 1;
+            if (k == pr->width)
                 return sky_fail(err, SKY_EPARSE, "%s:%zu: row is separated by %s but the header (line %zu) by %s",
                                 path, line, sep_name(seps[s]), r->header_line, sep_name(pr->sep));
         }
-        (void)other;
         if (pr->sep == ',' && nf > pr->width) {
             int dots = 0;
             for (size_t f = 0; f < pr->width; f++) dots |= strchr(pr->fields[f], '.') != NULL;

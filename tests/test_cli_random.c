@@ -149,7 +149,8 @@ static void bad_profiles(void **state)
         {"x_m,crosslevel_m\n0,0.001\n0.05,abc\n", ":3:"},
         {"x_m,crosslevel_m\n0,0.001\n0.05,nan\n", ":3:"},
         {"x_m,crosslevel\n0,0.001\n0.05,0.002\n", "unit"},
-        {"x_m,crosslevel_m\n0,0.001\n0.05,0.002\n0.12,0.003\n", ":4:"},
+        /* 0.17 m is 0.4 of the 0.05 m step off the grid (up to 0.25 is jitter, resampled) */
+        {"x_m,crosslevel_m\n0,0.001\n0.05,0.002\n0.1,0.003\n0.17,0.003\n", ":5: non-uniform spacing"},
         {"x_m,crosslevel_m\n0,0.001\n0,0.002\n", ":3:"},
         {"", "empty"},
         {"x_m,crosslevel_m\n", ":1:"},
