@@ -518,6 +518,44 @@ static void mm_labelled_m(void **state)
     sky_profile_destroy(p);
 }
 
+/* A refusal names a line that the rows up to it decide alone: reading the
+ * file cut after that line fails with the very same message.  Files whose
+ * step estimate (the first rows) or interpolation needs rows after the bad
+ * one: steps 1 then 1.2 (the median moves), a long gap among the first rows,
+ * a jittered row resuming a record. */
+static void refusals_decided_by_their_line(void **state)
+{
+    (void)state;
+    static const char *texts[] = {
+        "x_m,a_mm\n0,1\n1,1\n2,1\n3,1\n4.3,1\n5.5,1\n6.7,1\n7.9,1\n9.1,1\n10.3,1\n11.5,1\n",
+        "x_m,a_mm\n0,1\n1,1\n2,1\n3.35,1\n4,1\n5,1\n6,1\n",
+        "x_m,a_mm\n0,0\n1,1\n2,2\n12,3\n13,4\n",
+        "x_m,a_mm\n0,0\n0.05,0\n0.1,0\n0.15,0\n0.2,0\n1.4,0\n5.955,0\n",
+        "x_m,a_mm\n0,0\n1,1\n2,nan\n3,nan\n4,nan\n5,nan\n6,nan\n7,nan\n8,nan\n9,nan\n10,nan\n11.1,3\n12.1,4\n",
+    };
+    for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++) {
+        char *path = tu_write_temp(texts[i], ".csv");
+        sky_profile *p = NULL;
+        sky_error e, e2;
+        assert_int_equal(sky_profile_read(path, &p, &e), SKY_EPARSE);
+        size_t pl = strlen(path), line = strtoul(e.msg + pl + 1, NULL, 10);
+        assert_true(strncmp(e.msg, path, pl) == 0 && line >= 2);
+        /* the text up to and including that line */
+        const char *t = texts[i];
+        size_t cut = 0, n = 0;
+        while (t[cut] && n < line) n += t[cut++] == '\n';
+        char *part = strndup(t, cut);
+        FILE *f = fopen(path, "w");
+        fputs(part, f);
+        fclose(f);
+        assert_int_equal(sky_profile_read(path, &p, &e2), SKY_EPARSE);
+        if (strcmp(e.msg, e2.msg) != 0) fail_msg("file %zu: '%s' but cut after line %zu: '%s'", i, e.msg, line, e2.msg);
+        free(part);
+        unlink(path);
+        free(path);
+    }
+}
+
 static void malformed(void **state)
 {
     (void)state;
@@ -603,6 +641,7 @@ int main(void)
         cmocka_unit_test(ends_trimmed),
         cmocka_unit_test(jitter_resampled),
         cmocka_unit_test(mm_labelled_m),
+        cmocka_unit_test(refusals_decided_by_their_line),
         cmocka_unit_test(malformed),
     };
     return cmocka_run_group_tests_name("profile", tests, NULL, NULL);
