@@ -1,6 +1,7 @@
 /* Track profile CSV reader: good files (units, CRLF, BOM, comments, long
  * lines) and every malformed case, each with its code, file and line. */
 #include "testutil.h"
+#include "../src/internal.h"   /* sky_fault_arm: the allocation-failure hook */
 #include "skytrain/profile.h"
 
 static sky_profile *read_ok(const char *text)
@@ -556,6 +557,53 @@ static void refusals_decided_by_their_line(void **state)
     }
 }
 
+/* Every allocation of a read with notes, gaps, jitter and decimal commas
+ * failed in turn (the k-th request, k = 1, 2, …): SKY_ENOMEM with a message
+ * and no profile, until k is never reached; then the very result of a clean
+ * read.  (Leaks show under make sanitize / valgrind.) */
+static void allocation_failures(void **state)
+{
+    (void)state;
+    char text[4096], *q = text;
+    q += sprintf(q, "x [km];left_m;right (mm)\n");
+    for (int k = 0; k < 60; k++) {
+        double x = (k * 0.25 + (k % 3 == 1 ? 0.03 : 0)) / 1000;
+        if (k == 7 || k == 20) q += sprintf(q, "%.9f;NaN;%d\n", x, k);
+        else q += sprintf(q, "%.9f;%d,5;%d\n", x, k % 5, k);
+    }
+    char *path = tu_write_temp(text, ".csv");
+    sky_profile *ref = NULL, *p;
+    sky_error e;
+    assert_int_equal(sky_profile_read(path, &ref, &e), SKY_OK);
+    assert_true(ref->nnotes >= 3);   /* gaps, jitter, 'left' labelled m */
+    long k = 1;
+    for (;; k++) {
+        sky_error_clear(&e);
+        p = (sky_profile *)&p;
+        sky_fault_arm(k);
+        int rc = sky_profile_read(path, &p, &e);
+        int fired = sky_fault_fired();
+        sky_fault_arm(0);
+        if (!fired) {
+            assert_int_equal(rc, SKY_OK);
+            assert_int_equal(p->n, ref->n);
+            assert_memory_equal(p->data, ref->data, p->n * p->ncols * sizeof *p->data);
+            assert_int_equal(p->nnotes, ref->nnotes);
+            for (size_t i = 0; i < p->nnotes; i++) assert_string_equal(p->notes[i], ref->notes[i]);
+            sky_profile_destroy(p);
+            break;
+        }
+        if (rc != SKY_ENOMEM) fail_msg("request %ld failed: code %d (%s)", k, rc, e.msg);
+        assert_null(p);
+        assert_true(e.msg[0] != '\0');
+    }
+    print_message("  profile read with notes: %ld allocation requests swept\n", k - 1);
+    assert_true(k > 10);
+    sky_profile_destroy(ref);
+    unlink(path);
+    free(path);
+}
+
 static void malformed(void **state)
 {
     (void)state;
@@ -642,6 +690,7 @@ int main(void)
         cmocka_unit_test(jitter_resampled),
         cmocka_unit_test(mm_labelled_m),
         cmocka_unit_test(refusals_decided_by_their_line),
+        cmocka_unit_test(allocation_failures),
         cmocka_unit_test(malformed),
     };
     return cmocka_run_group_tests_name("profile", tests, NULL, NULL);
