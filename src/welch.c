@@ -94,10 +94,14 @@ static void planner_unlock(void) {}
  * single and pair estimates on 2^20 samples (3 detrends × 2 averages × 4
  * segment lengths).  (Across machines the bits may differ anyway: FFTW picks
  * its own SIMD codelets by processor.)  Measured on the 2-core development
- * machine: one-thread sky_welch_estimate at nperseg 4096 2.4e8 -> 3.4e8
- * samples/s.  Batching the segments through fftw_plan_many_dft_r2c was
- * measured too and dropped: 3.82 µs per 4096-point transform alone,
- * 3.78 µs in batches of 8, slower in batches of 16 or more. */
+ * machine as CPU time (the machine is shared; wall-clock rates moved by 2x
+ * between runs): 40 one-thread estimates of 2^22 samples at nperseg 4096
+ * take 0.56 s instead of 0.60 s (-7 %); the FFTs are ~65 % of the time and
+ * the three passes (mean, window, |X|²) ~9 % each.  Tried and dropped, as
+ * they gained nothing measurable: batching the segments through
+ * fftw_plan_many_dft_r2c (3.82 µs per 4096-point transform alone, 3.78 µs
+ * in batches of 8, slower in batches of 16 or more), FFTW_DESTROY_INPUT
+ * and an in-place transform. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && !defined(SKYTRAIN_NO_CLONES)
 #define HOT __attribute__((target_clones("avx2", "default")))
 #else
