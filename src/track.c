@@ -194,21 +194,29 @@ static size_t fft_size(size_t m)
     return 0;
 }
 
-/* The record's ends are joined as they are unless their difference is
- * clearly not a step of the record: more than SKY_TRACK_END_STEPS times the
- * RMS of its sample-to-sample steps.  Then the straight line through the end
- * points is taken out before the FFT (and its exact response added back), so
- * that a trend or a cant change does not become a jump of the periodic
- * extension, whose β'' would ring (Gibbs) near both ends.  Returns 1 and the
- * line z0 + s j (j in samples) when it is taken out. */
-static int end_line(const double *z, size_t n, double *z0, double *s)
+/* The record's ends are joined as they are unless the step across the join
+ * (from the last sample to the first) is clearly not one of the record's:
+ * its departure from the mean of its two neighbouring steps,
+ * e = (z_0 − z_{n−1}) − ((z_1 − z_0) + (z_{n−1} − z_{n−2}))/2, exceeds
+ * SKY_TRACK_END_STEPS times the RMS of the same departure along the record.
+ * Then the line −(e/n) j (j in samples), which makes that departure zero, is
+ * taken out before the FFT (and its exact response added back), so that a
+ * trend or a cant change does not become a jump of the periodic extension,
+ * whose β'' would ring (Gibbs) near both ends.  Returns 1 and the line's
+ * slope per sample when it is taken out. */
+static int end_line(const double *z, size_t n, double *s)
 {
+    *s = 0;
+    if (n < 4) return 0;
     double ss = 0;
-    for (size_t k = 0; k + 1 < n; k++) ss += (z[k + 1] - z[k]) * (z[k + 1] - z[k]);
-    double jump = z[n - 1] - z[0], rms = sqrt(ss / (double)(n - 1));
-    *z0 = z[0];
-    *s = jump / (double)(n - 1);
-    return fabs(jump) > SKY_TRACK_END_STEPS * rms;
+    for (size_t j = 1; j + 2 < n; j++) {
+        double d = (z[j + 1] - z[j]) - 0.5 * ((z[j + 2] - z[j + 1]) + (z[j] - z[j - 1]));
+        ss += d * d;
+    }
+    double e = (z[0] - z[n - 1]) - 0.5 * ((z[1] - z[0]) + (z[n - 1] - z[n - 2]));
+    double rms = sqrt(ss / (double)(n - 3));
+    *s = -e / (double)n;
+    return fabs(e) > SKY_TRACK_END_STEPS * rms;
 }
 
 /* β of the profile's periodic extension (period P = n dx; after end_line),
@@ -235,10 +243,10 @@ static int band_beta(const double *L, const double *R, size_t n, double dx, doub
         return sky_fail(err, SKY_ENOMEM, "out of memory for the spectrum of a %zu-sample profile on %zu points", n, M);
     }
     for (size_t k = 0; k < n; k++) x[k] = L[k] - (R ? R[k] : 0);
-    double z0, sl;
-    int line = end_line(x, n, &z0, &sl);
+    double sl;
+    int line = end_line(x, n, &sl);
     if (line)
-        for (size_t k = 0; k < n; k++) x[k] -= z0 + sl * (double)k;
+        for (size_t k = 0; k < n; k++) x[k] -= sl * (double)k;
     fftw_execute(fw);
     /* x_fine(i) = Σ_k Y_k e^{2πi ik/M} (c2r, unnormalised) with Y_k = H_geo(n_k) Z_k / (n · 2a) */
     const double P = (double)n * dx, scale = 1.0 / ((double)n * 2 * a);
@@ -264,7 +272,7 @@ static int band_beta(const double *L, const double *R, size_t n, double dx, doub
         memcpy(dst[q], x + i0, rows * sizeof *x);
         if (line && q == 0)   /* the line back, at sample position (i0 + i) n/M */
             for (size_t i = 0; i < rows; i++)
-                dst[q][i] += (z0 + sl * (double)(i0 + i) * (double)n / (double)M) / (2 * a);
+                dst[q][i] += sl * (double)(i0 + i) * (double)n / (double)M / (2 * a);
         if (line && q == 1)
             for (size_t i = 0; i < rows; i++) dst[q][i] += sl / dx * v / (2 * a);
     }

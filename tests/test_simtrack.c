@@ -142,12 +142,13 @@ static void axle_average_exact(void **state)
     free(d);
 }
 
-/* A record whose ends do not meet (a trend, a cant change): the straight line
- * through its end points is taken out before the FFT and added back exactly
- * (SKY_TRACK_END_STEPS), instead of becoming a jump of the periodic extension.
- * A harmonic whose end samples are equal (θ = πk/n), plus a 50 mm ramp: β, β'
- * and β'' are the harmonic's plus the ramp's own (line/(2a), slope·v/(2a), 0),
- * to rounding (64 ε log2 M of the largest term, as above). */
+/* A record whose ends do not meet (a trend, a cant change): a line is taken
+ * out before the FFT and added back exactly (SKY_TRACK_END_STEPS), instead of
+ * becoming a jump of the periodic extension.  A harmonic whose end samples are
+ * equal (θ = πk/n: its step across the join is zero, like its neighbours'
+ * mean departure), plus a 50 mm ramp: the rule's line is then exactly the
+ * ramp, and β, β', β'' are the harmonic's plus the ramp's own (line/(2a),
+ * slope·v/(2a), 0), to rounding (64 ε log2 M of the largest term, as above). */
 static void trend_is_not_a_jump(void **state)
 {
     (void)state;

@@ -75,13 +75,16 @@ int sky_sim_track(const sky_params *p, const double *beta, size_t n, double dt, 
  * point.  Memory: 7 doubles per output row plus the FFT buffers (≈ 3 M
  * doubles). */
 
-/* A record whose end points differ by more than this many RMS sample steps
- * is not taken as periodic as it stands: the straight line through its end
- * points is taken out before the FFT and its exact response added back (a
- * line is its own axle average; β' = its slope × v, β'' = 0), so that a
- * trend or a cant change does not become a jump of the periodic extension
- * (whose β'' would ring near both ends).  Also in sky_track_beta. */
-#define SKY_TRACK_END_STEPS 3.0
+/* The end rule.  A record is joined to itself as it stands (periodic
+ * extension) unless the step across the join, from its last sample to its
+ * first, departs from the mean of its two neighbouring steps by more than
+ * this many times the RMS of that departure along the record (a trend, a
+ * cant change, a long wave cut anywhere).  Then the line that makes the
+ * departure zero is taken out before the FFT and its exact response added
+ * back (a line is its own axle average; β' = its slope × v, β'' = 0), so
+ * that the jump does not ring through β'' near both ends.  Also in
+ * sky_track_beta. */
+#define SKY_TRACK_END_STEPS 4.0
 
 /* Samples per period of the profile's highest frequency v/(2Δx) in the rate rule. */
 #define SKY_TRACK_OVERSAMPLE 4.0

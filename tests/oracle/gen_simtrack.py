@@ -16,10 +16,10 @@ record is not periodic (as a measured one is not).  The 1 m profile is every fou
 (rounded) values.
 
 The exact reference for a profile and a speed v: the steady response of the profile's periodic
-extension (period n dx); when the record's end points differ by more than 3 RMS sample steps (the
-0.25 m record here: 2.0 mm against 0.29 mm; not the 1 m one: 2.0 against 0.97 mm), the straight line
-through them is taken out first and its own exact steady response added (see end_line), so that the
-jump does not ring through beta'' near the ends.  With Z_k the DFT of the cross-level dz = left - right, n_k = k/(n dx),
+extension (period n dx); when the step across the join departs from its neighbours' by more than 4
+times the RMS of that departure along the record (the 0.25 m record here: 24 times; not the 1 m one:
+2.8 times), a line is taken out first and its own exact steady response added (see end_line), so that
+the jump does not ring through beta'' near the ends.  With Z_k the DFT of the cross-level dz = left - right, n_k = k/(n dx),
 omega_k = 2 pi v n_k:
     beta_k = Z_k cos(pi n_k L_a) cos(pi n_k L_b) / (2a)        (L_a = 2 m, L_b = 6 m)
     a_CG   = IFFT[H_ab(j omega_k) beta_k],  H_ab = -omega^2 (b w0^2 - b r omega^2 + j 2 D w0 (b + l_c) omega)
@@ -86,12 +86,14 @@ def write_profile(path, x, left, right):
 
 
 def end_line(dz):
-    """The end rule of sky_track_simulate (SKY_TRACK_END_STEPS = 3): a record whose end points differ
-    by more than 3 RMS sample steps is not periodic as it stands; the straight line through its end
-    points is taken out, and its own exact response added back."""
-    jump = dz[-1] - dz[0]
-    rms = np.sqrt(np.mean(np.diff(dz) ** 2))
-    return abs(jump) > 3 * rms, dz[0], jump / (dz.size - 1)
+    """The end rule of sky_track_simulate (SKY_TRACK_END_STEPS = 4): the step across the join (last
+    sample to first) departs from the mean of its two neighbouring steps by e; if |e| exceeds 4 times
+    the RMS of the same departure along the record, the line -(e/n) j is taken out (then the join's
+    step is consistent with its neighbours) and its own exact response added back."""
+    s = np.diff(dz)
+    dev = s[1:-1] - 0.5 * (s[2:] + s[:-2])
+    e = (dz[0] - dz[-1]) - 0.5 * ((dz[1] - dz[0]) + (dz[-1] - dz[-2]))
+    return abs(e) > 4 * np.sqrt(np.mean(dev**2)), 0.0, -e / dz.size
 
 
 def steady(dz, dx, v):
