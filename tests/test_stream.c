@@ -226,6 +226,47 @@ static void test_pieces_blocks(void **state)
     if (strncmp(e.msg, msg, strlen(msg)) != 0) fail_msg("'%s' does not start '%s'", e.msg, msg);
 }
 
+/* `skytrain psd` of a file as a German spreadsheet writes it (';', decimal
+ * commas, x in cm, quoted names in other case, CRLF) gives the numbers of the
+ * plain file, byte for byte: 25·k cm / 100 is 0.25·k m exactly, "0,123456" is read as "0.123456". */
+static void test_psd_formats_equal(void **state)
+{
+    (void)state;
+    char plain[128], local[128];
+    snprintf(plain, sizeof plain, "%s/plain.csv", dir);
+    snprintf(local, sizeof local, "%s/local.csv", dir);
+    FILE *f = fopen(plain, "w"), *g = fopen(local, "w");
+    assert_non_null(f);
+    assert_non_null(g);
+    fputs("x_m,left_mm,right_mm\n", f);
+    fputs("\"Distance [cm]\";\"Left (mm)\";RIGHT_MM\r\n", g);
+    for (long i = 0; i < 3000; i++) {
+        char l[32], r[32];
+        snprintf(l, sizeof l, "%.6f", sin(0.01 * (double)i) + 0.3 * sin(0.31 * (double)i));
+        snprintf(r, sizeof r, "%.6f", cos(0.013 * (double)i));
+        fprintf(f, "%.2f,%s,%s\n", 0.25 * (double)i, l, r);
+        *strchr(l, '.') = ',';
+        *strchr(r, '.') = ',';
+        fprintf(g, "%ld;%s;%s\r\n", 25 * i, l, r);
+    }
+    fclose(f);
+    fclose(g);
+    char args[400], *o1, *o2, *e1, *e2;
+    snprintf(args, sizeof args, "psd %s --nperseg 512", plain);
+    assert_int_equal(tu_run(args, &o1, &e1), 0);
+    snprintf(args, sizeof args, "psd %s --nperseg 512", local);
+    assert_int_equal(tu_run(args, &o2, &e2), 0);
+    assert_true(strlen(o1) > 1000);
+    /* the numbers alike (the header keeps the names as written: Left, RIGHT) */
+    assert_non_null(strchr(o1, '\n'));
+    assert_non_null(strchr(o2, '\n'));
+    assert_string_equal(strchr(o1, '\n'), strchr(o2, '\n'));
+    free(o1);
+    free(o2);
+    free(e1);
+    free(e2);
+}
+
 /* sky_welch_plan_set_fs after the pushes = a plan made with that fs. */
 static void test_set_fs(void **state)
 {
@@ -363,6 +404,7 @@ int main(void)
         cmocka_unit_test(test_blocks_equal_whole),
         cmocka_unit_test(test_errors_same),
         cmocka_unit_test(test_pieces_blocks),
+        cmocka_unit_test(test_psd_formats_equal),
         cmocka_unit_test(test_set_fs),
         cmocka_unit_test(test_psd_pipe),
         cmocka_unit_test(test_rms_profile_pipe),
