@@ -129,14 +129,60 @@ static void gk21(const integrand *f, panel *p)
 /* Bisections beyond the initial panels (one per breakpoint interval). */
 enum { MAX_PANELS = 40000 };
 
+/* A panel's error relative to the outputs' totals: what is bisected first. */
+static double panel_key(const panel *p, const double tv[NOUT])
+{
+    double e = 0;
+    for (int q = 0; q < NOUT; q++)
+        if (tv[q] != 0) e = fmax(e, p->err[q] / fabs(tv[q]));
+    return isnan(e) ? INFINITY : e;
+}
+
+/* Max-heap of panel indices by key. */
+static void heap_down(size_t *h, size_t n, const double *key, size_t i)
+{
+    for (;;) {
+        size_t l = 2 * i + 1, r = l + 1, m = i;
+        if (l < n && key[h[l]] > key[h[m]]) m = l;
+        if (r < n && key[h[r]] > key[h[m]]) m = r;
+        if (m == i) return;
+        size_t t = h[i]; h[i] = h[m]; h[m] = t;
+        i = m;
+    }
+}
+
+static void heap_up(size_t *h, const double *key, size_t i)
+{
+    while (i > 0) {
+        size_t up = (i - 1) / 2;
+        if (!(key[h[i]] > key[h[up]])) return;
+        size_t t = h[i]; h[i] = h[up]; h[up] = t;
+        i = up;
+    }
+}
+
+static void sums(const panel *P, size_t np, double tv[NOUT], double te[NOUT])
+{
+    for (int q = 0; q < NOUT; q++) tv[q] = te[q] = 0;
+    for (size_t i = 0; i < np; i++)
+        for (int q = 0; q < NOUT; q++) { tv[q] += P[i].val[q]; te[q] += P[i].err[q]; }
+}
+
 /* Globally adaptive: bisect the panel with the largest error relative to its
- * output's total until every output meets rtol. */
+ * output's total (a heap, keyed when a panel is made; running totals) until
+ * every output meets rtol.  Thousands of panels (a table's bins) cost
+ * O(log np) a bisection.  The result is summed afresh in panel order. */
 static int integrate(const integrand *f, const double *brk, size_t nbrk, double rtol, double total[NOUT],
                      sky_error *err)
 {
     const size_t max_panels = nbrk + MAX_PANELS;
     panel *P = sky_malloc(max_panels * sizeof *P);
-    if (!P) return sky_fail(err, SKY_ENOMEM, "out of memory for the quadrature");
+    size_t *heap = sky_malloc(max_panels * sizeof *heap);
+    double *key = sky_malloc(max_panels * sizeof *key);
+    if (!P || !heap || !key) {
+        sky_free(P); sky_free(heap); sky_free(key);
+        return sky_fail(err, SKY_ENOMEM, "out of memory for the quadrature");
+    }
     size_t np = 0;
     for (size_t i = 0; i + 1 < nbrk; i++) {
         if (!(brk[i + 1] > brk[i])) continue;
@@ -145,46 +191,50 @@ static int integrate(const integrand *f, const double *brk, size_t nbrk, double 
         gk21(f, &P[np]);
         np++;
     }
+    double tv[NOUT], te[NOUT];
+    sums(P, np, tv, te);
+    for (size_t i = 0; i < np; i++) { key[i] = panel_key(&P[i], tv); heap[i] = i; }
+    for (size_t i = np / 2; i-- > 0;) heap_down(heap, np, key, i);
     int rc = SKY_OK;
-    for (;;) {
-        double tv[NOUT] = {0}, te[NOUT] = {0}, all = 0;
-        for (size_t i = 0; i < np; i++)
-            for (int q = 0; q < NOUT; q++) { tv[q] += P[i].val[q]; te[q] += P[i].err[q]; }
+    for (size_t it = 1;; it++) {
+        if (it % 4096 == 0) sums(P, np, tv, te);   /* no drift of the running sums */
+        double all = 0;
         int done = 1;
         for (int q = 0; q < NOUT; q++) {
             if (!(te[q] <= rtol * fabs(tv[q])) && tv[q] != 0) done = 0;
             all += tv[q];
         }
-        if (done || !isfinite(all)) {
-            memcpy(total, tv, sizeof tv);
-            break;
-        }
+        if (done || !isfinite(all) || np == 0) break;
         if (np == max_panels) {
             rc = sky_fail(err, SKY_ENOCONV, "quadrature did not reach %.0e relative in %zu panels", rtol,
                           max_panels);
             break;
         }
-        size_t worst = 0;
-        double wv = -1;
-        for (size_t i = 0; i < np; i++) {
-            double e = 0;
-            for (int q = 0; q < NOUT; q++)
-                if (tv[q] != 0) e = fmax(e, P[i].err[q] / fabs(tv[q]));
-            if (e > wv) { wv = e; worst = i; }
-        }
+        size_t worst = heap[0];
         double mid = 0.5 * (P[worst].a + P[worst].b);
-        if (!(mid > P[worst].a && mid < P[worst].b)) { /* cannot split further */
-            memcpy(total, tv, sizeof tv);
-            break;
-        }
+        if (!(mid > P[worst].a && mid < P[worst].b)) break;   /* cannot split further */
+        for (int q = 0; q < NOUT; q++) { tv[q] -= P[worst].val[q]; te[q] -= P[worst].err[q]; }
         P[np].a = mid;
         P[np].b = P[worst].b;
         P[worst].b = mid;
         gk21(f, &P[worst]);
         gk21(f, &P[np]);
+        for (int q = 0; q < NOUT; q++) {
+            tv[q] += P[worst].val[q] + P[np].val[q];
+            te[q] += P[worst].err[q] + P[np].err[q];
+        }
+        key[worst] = panel_key(&P[worst], tv);
+        heap_down(heap, np, key, 0);
+        key[np] = panel_key(&P[np], tv);
+        heap[np] = np;
+        heap_up(heap, key, np);
         np++;
     }
+    double fe[NOUT];
+    sums(P, np, total, fe);
     sky_free(P);
+    sky_free(heap);
+    sky_free(key);
     return rc;
 }
 

@@ -122,8 +122,15 @@ double sky_weighting_mag2(sky_weighting w, double f)
         const astage *s = &st[k];
         double nr = s->n0 - s->n2 * om * om, ni = s->n1 * om;
         double dr = s->d0 - om * om, di = s->d1 * om;
-        double r = hypot(nr, ni) / hypot(dr, di);
-        m *= r * r;
+        /* |num|²/|den|² from the squares (the hot path of every RMS
+         * integral); hypot where a square would leave the range of a double */
+        double n2 = nr * nr + ni * ni, d2 = dr * dr + di * di;
+        if (isfinite(n2) && isfinite(d2) && n2 > 1e-290 && d2 > 1e-290) {
+            m *= n2 / d2;
+        } else {
+            double r = hypot(nr, ni) / hypot(dr, di);
+            m *= r * r;
+        }
     }
     return m;
 }

@@ -698,16 +698,26 @@ int cmd_rms(int argc, char **argv)
     enum { NCOL = 7 };
     double *res = malloc(sr.count * NCOL * sizeof *res);
     if (!res) { rc = cli_error(&c, EXIT_RUNTIME, "out of memory"); goto out; }
+    /* the speeds on all cores (each its own integral, so the bytes do not
+     * depend on the threads); the first failing speed in order is reported */
+    size_t bad = sr.count;
     sky_error e;
     sky_error_clear(&e);
-    for (size_t k = 0; k < sr.count && !rc; k++) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (size_t k = 0; k < sr.count; k++) {
         sky_params p = c.p;
         p.speed = sky_range_value(&sr, k) / 3.6;
         sky_rms r;
-        if (sky_rms_eval(&p, &in, &r, &e)) { rc = cli_lib_error(&c, &e); break; }
+        sky_error ek;
+        if (sky_rms_eval(&p, &in, &r, &ek)) {
+#pragma omp critical
+            if (k < bad) { bad = k; e = ek; }
+            continue;
+        }
         double row[NCOL] = {sky_range_value(&sr, k), r.acc, r.phi, r.yc, r.acc_wd, r.wz, r.acc_w};
         memcpy(res + NCOL * k, row, sizeof row);
     }
+    if (bad < sr.count) rc = cli_lib_error(&c, &e);
     sky_atomic_file *f;
     if (!rc && !(rc = cli_open_output(&c, &f))) {
         FILE *o = sky_atomic_stream(f);
