@@ -318,16 +318,18 @@ int sky_sim_track(const sky_params *p, const double *beta, size_t n, double dt, 
     int rc = cabin_init(p, dt, &cb, err);
     if (rc) return rc;
     if (n < 5) return sky_fail(err, SKY_EINVAL, "need at least 5 samples of the bogie roll (got %zu)", n);
-    /* β' and β'' by fourth-order central differences at samples 2 … n−3 */
+    /* β' and β'' of the band-limited β (its periodic extension, after the end
+     * rule) from the FFT: band_beta with the series itself as the cross-level
+     * (a = 1/2: no scaling), no axle average, unit speed over a "distance" dt */
     double *d = sky_malloc(2 * n * sizeof *d), *ph = X ? sky_malloc(2 * (n - 4) * sizeof *ph) : NULL;
     if (!d || (X && !ph)) { sky_free(d); sky_free(ph); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
     double *d1 = d, *d2 = d + n;
-    for (size_t k = 2; k + 2 < n; k++) {
-        const double *bb = beta + k;
-        d1[k] = (bb[-2] - 8 * bb[-1] + 8 * bb[1] - bb[2]) / (12 * dt);
-        d2[k] = (-bb[-2] + 16 * bb[-1] - 30 * bb[0] + 16 * bb[1] - bb[2]) / (12 * dt * dt);
+    if ((rc = band_beta(beta, NULL, n, dt, 0.5, 0, 0, 1.0, n, 0, n, NULL, d1, d2, err))) {
+        sky_free(d);
+        sky_free(ph);
+        return rc;
     }
-    cabin_run(&cb, beta, d1, d2, n, 0.0, 2, n - 2, ph, ph ? ph + (n - 4) : NULL, acc, yc);
+    cabin_run(&cb, beta, d1, d2, n, d1[0], 2, n - 2, ph, ph ? ph + (n - 4) : NULL, acc, yc);
     if (X)
         for (size_t o = 0; o < n - 4; o++) {
             X[4 * o] = ph[o];

@@ -212,6 +212,41 @@ static void trend_is_not_a_jump(void **state)
     free(j1);
 }
 
+/* sky_sim_track (a β series at its own step, no resampling) at a coarse step:
+ * 6 samples per period (ωΔt = π/3), where the fourth-order differences it
+ * used to take were (ωΔt)⁴/90 = 1.3 % low in β''.  The steady acceleration's
+ * amplitude and phase, fitted over 200 whole periods (exact for a sampled
+ * sinusoid), against H_aβ(jω)·A.  What remains is the first-order hold of the
+ * states at Δt: the piecewise-linear β differs from the sinusoid by up to
+ * 1 − sinc²(ωΔt/2) = 9 %, but the states enter a_CG only through
+ * 2Dω0 l_c (w₂ + cβ), 2.9e-4 of b r ω² β here: ≤ 3e-5; bound 1e-4. */
+static void sim_track_coarse_exact(void **state)
+{
+    (void)state;
+    const size_t n = 6000, k = 1000;
+    const double dt = 0.01, A = 2e-3, w = 2 * M_PI * (double)k / ((double)n * dt);
+    double *beta = malloc(n * sizeof *beta), *acc = malloc(n * sizeof *acc);
+    for (size_t j = 0; j < n; j++) beta[j] = A * cos(2 * M_PI * (double)((k * j) % n) / (double)n);
+    sky_params p = sky_params_default();
+    assert_int_equal(sky_sim_track(&p, beta, n, dt, NULL, acc, NULL, NULL), SKY_OK);
+    sky_derived d;
+    sky_response r;
+    assert_int_equal(sky_derive(&p, &d, NULL), SKY_OK);
+    assert_int_equal(sky_response_init(&r, &d, SKY_IN_BETA, SKY_OUT_ACC, NULL), SKY_OK);
+    double complex H = sky_response_eval(&r, w) * A, fit = 0;
+    /* acc[o] is sample o + 2; the last 1200 samples (200 periods), from t = 47.96 s on */
+    size_t o0 = n - 4 - 1200;
+    for (size_t o = o0; o < o0 + 1200; o++) {
+        double ph = 2 * M_PI * (double)((k * (o + 2)) % n) / (double)n;
+        fit += acc[o] * (cos(ph) - I * sin(ph)) * (2.0 / 1200);
+    }
+    print_message("coarse step: fitted %.8g%+.8gi, H A %.8g%+.8gi (|err| %.2g relative)\n", creal(fit), cimag(fit),
+                  creal(H), cimag(H), cabs(fit - H) / cabs(H));
+    assert_true(cabs(fit - H) <= 1e-4 * cabs(H));
+    free(beta);
+    free(acc);
+}
+
 /* RMS over the settled part (last 90 % of the time span) of CSV column col. */
 static double csv_settled_rms(const char *path, int col, size_t *rows)
 {
@@ -393,7 +428,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(derivatives_exact), cmocka_unit_test(axle_average_exact), cmocka_unit_test(trend_is_not_a_jump),
-        cmocka_unit_test(oracle),
+        cmocka_unit_test(sim_track_coarse_exact), cmocka_unit_test(oracle),
         cmocka_unit_test(csv_for_comfort),   cmocka_unit_test(band_warnings),      cmocka_unit_test(bad_input),
     };
     return cmocka_run_group_tests_name("simtrack", tests, setup, teardown);

@@ -210,10 +210,12 @@ static void harmonic_profile(void **state)
     sky_derived d;
     sky_derive(&p, &d, NULL);
     /* steady amplitude after the transient (≈ 140 s run, transient e^{-Dω0 t} ≈ 1e-22):
-     * finite differences cost (ΩΔt)⁴/90 ≈ 1e-8, and the sampled maximum undershoots
-     * the true peak by at most 1 − cos(ΩΔt/2) ≈ (ΩΔt)²/8 ≈ 1.2e-4 */
+     * β' and β'' are exact (FFT of the periodic harmonic), the sampled maximum
+     * undershoots the true peak by at most 1 − cos(ΩΔt/2) ≈ (ΩΔt)²/8 ≈ 1.2e-4, and the
+     * first-order hold of the states costs (ΩΔt)²/12 of the small state-dependent part
+     * of a_CG (2Dω0 l_c c β beside b r Ω² β: 1.6e-3), ≈ 1.3e-7 */
     double Wdt = d.Omega * dx / p.speed;
-    assert_close(sky_max_abs(acc, m - m / 10, m), sky_acc_damped(&d), Wdt * Wdt / 8 + 1e-7, 0);
+    assert_close(sky_max_abs(acc, m - m / 10, m), sky_acc_damped(&d), Wdt * Wdt / 8 + 2e-7, 0);
     free(beta); free(acc); free(prof.data);
 }
 

@@ -49,12 +49,13 @@ int sky_track_beta(const sky_profile *prof, double a, double La, double Lb, doub
 /* Time response of the cabin to a bogie-roll sequence beta[0..n) sampled at
  * Δt: exact discretisation of the cabin-only model with first-order hold
  * between samples; β' and β'' (which the CG acceleration needs, through
- * b J_C/J_B β'') by fourth-order central differences, so the first and last
- * two samples are not output.  Outputs for k = 0 … n−5 (sample k+2 of beta):
- * X[4k..4k+3] = ϕ, ϕ', y = bβ, y' (may be NULL), acc[k] [m/s²] (may be NULL),
- * yc[k] = l_c ϕ + bβ (may be NULL).  Starts at rest.  The differences cost
- * (ωΔt)⁴/90 relative at ω: for a profile use sky_track_simulate, which is
- * exact at any sampling. */
+ * b J_C/J_B β'') exact for the band-limited β, from the FFT of its periodic
+ * extension (after the end rule, SKY_TRACK_END_STEPS).  Outputs for
+ * k = 0 … n−5 (sample k+2 of beta; the first and last two samples are left
+ * out, as before these derivatives were exact): X[4k..4k+3] = ϕ, ϕ', y = bβ,
+ * y' (may be NULL), acc[k] [m/s²] (may be NULL), yc[k] = l_c ϕ + bβ (may be
+ * NULL).  Starts at rest (ϕ = ϕ' = 0).  No resampling: the hold is at Δt;
+ * for a profile use sky_track_simulate. */
 int sky_sim_track(const sky_params *p, const double *beta, size_t n, double dt, double *X,
                   double *acc, double *yc, sky_error *err);
 
