@@ -25,6 +25,14 @@
 
 #define PYTHON "/usr/bin/python3"
 
+/* CPU seconds of this process (all its threads). */
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 
 static uint64_t rng_state = 20240601;
 static double rng_normal(void)   /* SplitMix64 + Box–Muller */
@@ -43,7 +51,7 @@ static double rng_normal(void)   /* SplitMix64 + Box–Muller */
 /* scipy.signal.welch on the samples in xpath: prints "median_s min_s max_s"
  * for REPS timed runs (after one warm-up) and writes the PSD to psdpath. */
 static int run_scipy(const char *xpath, const char *psdpath, const sky_welch_config *c, int reps,
-                     double t[3])
+                     double t[4])
 {
     if (access(PYTHON, X_OK) != 0) {
         printf("baseline: %s not found — scipy baseline skipped\n", PYTHON);
@@ -60,12 +68,13 @@ static int run_scipy(const char *xpath, const char *psdpath, const sky_welch_con
              "x = np.fromfile('%s', dtype=np.float64)\n"
              "kw = dict(fs=%.17g, window='%s', nperseg=%zu, noverlap=%zu, detrend='%s', average='%s')\n"
              "f, p = ss.welch(x, **kw)\n"
-             "ts = []\n"
+             "ts, cs = [], []\n"
              "for i in range(%d):\n"
-             "    t0 = time.perf_counter(); f, p = ss.welch(x, **kw); ts.append(time.perf_counter() - t0)\n"
+             "    t0 = time.perf_counter(); c0 = time.process_time(); f, p = ss.welch(x, **kw)\n"
+             "    ts.append(time.perf_counter() - t0); cs.append(time.process_time() - c0)\n"
              "p.astype(np.float64).tofile('%s')\n"
-             "ts.sort()\n"
-             "print('ok', ts[len(ts) // 2], ts[0], ts[-1], np.__version__, __import__('scipy').__version__)\n"
+             "ts.sort(); cs.sort()\n"
+             "print('ok', ts[len(ts) // 2], ts[0], ts[-1], np.__version__, __import__('scipy').__version__, cs[len(cs) // 2])\n"
              "\" 2>&1",
              PYTHON, xpath, c->fs, sky_window_name(c->window), c->nperseg, c->noverlap,
              sky_detrend_name(c->detrend), sky_average_name(c->average), reps, psdpath);
@@ -78,7 +87,7 @@ static int run_scipy(const char *xpath, const char *psdpath, const sky_welch_con
     char *got = fgets(line, sizeof line, p);
     pclose(p);
     char npv[32] = "?", spv[32] = "?";
-    if (!got || sscanf(line, "ok %lf %lf %lf %31s %31s", &t[0], &t[1], &t[2], npv, spv) != 5) {
+    if (!got || sscanf(line, "ok %lf %lf %lf %31s %31s %lf", &t[0], &t[1], &t[2], npv, spv, &t[3]) != 6) {
         line[strcspn(line, "\n")] = '\0';
         printf("baseline: numpy/scipy not usable (%s) — scipy baseline skipped\n", line);
         return -1;
@@ -92,7 +101,7 @@ static int run_scipy(const char *xpath, const char *psdpath, const sky_welch_con
  * scipy having no tfestimate): t[0] csd median, t[1] csd + 2 welch median;
  * the csd's real and imaginary parts to pxypath. */
 static int run_scipy_csd(const char *xpath, const char *ypath, const char *pxypath, const sky_welch_config *c,
-                         int reps, double t[2])
+                         int reps, double t[3])
 {
     if (access(PYTHON, X_OK) != 0) return -1;
     char cmd[3072];
@@ -106,14 +115,15 @@ static int run_scipy_csd(const char *xpath, const char *ypath, const char *pxypa
              "x = np.fromfile('%s', dtype=np.float64); y = np.fromfile('%s', dtype=np.float64)\n"
              "kw = dict(fs=%.17g, window='%s', nperseg=%zu, noverlap=%zu, detrend='%s', average='%s')\n"
              "f, p = ss.csd(x, y, **kw)\n"
-             "a, b = [], []\n"
+             "a, b, ca = [], [], []\n"
              "for i in range(%d):\n"
-             "    t0 = time.perf_counter(); f, p = ss.csd(x, y, **kw); t1 = time.perf_counter()\n"
+             "    t0 = time.perf_counter(); c0 = time.process_time(); f, p = ss.csd(x, y, **kw)\n"
+             "    t1 = time.perf_counter(); c1 = time.process_time()\n"
              "    ss.welch(x, **kw); ss.welch(y, **kw); t2 = time.perf_counter()\n"
-             "    a.append(t1 - t0); b.append(t2 - t0)\n"
+             "    a.append(t1 - t0); b.append(t2 - t0); ca.append(c1 - c0)\n"
              "np.column_stack([p.real, p.imag]).astype(np.float64).tofile('%s')\n"
-             "a.sort(); b.sort()\n"
-             "print('ok', a[len(a) // 2], b[len(b) // 2])\n"
+             "a.sort(); b.sort(); ca.sort()\n"
+             "print('ok', a[len(a) // 2], b[len(b) // 2], ca[len(ca) // 2])\n"
              "\" 2>&1",
              PYTHON, xpath, ypath, c->fs, sky_window_name(c->window), c->nperseg, c->noverlap,
              sky_detrend_name(c->detrend), sky_average_name(c->average), reps, pxypath);
@@ -122,7 +132,7 @@ static int run_scipy_csd(const char *xpath, const char *ypath, const char *pxypa
     char line[512] = "";
     char *got = fgets(line, sizeof line, p);
     pclose(p);
-    return got && sscanf(line, "ok %lf %lf", &t[0], &t[1]) == 2 ? 0 : -1;
+    return got && sscanf(line, "ok %lf %lf %lf", &t[0], &t[1], &t[2]) == 3 ? 0 : -1;
 }
 
 /* Write n doubles to a fresh temporary file (path into tmpl); 0 or -1. */
@@ -148,18 +158,19 @@ static void bench_pair(const sky_welch_config *cfg, const double *x, size_t N, i
     if (!y || !pxx || !pyy || !coh || !ri || !pxy || !h1 || !h2) { printf("bench_pair: out of memory\n"); return; }
     y[0] = x[0];
     for (size_t i = 1; i < N; i++) y[i] = 0.5 * x[i] + 0.3 * x[i - 1];   /* a known FIR */
-    double t_csd[16], t_tf[16];
+    double t_csd[16], t_tf[16], c_csd[16];
     sky_welch_plan *plan;
     sky_welch_plan_create(cfg, &plan, NULL);
     for (int k = 0; k < reps; k++) {
         sky_welch_pair *w;
         sky_welch_pair_create(plan, &w, NULL);
-        double t0 = bench_now();
+        double t0 = bench_now(), c0 = cpu_now();
         for (size_t pos = 0; pos < N; pos += 65536)
             sky_welch_pair_push(w, x + pos, y + pos, N - pos < 65536 ? N - pos : 65536, NULL);
         sky_welch_pair_result(w, pxx, pyy, pxy, NULL);
         sky_welch_coherence(pxx, pyy, pxy, nf, coh);
         double t1 = bench_now();
+        c_csd[k] = cpu_now() - c0;
         sky_tfestimate(pxx, pyy, pxy, nf, h1, h2);
         t_csd[k] = t1 - t0;
         t_tf[k] = bench_now() - t0;
@@ -167,7 +178,7 @@ static void bench_pair(const sky_welch_config *cfg, const double *x, size_t N, i
     }
     sky_welch_plan_destroy(plan);
     double csd_s = bench_median(t_csd, reps), tf_s = bench_median(t_tf, reps);
-    double t_py[2];
+    double t_py[3];
     int have = -1;
     char xp[] = "/tmp/skytrain-bench-csdx-XXXXXX", yp[] = "/tmp/skytrain-bench-csdy-XXXXXX";
     char pp[64] = "";
@@ -201,6 +212,8 @@ static void bench_pair(const sky_welch_config *cfg, const double *x, size_t N, i
         printf("%-40s %12.4f %14.4g\n", "scipy.signal.csd", t_py[0], (double)N / t_py[0]);
         printf("%-40s %12.4f %14.4g\n", "scipy csd + welch(x) + welch(y)", t_py[1], (double)N / t_py[1]);
         printf("max |Pxy - scipy| / sqrt(Pxx Pyy) over the bins: %.2g\n", agree);
+        printf("CPU time of the csd, one core each: skytrain %.4f s, scipy %.4f s: ratio %.1fx\n",
+               bench_median(c_csd, reps), t_py[2], t_py[2] / bench_median(c_csd, reps));
     } else {
         printf("%-40s %12.4f %14.4g\n", "skytrain csd (pair push + coherence)", csd_s, (double)N / csd_s);
         printf("%-40s %12.4f %14.4g\n", "skytrain tfestimate (+ H1, H2)", tf_s, (double)N / tf_s);
@@ -252,11 +265,12 @@ int main(int argc, char **argv)
     long nthreads = saved ? strtol(saved, NULL, 10) : sysconf(_SC_NPROCESSORS_ONLN);
     if (nthreads < 1) nthreads = 1;
     setenv("SKYTRAIN_THREADS", "1", 1);
-    double t_est1[16];
+    double t_est1[16], c_est1[16];
     for (int k = 0; k < REPS; k++) {
-        double t0 = bench_now();
+        double t0 = bench_now(), c0 = cpu_now();
         sky_welch_estimate(&cfg, x, N, ref, NULL);
         t_est1[k] = bench_now() - t0;
+        c_est1[k] = cpu_now() - c0;
     }
     if (saved) setenv("SKYTRAIN_THREADS", keep, 1);
     else unsetenv("SKYTRAIN_THREADS");
@@ -287,7 +301,7 @@ int main(int argc, char **argv)
     push_s = bench_median(t_push, REPS);
 
     /* scipy on the same samples */
-    double t_py[3] = {0, 0, 0};
+    double t_py[4] = {0, 0, 0, 0};
     int have_py = -1;
     char xpath[] = "/tmp/skytrain-bench-welch-XXXXXX";
     int fd = mkstemp(xpath);
@@ -336,6 +350,9 @@ int main(int argc, char **argv)
         printf("\nratio scipy time / sky_welch_estimate time: %.1fx (%ld thread%s), %.1fx (1 thread)\n",
                t_py[0] / est_s, nthreads, nthreads > 1 ? "s" : "", t_py[0] / est1_s);
         printf("max relative difference to scipy (bins >= 1e-10 of the peak): %.2g\n", agree);
+        /* CPU time is what a shared machine does not disturb much: one core each */
+        printf("CPU time, one core each: skytrain %.4f s, scipy %.4f s: ratio %.1fx\n", bench_median(c_est1, REPS),
+               t_py[3], t_py[3] / bench_median(c_est1, REPS));
     }
     printf("one call (threads), one call (1 thread) and chunked push agree bit for bit: %s\n", same ? "yes" : "NO");
     bench_pair(&cfg, x, N, REPS);
