@@ -385,6 +385,11 @@ static void band_warnings(void **state)
         if (st != 0) fail_msg("%s: exit %d: %s", args, st, err);
         if (!strstr(err, cases[i].needle) || strncmp(err, "skytrain: simulate: warning: ", 29) != 0)
             fail_msg("%s: stderr lacks '%s': %s", args, cases[i].needle, err);
+        if (i == 2) {   /* 1.6 s of run: no complete 5 s window in the settled part */
+            if (!strstr(err, "shorter than one EN 12299 window (5 s): a_y95, n_mv_lateral are null"))
+                fail_msg("%s: no window warning: %s", args, err);
+            assert_non_null(strstr(out, "\"a_y95\": null, \"n_mv_lateral\": null, \"rms_5s\": []"));
+        }
         free(out);
         free(err);
     }
