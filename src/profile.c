@@ -1,24 +1,17 @@
-/* Track profiles as CSV (include/skytrain/profile.h).
+/* Track profiles as CSV (include/skytrain/profile.h; the format with every
+ * rule and example: docs/profiles.md).
  *
- * Format, line by line (any length; LF or CRLF endings; an optional UTF-8
- * byte-order mark at the start of the file):
- *   - blank lines and lines whose first non-blank character is '#' are
- *     skipped anywhere;
- *   - the first other line is the header: comma-separated names (surrounding
- *     blanks and double quotes ignored).  Column 1 is the distance x; it is
- *     in m, or in mm if its name carries a mm unit.  Every further column
- *     names its unit: a name ending in "_m"/"_mm", or containing "[m]",
- *     "[mm]", "(m)" or "(mm)".  The stored name is the name without the unit
- *     ("left_mm" -> "left", "crosslevel [m]" -> "crosslevel");
- *   - every later line is a row with as many comma-separated numbers as the
- *     header has names (surrounding blanks allowed; strtod syntax, decimal
- *     only; NaN, infinities and overflow such as 1e400 are refused, underflow
- *     is zero).  Values are converted to m (mm / 1000).
- *   - x increases strictly with a uniform step: every step equals the first
- *     to 1e-6 of it, relative (allowing for print rounding); at least two
- *     rows.  The stored step is (x_last − x_0)/(n − 1).
- * Errors: SKY_EIO when the file cannot be opened or read, SKY_EPARSE for
- * everything else, each as "FILE:LINE: what" (the first error only).
+ * Line by line (any length; LF or CRLF endings; an optional UTF-8 byte-order
+ * mark): blank lines and '#' comments are skipped anywhere; the first other
+ * line is the header, whose separator (';', else ',', else a tab) every row
+ * must use; names carry their unit ("x [km]", "left_mm"), lengths are
+ * converted to m (series mode: a time axis in s, other units kept); rows
+ * hold numbers (decimal commas with ';' or tabs) or missing values (empty,
+ * NA, NaN).  The rows are delivered on a uniform grid (stage 3 below): short
+ * gaps filled, a jittered x resampled, long gaps ending pieces.
+ * Errors: SKY_EIO when the file cannot be opened or read, SKY_ENOMEM, and
+ * SKY_EPARSE for everything else, each as "FILE:LINE: what" (the first error
+ * only), at a line that the rows up to it decide.
  */
 #include <ctype.h>
 #include <errno.h>
@@ -31,9 +24,6 @@
 #include <string.h>
 #include "internal.h"
 #include "skytrain/profile.h"
-
-/* Relative tolerance on the step (print rounding of x). */
-#define STEP_RTOL 1e-6
 
 /* ------------------------------------------------------------ units
  * A header name carries its unit in brackets ("x [km]", "acc (m/s^2)"),
@@ -785,12 +775,13 @@ static decision decide(sky_profile_reader *pr, double *orow)
     size_t h = pr->head, i = h % pr->S, nc = pr->nc, gap = pr->max_gap;
     double xg = slot_x(pr, h), xr = pr->sx[i];
     int has_row = !isnan(xr), on = has_row && (xr == xg || fabs(xr - xg) <= STEP_RTOL * pr->g.dx);
-    int need = 0, nol = 0, lng = 0, all = 1, ended = pr->eof || pr->flushing;
+    /* per column: need (more rows), nol (no value before: the start of a piece), lng (a long gap: 1,
+       or the end of the rows: -1) */
+    int need = 0, nol = 0, lng = 0, ended = pr->eof || pr->flushing;
     for (size_t c = 0; c < nc; c++) {
         double v = pr->sv[i * nc + c];
         int here = has_row && !isnan(v);
         if (here && on) { orow[c] = v; continue; }
-        all = 0;
         double lx, lv, rx = 0, rv = 0;
         size_t lk, rk = 0;
         if (here && xr < xg) { lx = xr; lv = v; lk = h; }
@@ -806,14 +797,12 @@ static decision decide(sky_profile_reader *pr, double *orow)
         if (found) {
             if (rk - lk - 1 > gap) { lng = 1; continue; }
             orow[c] = lv + (rv - lv) * ((xg - lx) / (rx - lx));
-            all = -1;   /* marker: interpolated; see below */
             continue;
         }
         if (pr->tail - 1 >= lk + gap + 1) lng = 1;
         else if (!ended) need = 1;
-        else lng = -1;   /* no more rows: the end of the record */
+        else if (!lng) lng = -1;   /* no more rows: the end of the record */
     }
-    (void)all;
     if (need) return D_NEED;
     if (!nol && !lng) return D_EMIT;
     if (!nol && lng == 1 && pr->piece_rows > 0) return D_BREAK;

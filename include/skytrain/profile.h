@@ -4,9 +4,12 @@
  * x, in m unless its name gives a unit (m, km, cm, mm, ft: "x [km]", "x (km)",
  * "x_km", "distance_m"); then one or more signal columns whose header names a
  * length unit the same ways ("left_mm", "right [m]").  Values are stored in
- * m.  The distance must increase with a uniform step (to 1e-6 of the step,
- * relative: print rounding); blank lines and lines starting with '#' are
- * skipped.  Every error names the file and line.
+ * m.  Separators ',', ';' or tab (from the header; decimal commas with ';' or
+ * tab).  The distance must increase; the rows are delivered on the uniform
+ * grid x0 + k·dx: rows on it (to 1e-6 of a step) as written, a jittered x (up
+ * to a quarter step) resampled by linear interpolation, short gaps (empty,
+ * NA, NaN, or missing rows) filled, long gaps ending pieces.  Blank lines and
+ * lines starting with '#' are skipped.  Every error names the file and line.
  */
 #ifndef SKYTRAIN_PROFILE_H
 #define SKYTRAIN_PROFILE_H
