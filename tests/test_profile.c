@@ -141,8 +141,9 @@ static void long_lines(void **state)
 }
 
 /* Print rounding: x = k·0.1 written with %.17g or with 6 decimals is uniform
- * to far better than 1e-6 of the step; a step 1e-7 off (relative) is
- * accepted, 1e-5 is not (see malformed). */
+ * to far better than 1e-6 of the step; a row 1e-7 of a step off the grid is
+ * on it (taken as written); further off is jitter, resampled
+ * (jitter_resampled), beyond a quarter step an error (malformed). */
 static void spacing_tolerance(void **state)
 {
     (void)state;
