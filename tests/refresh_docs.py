@@ -9,7 +9,7 @@ next "$ " line or the end of the block, are replaced by what it printed.
 """
 import os, shutil, subprocess, tempfile
 
-DOCS = ["README.md", "docs/paper-reproduction.md", "docs/comfort.md", "docs/comfort-maps.md"]
+DOCS = ["README.md", "docs/paper-reproduction.md", "docs/comfort.md", "docs/comfort-maps.md", "docs/spectra.md"]
 
 def main():
     top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -27,9 +27,10 @@ def main():
                 continue
             if in_block and line.startswith("$ "):
                 cmd = line[2:].split("  #")[0].rstrip()
-                r = subprocess.run(["sh", "-c", cmd], cwd=scratch, env=env, capture_output=True, text=True)
+                r = subprocess.run(["sh", "-c", cmd], cwd=scratch, env=env, stdout=subprocess.PIPE,
+                                   stderr=subprocess.STDOUT, text=True)   # merged, as test_docs.c reads them
                 out.append(line)
-                printed = (r.stdout + r.stderr).rstrip("\n")
+                printed = r.stdout.rstrip("\n")
                 if printed:
                     out.extend(printed.split("\n"))
                 skipping = True
