@@ -182,7 +182,7 @@ static char *write_profile(double *dz)
  * ϕ'' + 2Dω0 ϕ' + ω0² ϕ = 2Dω0 β' − (ω0²/g) b β'', y_c = bβ + l_c ϕ,
  * a = y_c''; Parseval gives the RMS (one-sided: the Nyquist line once).
  * out: acc, phi, yc, acc_wd. */
-static void exact_rms(const double *dz, double v, double out[4])
+static void exact_rms_n(const double *dz, size_t NPROF, double DX, double v, double out[4])
 {
     const sky_params p = sky_params_default();
     double JB = p.inertia + p.mass * p.lc * p.lc, w0 = sqrt(p.mass * p.gravity * p.lc / JB), D = p.damping;
@@ -211,6 +211,21 @@ static void exact_rms(const double *dz, double v, double out[4])
     fftw_free(in);
     fftw_free(B);
 }
+
+static void exact_rms(const double *dz, double v, double out[4]) { exact_rms_n(dz, NPROF, DX, v, out); }
+
+/* Two independent rails of ORE-low vertical in the wavelength band lmin..lmax
+ * on N samples at dx (skytrain track's synthesis): left[N], right[N]. */
+static void rails(size_t N, double dx, double lmin, double lmax, uint64_t seed, double *lr)
+{
+    sky_spectrum *s = tu_spectrum("ore-low-vertical");
+    sky_error e;
+    if (sky_track_synthesize(s, 1.0, 1 / lmax, 1 / lmin, N, dx, seed, 2, lr, &e)) fail_msg("%s", e.msg);
+    sky_spectrum_destroy(s);
+}
+
+/* Columns of `rms` CSV row i: 1 acc, 2 phi, 3 y, 4 acc_wd (the exact_rms order). */
+static double rms_col(const char *csv, int i, int c) { return tu_csv_field(csv, i, c + 1); }
 
 /* rms --profile within 1 % (the issue's bar) of the exact response at 20, 50
  * and 80 km/h, for the default segment and 1024 … 8192: rms_acc and
@@ -342,11 +357,188 @@ static void cli_rules(void **state)
     free(path);
 }
 
+/* What users bring, each against an exact reference:
+ * - a coarse profile: 1 m sampling (ORE-low, 2-80 m), rms --profile within
+ *   1 % of its exact response at 20, 50, 80 km/h (acc, acc_wd; y and phi where
+ *   the resonance is 8 bins up);
+ * - the same profile written as "x [km];left [mm];right [mm]" with decimal
+ *   commas: the same figures to 1e-9 (print rounding of 17 digits and the
+ *   unit conversions are far below it);
+ * - picked by columns: --column left,right and FILE:left,right give the
+ *   default's bytes. */
+static void coarse_and_formats(void **state)
+{
+    (void)state;
+    enum { N = 20000 };
+    const double dx = 1.0;
+    double *lr = malloc(2 * N * sizeof *lr), dz[N];
+    rails(N, dx, 2.0, 80.0, 11, lr);
+    char plain[] = "/tmp/skytrain-measured-plain-XXXXXX.csv", odd[] = "/tmp/skytrain-measured-odd-XXXXXX.csv";
+    FILE *f = fdopen(mkstemps(plain, 4), "w"), *g = fdopen(mkstemps(odd, 4), "w");
+    fputs("x_m,left_m,right_m\n", f);
+    fputs("x [km];Left [mm];RIGHT [mm]\n", g);
+    for (size_t k = 0; k < N; k++) {
+        fprintf(f, "%.17g,%.17g,%.17g\n", (double)k * dx, lr[k], lr[N + k]);
+        char row[256];
+        snprintf(row, sizeof row, "%.17g;%.17g;%.17g\n", (double)k * dx / 1000, lr[k] * 1000, lr[N + k] * 1000);
+        for (char *c = row; *c; c++) if (*c == '.') *c = ',';
+        fputs(row, g);
+        dz[k] = lr[k] - lr[N + k];
+    }
+    fclose(f);
+    fclose(g);
+    sky_derived d;
+    sky_params p0 = sky_params_default();
+    assert_int_equal(sky_derive(&p0, &d, NULL), SKY_OK);
+    double f0 = d.omega0 / (2 * PI);
+    char args[1400], *a, *b, *c, *err;
+    snprintf(args, sizeof args, "rms --profile %s --speeds 20:80:30", plain);
+    assert_int_equal(tu_run(args, &a, &err), 0);
+    /* 20 000 rows: nperseg 1024 (rows/16 = 1250) */
+    const double speeds[3] = {20, 50, 80};
+    double worst = 0;
+    for (int i = 0; i < 3; i++) {
+        double ex[4];
+        exact_rms_n(dz, N, dx, speeds[i] / 3.6, ex);
+        int covered = f0 / (speeds[i] / 3.6) * 1024 * dx >= 8;
+        for (int col = 0; col < 4; col++) {
+            double got = rms_col(a, i, col), rel = fabs(got - ex[col]) / ex[col];
+            if (col == 0 || col == 3 || covered) {
+                worst = fmax(worst, rel);
+                if (!(rel <= 0.01))
+                    fail_msg("1 m profile, %g km/h, column %d: %.6g vs exact %.6g (%.2f %%)", speeds[i], col + 1, got,
+                             ex[col], 100 * rel);
+            }
+        }
+    }
+    print_message("1 m profile vs exact: worst %.3f %%\n", 100 * worst);
+    snprintf(args, sizeof args, "rms --profile %s --speeds 20:80:30", odd);
+    assert_int_equal(tu_run(args, &b, NULL), 0);
+    for (int i = 0; i < 3; i++)
+        for (int col = 0; col < 5; col++) assert_close(tu_csv_field(b, i, col + 1), tu_csv_field(a, i, col + 1), 1e-9, 0);
+    snprintf(args, sizeof args, "rms --profile %s:left,right --speeds 20:80:30", plain);
+    assert_int_equal(tu_run(args, &c, NULL), 0);
+    assert_string_equal(c, a);
+    free(c);
+    snprintf(args, sizeof args, "rms --profile %s --column LEFT,Right --speeds 20:80:30", plain);
+    assert_int_equal(tu_run(args, &c, NULL), 0);
+    assert_string_equal(c, a);
+    free(a);
+    free(b);
+    free(c);
+    free(err);
+    unlink(plain);
+    unlink(odd);
+    free(lr);
+}
+
+/* A jittered x: the 20 km profile of wavelengths 8-300 m synthesised at
+ * 0.05 m, sampled every 0.25 m ± one fine step (±20 % of the step, a fixed
+ * pattern); the reader resamples it onto the uniform grid by linear
+ * interpolation, whose error for a shift δ ≤ 0.2 dx of content at n <= 1/8
+ * cycle/m is below δ(dx − δ)/2 · (2πn)² = 0.3 % of its amplitude: rms
+ * --profile within 1 % of the exact response of the uniform samples, and a
+ * note on stderr names the jitter. */
+static void jittered(void **state)
+{
+    (void)state;
+    enum { NF = 400000, STEP = 5, N = NF / STEP };
+    double *lr = malloc(2 * (size_t)NF * sizeof *lr), *dz = malloc(N * sizeof *dz);
+    rails(NF, 0.05, 8.0, 300.0, 5, lr);
+    char path[] = "/tmp/skytrain-measured-jit-XXXXXX.csv";
+    FILE *f = fdopen(mkstemps(path, 4), "w");
+    fputs("x_m,left_m,right_m\n", f);
+    uint64_t lcg = 1;
+    for (size_t k = 0; k < N; k++) {
+        size_t j = k * STEP;
+        lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+        if (k > 0 && k + 1 < N) j = j + (size_t)((lcg >> 33) % 3) - 1;   /* -1, 0, +1 fine steps at random */
+        fprintf(f, "%.17g,%.17g,%.17g\n", (double)j * 0.05, lr[j], lr[NF + j]);
+        dz[k] = lr[k * STEP] - lr[NF + k * STEP];
+    }
+    fclose(f);
+    char args[1400], *out, *err;
+    snprintf(args, sizeof args, "rms --profile %s --speeds 20:80:30", path);
+    assert_int_equal(tu_run(args, &out, &err), 0);
+    if (!strstr(err, "jitter")) fail_msg("no note on the jitter: '%s'", err);
+    const double speeds[3] = {20, 50, 80};
+    double worst = 0;
+    for (int i = 0; i < 3; i++) {
+        double ex[4];
+        exact_rms_n(dz, N, 0.25, speeds[i] / 3.6, ex);
+        for (int col = 0; col < 4; col++) {
+            double got = rms_col(out, i, col), rel = fabs(got - ex[col]) / ex[col];
+            worst = fmax(worst, rel);
+            if (!(rel <= 0.01))
+                fail_msg("jittered, %g km/h, column %d: %.6g vs exact %.6g (%.2f %%)", speeds[i], col + 1, got, ex[col],
+                         100 * rel);
+        }
+    }
+    print_message("jittered profile vs exact: worst %.3f %%\n", 100 * worst);
+    free(out);
+    free(err);
+    unlink(path);
+    free(lr);
+    free(dz);
+}
+
+/* A long gap splits the record into two pieces; the Welch estimate averages
+ * the segments of both: equal to the segment-weighted mean of the two pieces'
+ * own estimates (each from its own file) to 2e-11 (the CSV's 12 significant
+ * digits, three values of them in the mean). */
+static void pieces(void **state)
+{
+    (void)state;
+    enum { N1 = 5000, GAP = 40, N2 = 3000 };
+    double *lr = malloc(2 * (N1 + GAP + N2) * sizeof *lr);
+    rails(N1 + GAP + N2, 0.25, 0.5, 80.0, 3, lr);
+    char all[] = "/tmp/skytrain-measured-gap-XXXXXX.csv", p1[] = "/tmp/skytrain-measured-p1-XXXXXX.csv",
+         p2[] = "/tmp/skytrain-measured-p2-XXXXXX.csv";
+    FILE *fa = fdopen(mkstemps(all, 4), "w"), *f1 = fdopen(mkstemps(p1, 4), "w"), *f2 = fdopen(mkstemps(p2, 4), "w");
+    fputs("x_m,crosslevel_m\n", fa);
+    fputs("x_m,crosslevel_m\n", f1);
+    fputs("x_m,crosslevel_m\n", f2);
+    for (size_t k = 0; k < N1 + GAP + N2; k++) {
+        double x = (double)k * 0.25, v = lr[k] - lr[N1 + GAP + N2 + k];
+        if (k < N1) fprintf(f1, "%.17g,%.17g\n", x, v);
+        if (k >= N1 + GAP) fprintf(f2, "%.17g,%.17g\n", x, v);
+        if (k >= N1 && k < N1 + GAP) fprintf(fa, "%.17g,\n", x);   /* 40 empty samples: a long gap */
+        else fprintf(fa, "%.17g,%.17g\n", x, v);
+    }
+    fclose(fa);
+    fclose(f1);
+    fclose(f2);
+    char args[1400], *pa, *q1, *q2, *err;
+    snprintf(args, sizeof args, "psd %s --nperseg 512", all);
+    assert_int_equal(tu_run(args, &pa, &err), 0);
+    if (!strstr(err, "gap")) fail_msg("no note on the gap: '%s'", err);
+    snprintf(args, sizeof args, "psd %s --nperseg 512", p1);
+    assert_int_equal(tu_run(args, &q1, NULL), 0);
+    snprintf(args, sizeof args, "psd %s --nperseg 512", p2);
+    assert_int_equal(tu_run(args, &q2, NULL), 0);
+    /* segments of 512 at a hop of 256: (N - 512)/256 + 1 */
+    double k1 = (N1 - 512) / 256 + 1, k2 = (N2 - 512) / 256 + 1;
+    for (int r = 1; r < 257; r++) {
+        double want = (k1 * tu_csv_field(q1, r, 1) + k2 * tu_csv_field(q2, r, 1)) / (k1 + k2);
+        assert_close(tu_csv_field(pa, r, 0), tu_csv_field(q1, r, 0), 1e-12, 0);
+        assert_close(tu_csv_field(pa, r, 1), want, 2e-11, 0);
+    }
+    free(pa);
+    free(q1);
+    free(q2);
+    free(err);
+    unlink(all);
+    unlink(p1);
+    unlink(p2);
+    free(lr);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(bins_against_scipy), cmocka_unit_test(from_arrays), cmocka_unit_test(rules),
         cmocka_unit_test(profile_exact),      cmocka_unit_test(big_table),   cmocka_unit_test(cli_rules),
+        cmocka_unit_test(coarse_and_formats), cmocka_unit_test(jittered),    cmocka_unit_test(pieces),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
