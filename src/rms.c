@@ -204,10 +204,25 @@ static int integrate(const integrand *f, const double *brk, size_t nbrk, double 
             if (!(te[q] <= rtol * fabs(tv[q])) && tv[q] != 0) done = 0;
             all += tv[q];
         }
-        if (done || !isfinite(all) || np == 0) break;
+        if (!isfinite(all)) {   /* no inf is meant here (an undamped resonance never gets this far) */
+            size_t at = 0;
+            for (size_t i = 0; i < np; i++) {
+                double v = 0;
+                for (int q = 0; q < NOUT; q++) v += P[i].val[q];
+                if (!isfinite(v)) { at = i; break; }
+            }
+            rc = sky_fail(err, SKY_EDOMAIN,
+                          "the RMS integrand is not finite between n = %g and %g cycles/m (wavelengths %g to %g m): "
+                          "the response or the spectrum leaves the range of a double there; narrow the band",
+                          P[at].a, P[at].b, 1 / P[at].b, 1 / P[at].a);
+            break;
+        }
+        if (done || np == 0) break;
         if (np == max_panels) {
-            rc = sky_fail(err, SKY_ENOCONV, "quadrature did not reach %.0e relative in %zu panels", rtol,
-                          max_panels);
+            rc = sky_fail(err, SKY_ENOCONV,
+                          "quadrature did not reach %.0e relative in %zu panels over n = %g to %g cycles/m "
+                          "(wavelengths %g to %g m); a narrower band may converge",
+                          rtol, max_panels, brk[0], brk[nbrk - 1], 1 / brk[nbrk - 1], 1 / brk[0]);
             break;
         }
         size_t worst = heap[0];

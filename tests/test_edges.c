@@ -670,6 +670,38 @@ static void spectra_at_zero(void **state)
     tu_run_fails("spectrum show ore-low-crosslevel --nmin 0 --nmax 1", 2, "0 < --nmin");
 }
 
+/* A band reaching where the integrand leaves the range of a double (n up
+ * to 1e80 cycles/m: ω⁴ overflows while G underflows) is refused, naming the
+ * band, never a silent NaN (issue 11); a band too wide to converge says to
+ * narrow it; a result that is printed is finite. */
+static void rms_band_beyond_double(void **state)
+{
+    (void)state;
+    sky_spectrum *s = tu_spectrum("ore-low-crosslevel");
+    sky_track_input in;
+    assert_int_equal(sky_track_input_init(&in, s, NULL), SKY_OK);
+    sky_params p = sky_params_default();
+    p.speed = 50 / 3.6;
+    sky_rms r;
+    sky_error e;
+    in.nmin = 1.0 / 80;
+    in.nmax = 1e80;
+    assert_int_equal(sky_rms_eval(&p, &in, &r, &e), SKY_EDOMAIN);
+    assert_non_null(strstr(e.msg, "the RMS integrand is not finite between n = "));
+    assert_non_null(strstr(e.msg, "narrow the band"));
+    in.nmin = 1e5;
+    in.nmax = 1e50;
+    assert_int_equal(sky_rms_eval(&p, &in, &r, &e), SKY_ENOCONV);
+    assert_non_null(strstr(e.msg, "a narrower band may converge"));
+    char *out, *err;
+    assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --band 1e-80:80 --speeds 50:50:1", &out, &err), 2);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "skytrain: rms: the RMS integrand is not finite"));
+    free(out);
+    free(err);
+    sky_spectrum_destroy(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -687,6 +719,7 @@ int main(void)
         cmocka_unit_test(speed_zero),
         cmocka_unit_test(rms_resonance),
         cmocka_unit_test(spectra_at_zero),
+        cmocka_unit_test(rms_band_beyond_double),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
