@@ -427,6 +427,16 @@ static void bad_input(void **state)
     assert_true(stat(outp, &sb) != 0);
     snprintf(args, sizeof args, "simulate --track %s/tests/data/simtrack_p100.csv --speed 0", tu_top());
     tu_run_fails(args, 2, "--track needs --speed > 0");
+    /* 0.5 mm samples at 120 km/h: the rate rule asks 133 kHz, above what the Wd filter takes */
+    snprintf(path, sizeof path, "%s/fine.csv", tmpdir);
+    f = fopen(path, "w");
+    fputs("x_m,crosslevel_m\n", f);
+    for (int k = 0; k < 20000; k++) fprintf(f, "%.4f,%.6g\n", k * 0.0005, 1e-4 * sin(0.01 * k));
+    fclose(f);
+    snprintf(args, sizeof args, "simulate --track %s --speed 120 --json -o %s", path, outp);
+    tu_run_fails(args, 2, "at 120 km/h its 0.0005 m samples need 133333 Hz (4 per period of their band limit 33333.3 Hz), "
+                          "above the 100000 Hz the Wd filter takes: use samples of at least 0.000666667 m for --json");
+    assert_true(stat(outp, &sb) != 0);
 }
 
 int main(void)

@@ -54,7 +54,15 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
     const double v = c->p.speed, dx = prof->dx;
     /* the fine grid: the Wd filter's minimum rate, and the rate rule of the library */
     const double fs_min = sky_wfilter_min_rate(SKY_W_D);
-    double rows_est = sky_track_rate(v, dx, fs_min) * (double)prof->n * dx / v;
+    const double fs_rule = sky_track_rate(v, dx, fs_min);
+    if (c->json && fs_rule > SKY_WFILTER_MAX_RATE) {
+        sky_profile_destroy(prof);
+        return cli_error(c, EXIT_USAGE, "%s: at %g km/h its %g m samples need %g Hz (%g per period of their band "
+                         "limit %g Hz), above the %g Hz the Wd filter takes: use samples of at least %g m for "
+                         "--json (the CSV has no such limit)", path, v * 3.6, dx, fs_rule, SKY_TRACK_OVERSAMPLE,
+                         v / (2 * dx), SKY_WFILTER_MAX_RATE, SKY_TRACK_OVERSAMPLE * v / (2 * SKY_WFILTER_MAX_RATE));
+    }
+    double rows_est = fs_rule * (double)prof->n * dx / v;
     int rc = cli_check_memory(c, rows_est * 12 * sizeof(double), "the resampled simulation");
     if (rc) { sky_profile_destroy(prof); return rc; }
     sky_track_run r;
