@@ -70,7 +70,7 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
     sky_profile_destroy(prof);
     if (rc) {
         if (e.code == SKY_ENOMEM) return cli_lib_error(c, &e);
-        return cli_error(c, cli_status_for(e.code) == EXIT_RUNTIME ? EXIT_RUNTIME : EXIT_USAGE, "%s: %s", path, e.msg);
+        return cli_error(c, cli_status_for(e.code), "%s: %s", path, e.msg);
     }
     warn_band(c, path, &r, dx);
     const size_t m = r.rows;
