@@ -393,6 +393,22 @@ static const bcase cases[] = {
      0, 0, 0},
     {"profile-short-row", ".csv", "x_m,left_mm,right_mm\n0,1,2\n0.1,2\n", NULL, PSD, 2,
      "skytrain: psd: @IN@:3: row has 2 fields, the header (line 1) has 3", 0, 0, 0},
+    {"profile-semicolons", ".csv", "x_m;left_mm\n0;1\n0,1;2\n0,2;3\n0,3;1\n0,4;0\n0,5;2\n", NULL, PSD, 0, NULL,
+     profile_plain, 0, 0},
+    {"profile-time-column", ".csv", "t_s,left_mm\n0,1\n0.1,2\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:1: column 1 't_s' is a time, not a distance; a profile runs over the distance x (m, km, "
+     "cm, mm, ft): convert with x = v\xC2\xB7t for the speed v", 0, 0, 0},
+    {"profile-separator-mismatch", ".csv", "x_m;left_mm\n0;1\n0.1,2\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:3: row is separated by ',' but the header (line 1) by ';'", 0, 0, 0},
+    {"profile-decimal-comma", ".csv", "x_m,left_mm\n0,1\n0,1,2,5\n", NULL, PSD, 2,
+     "skytrain: psd: @IN@:3: row has 4 fields, the header (line 1) has 2; if these are decimal commas ('0,1,...'), "
+     "they cannot be told from the separator: separate the fields with ';' or tabs", 0, 0, 0},
+    {"profile-simulate-long-gap", ".csv",
+     "x_m,crosslevel_m\n0,0\n1,0\n2,nan\n3,nan\n4,nan\n5,nan\n6,nan\n7,nan\n8,nan\n9,nan\n10,nan\n11,nan\n12,0\n13,0\n",
+     NULL, "simulate --track @IN@ -o @OUTFILE@", 2,
+     "skytrain: simulate: @IN@:15: the record resumes at line 14 after a gap longer than the 8 samples that are "
+     "filled by interpolation (the last row before it: line 3); this command needs one unbroken record: cut the "
+     "file at the gap, or fill it", 0, 0, 0},
     {"profile-simulate-track", ".csv", "x_m,left_mm\n0,1\n0.1,2\n0.1,3\n", NULL,
      "simulate --track @IN@ -o @OUTFILE@", 2, "skytrain: simulate: @IN@:4: distance 0.1 m repeats the previous row's",
      0, 0, 0},
