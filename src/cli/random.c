@@ -606,17 +606,15 @@ void cli_check_coverage(const cli *c, const cli_excitation *x, const sky_params 
         size_t fix = 256;
         while ((double)fix < need && fix < ((size_t)1 << 30)) fix *= 2;
         double lmax = (double)nseg * dx / PROFILE_RES_BINS;
+        char fixit[160];
         if (rows && fix > rows)
-            fprintf(stderr, "skytrain: %s: warning: at %g-%g km/h the cabin resonance (wavelength up to %.4g m) "
-                    "lies below %d bins of the %zu-sample Welch segment (%.4g m resolved well up to %.4g m); "
-                    "it needs --nperseg %zu, more than the record's %zu samples: the figures at these speeds "
-                    "are not reliable\n", c->cmd, vlo, vhi, vhi / 3.6 / f0, PROFILE_RES_BINS, nseg,
-                    (double)nseg * dx, lmax, fix, rows);
+            snprintf(fixit, sizeof fixit, "it needs --nperseg %zu, more than the record's %zu samples: these "
+                     "figures are not reliable", fix, rows);
         else
-            fprintf(stderr, "skytrain: %s: warning: at %g-%g km/h the cabin resonance (wavelength up to %.4g m) "
-                    "lies below %d bins of the %zu-sample Welch segment (%.4g m, wavelengths resolved well up "
-                    "to %.4g m): rms_y and rms_phi are too low there; use --nperseg %zu\n", c->cmd, vlo, vhi,
-                    vhi / 3.6 / f0, PROFILE_RES_BINS, nseg, (double)nseg * dx, lmax, fix);
+            snprintf(fixit, sizeof fixit, "rms_y and rms_phi are too low there; use --nperseg %zu", fix);
+        fprintf(stderr, "skytrain: %s: warning: at %g-%g km/h the cabin resonance (wavelength up to %.4g m) lies "
+                "below %d bins of the %zu-sample Welch segment (%.4g m, wavelengths resolved well up to %.4g m): "
+                "%s\n", c->cmd, vlo, vhi, vhi / 3.6 / f0, PROFILE_RES_BINS, nseg, (double)nseg * dx, lmax, fixit);
     }
     if (whi > 0)
         fprintf(stderr, "skytrain: %s: warning: at %g-%g km/h the cabin resonance (wavelength down to %.4g m) is "
