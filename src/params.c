@@ -84,11 +84,23 @@ int sky_derive(const sky_params *p, sky_derived *d, sky_error *err)
     d->lc = p->lc;
     d->b = p->b;
     d->damping = p->damping;
-    if (isfinite(d->omega0) && !(d->omega0 > 0))
+    if (isfinite(d->omega0) && !(d->omega0 > 0)) {
+        /* name the step that left a double's range: J_B's overflow, or the
+         * factor of m g l_c/J_B farthest from 1 in the direction that shrinks it */
+        const char *why = "J_B = J_C + m l_c^2 overflows: l_c or m is too large";
+        if (isfinite(d->JB)) {
+            const double score[4] = {-log10(p->lc), -log10(p->mass), log10(p->inertia), -log10(p->gravity)};
+            static const char *const name[4] = {"l_c is too small", "m is too small", "J_C is too large",
+                                                "g is too small"};
+            int w = 0;
+            for (int i = 1; i < 4; i++) if (score[i] > score[w]) w = i;
+            why = name[w];
+        }
         return sky_fail(err, SKY_EDOMAIN,
                         "the natural frequency omega0 = sqrt(m g l_c/J_B) underflows to 0 for these parameters "
-                        "(l_c = %g m, m = %g kg, J_C = %g kg m^2, g = %g m/s^2): l_c is too small",
-                        p->lc, p->mass, p->inertia, p->gravity);
+                        "(l_c = %g m, m = %g kg, J_C = %g kg m^2, g = %g m/s^2): %s",
+                        p->lc, p->mass, p->inertia, p->gravity, why);
+    }
     if (!isfinite(d->omega0) || !isfinite(d->eta) || !isfinite(d->joint_acc) || d->omega0 <= 0)
         return sky_fail(err, SKY_EDOMAIN,
                         "derived quantities overflow for these parameters (omega0 = %g 1/s, eta = %g)",

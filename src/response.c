@@ -6,6 +6,10 @@
 double sky_eq6(double ratio, double eta)
 {
     if (ratio == 1.0) return 1.0;
+    if (fabs(eta) > 1e100) {   /* η² (or r η²) would overflow: the same ratio over η², exact to 1e-200 */
+        double u = 1.0 / eta, u2 = u * u;
+        return (ratio - u2) / (1.0 - u2);
+    }
     double den = 1.0 - eta * eta;
     if (den == 0.0) return copysign(INFINITY, 1.0 - ratio);
     return (1.0 - ratio * eta * eta) / den;

@@ -702,6 +702,27 @@ static void rms_band_beyond_double(void **state)
     sky_spectrum_destroy(s);
 }
 
+/* Derived quantities at the ends of a double's range (issue 11): eq. (6) at
+ * an η whose square overflows is its limit J_C/J_B (params printed nan);
+ * an ω0 that underflows names the parameter that makes it so. */
+static void derive_extremes(void **state)
+{
+    (void)state;
+    sky_params p = sky_params_default();
+    p.gravity = 2.2250738585072014e-308;
+    sky_derived d;
+    assert_int_equal(sky_derive(&p, &d, NULL), SKY_OK);
+    assert_true(d.eta > 1e150);
+    /* (1 − r η²)/(1 − η²) = r − (1 − r)/η² + …: r to 1e-300 here */
+    assert_close(sky_eq6(d.ratio, d.eta), d.ratio, 2 * EPS, 0);
+    assert_close(sky_acc_undamped(&d), d.ratio * d.joint_acc, 4 * EPS, 0);
+    assert_close(sky_eq6(0.25, 1e200), 0.25, EPS, 0);
+    assert_close(sky_eq6(0.25, -1e200), 0.25, EPS, 0);
+    tu_run_fails("params --lc 1e300", 2, "J_B = J_C + m l_c^2 overflows: l_c or m is too large");
+    tu_run_fails("modes --inertia 1e300 --mass 1e-200", 2, "J_C is too large");
+    tu_run_fails("params --gravity 1e-320 --mass 1e-10", 2, "g is too small");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -720,6 +741,7 @@ int main(void)
         cmocka_unit_test(rms_resonance),
         cmocka_unit_test(spectra_at_zero),
         cmocka_unit_test(rms_band_beyond_double),
+        cmocka_unit_test(derive_extremes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
