@@ -139,6 +139,30 @@ static double complex h_acc_beta(double f)
     return s * s * (b + lc * hphi);
 }
 
+/* The CSV of tfestimate on the known system: H1, H2 and the model columns
+ * against the closed form at bins 1..K (bounds as explained above). */
+static void check_known(const char *out, size_t N, double dt, size_t K, int axis, double v)
+{
+    const char *hdr = axis ? "n_cpm,h1_re,h1_im,h1_mag,h1_phase_deg,h2_re,h2_im,coherence,model_re,model_im\n"
+                           : "f_hz,h1_re,h1_im,h1_mag,h1_phase_deg,h2_re,h2_im,coherence,model_re,model_im\n";
+    assert_memory_equal(out, hdr, strlen(hdr));
+    double hmax = cabs(h_acc_beta((double)K / ((double)N * dt)));
+    for (size_t k = 1; k <= K; k++) {
+        double fk = (double)k / ((double)N * dt);
+        double complex H = h_acc_beta(fk);
+        assert_close(tu_csv_field(out, (int)k, 0), axis ? fk / v : fk, 1e-12, 0);
+        assert_close(tu_csv_field(out, (int)k, 1), creal(H), 0, 1e-9 * hmax);
+        assert_close(tu_csv_field(out, (int)k, 2), cimag(H), 0, 1e-9 * hmax);
+        assert_close(tu_csv_field(out, (int)k, 5), creal(H), 0, 1e-9 * hmax);
+        assert_close(tu_csv_field(out, (int)k, 6), cimag(H), 0, 1e-9 * hmax);
+        assert_close(tu_csv_field(out, (int)k, 7), 1.0, 1e-9, 0);
+        /* the model columns: the library's H against the closed form (12 digits
+         * printed; over distance f = v n adds the rounding of x = v t in km) */
+        assert_close(tu_csv_field(out, (int)k, 8), creal(H), 0, 1e-10 * cabs(H));
+        assert_close(tu_csv_field(out, (int)k, 9), cimag(H), 0, 1e-10 * cabs(H));
+    }
+}
+
 /* A known system: β(t) a sum of sines at bins 1..K of a 1024-sample period
  * (dt = 0.01 s), ay the exact steady-state response Σ A_k |H| sin(ω t + φ_k
  * + ∠H).  With a boxcar window, no detrend and whole periods per segment,
@@ -160,42 +184,40 @@ static void known_system(void **state)
         z = z * 6364136223846793005ULL + 1442695040888963407ULL;
         ph[k] = 2 * M_PI * (double)(z >> 11) * 0x1.0p-53;
     }
-    FILE *f = fopen(path, "w");
-    fprintf(f, "time [s],beta_rad,ay\n");
-    for (size_t i = 0; i < N * periods; i++) {
-        double t = (double)i * dt, b = 0, a = 0;
-        for (size_t k = 1; k <= K; k++) {
-            double fk = (double)k / ((double)N * dt), arg = 2 * M_PI * (double)((i * k) % N) / (double)N + ph[k];
-            double complex H = h_acc_beta(fk);
-            b += A[k] * sin(arg);
-            a += A[k] * cabs(H) * sin(arg + carg(H));
+    /* axis 0: time [s]; axis 1: the same record over distance in km at
+     * 36 km/h (x = v t, 0.1 m steps): n = f / v, and the model at f = v n */
+    for (int axis = 0; axis < 2; axis++) {
+        const double v = 10.0;   /* m/s = 36 km/h */
+        FILE *f = fopen(path, "w");
+        fprintf(f, axis ? "x [km],beta_rad,ay\n" : "time [s],beta_rad,ay\n");
+        for (size_t i = 0; i < N * periods; i++) {
+            double t = (double)i * dt, b = 0, a = 0;
+            for (size_t k = 1; k <= K; k++) {
+                double fk = (double)k / ((double)N * dt), arg = 2 * M_PI * (double)((i * k) % N) / (double)N + ph[k];
+                double complex H = h_acc_beta(fk);
+                b += A[k] * sin(arg);
+                a += A[k] * cabs(H) * sin(arg + carg(H));
+            }
+            fprintf(f, "%.17g,%.17g,%.17g\n", axis ? v * t / 1000.0 : t, b, a);
         }
-        fprintf(f, "%.17g,%.17g,%.17g\n", t, b, a);
+        fclose(f);
+        /* the time record also draws the Bode plot; the distance one writes -o */
+        snprintf(args, sizeof args,
+                 "tfestimate %s --input beta --output AY --window boxcar --detrend none --nperseg 1024 --noverlap 0 "
+                 "--model beta:acc --mass 5000 --inertia 10000 --lc 2 --b 0.6 --damping 0.2 --gravity 9.81 "
+                 "--speed 36 %s %s/%s",
+                 path, axis ? "-o" : "--plot", dir, axis ? "sysx_tf.csv" : "bode.png");
+        char *out = tu_run_ok(args);
+        if (axis) {
+            char csv[600];
+            snprintf(csv, sizeof csv, "%s/sysx_tf.csv", dir);
+            free(out);
+            out = tu_read_file(csv, NULL);
+            assert_non_null(out);
+        }
+        check_known(out, N, dt, K, axis, v);
+        free(out);
     }
-    fclose(f);
-    snprintf(args, sizeof args,
-             "tfestimate %s --input beta --output AY --window boxcar --detrend none --nperseg 1024 --noverlap 0 "
-             "--model beta:acc --mass 5000 --inertia 10000 --lc 2 --b 0.6 --damping 0.2 --gravity 9.81 "
-             "--plot %s/bode.png",
-             path, dir);
-    char *out = tu_run_ok(args);
-    const char *hdr = "f_hz,h1_re,h1_im,h1_mag,h1_phase_deg,h2_re,h2_im,coherence,model_re,model_im\n";
-    assert_memory_equal(out, hdr, strlen(hdr));
-    double hmax = cabs(h_acc_beta((double)K / ((double)N * dt)));
-    for (size_t k = 1; k <= K; k++) {
-        double fk = (double)k / ((double)N * dt);
-        double complex H = h_acc_beta(fk);
-        assert_close(tu_csv_field(out, (int)k, 0), fk, 1e-12, 0);
-        assert_close(tu_csv_field(out, (int)k, 1), creal(H), 0, 1e-9 * hmax);
-        assert_close(tu_csv_field(out, (int)k, 2), cimag(H), 0, 1e-9 * hmax);
-        assert_close(tu_csv_field(out, (int)k, 5), creal(H), 0, 1e-9 * hmax);
-        assert_close(tu_csv_field(out, (int)k, 6), cimag(H), 0, 1e-9 * hmax);
-        assert_close(tu_csv_field(out, (int)k, 7), 1.0, 1e-9, 0);
-        /* the model columns: the library's H against the closed form (12 digits printed) */
-        assert_close(tu_csv_field(out, (int)k, 8), creal(H), 0, 1e-11 * cabs(H));
-        assert_close(tu_csv_field(out, (int)k, 9), cimag(H), 0, 1e-11 * cabs(H));
-    }
-    free(out);
     char png[600];
     snprintf(png, sizeof png, "%s/bode.png", dir);
     assert_true(exists(png));
