@@ -1,7 +1,7 @@
 /* Ride-comfort frequency weightings (include/skytrain/weighting.h).
  *
  * Analog: W = H_h H_l H_t H_s exactly as ISO 8041-1 specifies them (constants
- * in ../shared/reference/comfort.md, Table 3 of the standard), each stage kept
+ * from Table 3 of the standard, listed in docs/comfort.md), each stage kept
  * as a real biquad N(s)/D(s) with D monic:
  *   high-pass   s² / (s² + ω1 s/Q1 + ω1²)
  *   low-pass    ω2² / (s² + ω2 s/Q2 + ω2²)

@@ -1,6 +1,6 @@
 /* skytrain — ride comfort from acceleration time signals and spectra.
  *
- * EN 12299 standard method (../shared/reference/comfort.md): weight x and y
+ * EN 12299 standard method (EN 12299, the simplified method): weight x and y
  * with Wd and z with Wb (digital filters, weighting.h); RMS over consecutive
  * 5 s windows; a_X95, a_Y95, a_Z95 = the 95th percentiles of those values;
  * N_MV = 6 sqrt(a_X95² + a_Y95² + a_Z95²); a lateral-only model gives the

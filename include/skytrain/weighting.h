@@ -3,7 +3,7 @@
  *
  * Each ISO weighting is the product of analog stages (s = j2πf, ω_i = 2πf_i):
  * band-limiting high- and low-pass, acceleration–velocity transition and
- * upward step; constants in ../shared/reference/comfort.md and docs/comfort.md.
+ * upward step; constants from ISO 8041-1 Table 3, listed in docs/comfort.md.
  *
  * The analog part evaluates those transfer functions exactly.  The digital
  * part (sky_wfilter) realises them as cascades of second-order sections for
