@@ -59,6 +59,15 @@
  * Memory: O(nperseg) per estimator for the mean; the median keeps every
  * segment's periodogram (segments × (nperseg/2 + 1) doubles) plus a gather
  * buffer of 8 × segments.
+ *
+ * Pairs (sky_welch_pair): the same estimator with nq = 4 quantities per
+ * segment instead of 1 — |X|², |Y|², Re and Im of conj(X)·Y, scipy.signal.csd's
+ * convention — each transformed with the same plan and summed in the same
+ * block order, so the pair's Pxx is bit for bit sky_welch's on x; the median
+ * takes each quantity's median separately (scipy: Re and Im apart).  A
+ * restart drops the incomplete segment (fill = 0); the sums and the block
+ * order go on, so a restarted estimate is still independent of chunking.
+ * The pair has no threaded one-call path (its users stream).
  */
 #define _POSIX_C_SOURCE 200809L   /* sysconf */
 #include <fftw3.h>

@@ -6,7 +6,9 @@
  * the FFTW r2c plan, the window and its normalisation, made once; the
  * estimator takes the signal in chunks of any size, so memory is
  * O(nperseg) whatever the signal length (median averaging keeps every
- * segment's periodogram: O(segments × nperseg)).
+ * segment's periodogram: O(segments × nperseg)).  Also: cross-spectra of a
+ * pair (scipy.signal.csd), coherence and the H1/H2 transfer-function
+ * estimates (docs/system-id.md), and restarts for records in pieces.
  */
 #ifndef SKYTRAIN_WELCH_H
 #define SKYTRAIN_WELCH_H
