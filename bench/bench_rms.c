@@ -1,8 +1,8 @@
 /* skytrain RMS from measured PSD tables: sky_rms_eval over 20 speeds (5 to
  * 100 km/h) on a noisy Welch-like table of 16385 and of 131073 bins, under
  * the bins rule and, as the baseline in the same run, the log-log rule of
- * before on the same rows.  One thread (the program spreads the speeds over
- * the cores).  Reports medians of REPS runs.
+ * before on the same rows; one thread, and the bins rule again on every core
+ * as `skytrain rms` runs it.  Reports medians of REPS runs.
  *   build/bench/bench_rms [--quick]
  */
 #define _POSIX_C_SOURCE 200809L
@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <omp.h>
 #include "skytrain.h"
 #include "bench.h"
 
@@ -34,21 +35,27 @@ static void table(size_t nbins, double dn, double *n, double *G)
     }
 }
 
-static double run(const sky_spectrum *s, double *check)
+/* 20 speeds on `threads` threads (1: in order; more: as skytrain rms
+ * spreads them, OpenMP dynamic). */
+static double run(const sky_spectrum *s, int threads, double *check)
 {
     sky_track_input in;
     sky_track_input_init(&in, s, NULL);
-    sky_params p = sky_params_default();
-    double t0 = bench_now(), sum = 0;
-    for (int k = 1; k <= 20; k++) {
-        p.speed = 5.0 * k / 3.6;
+    double t0 = bench_now(), acc[20];
+    int bad = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int k = 0; k < 20; k++) {
+        sky_params p = sky_params_default();
+        p.speed = 5.0 * (k + 1) / 3.6;
         sky_rms r;
-        sky_error e;
-        if (sky_rms_eval(&p, &in, &r, &e)) { fprintf(stderr, "bench_rms: %s\n", e.msg); exit(1); }
-        sum += r.acc;
+        if (sky_rms_eval(&p, &in, &r, NULL)) bad = 1;
+        acc[k] = r.acc;
     }
+    double t = bench_now() - t0, sum = 0;
+    if (bad) { fprintf(stderr, "bench_rms: sky_rms_eval failed\n"); exit(1); }
+    for (int k = 0; k < 20; k++) sum += acc[k];
     *check = sum;
-    return bench_now() - t0;
+    return t;
 }
 
 int main(int argc, char **argv)
@@ -73,10 +80,16 @@ int main(int argc, char **argv)
                 return 1;
             }
             double t[16], check = 0;
-            for (int k = 0; k < REPS; k++) t[k] = run(s, &check);
+            for (int k = 0; k < REPS; k++) t[k] = run(s, 1, &check);
             double med = bench_median(t, REPS);
             if (rule) tl = med; else tb = med;
             printf("%-8zu %-7s %10.3f %12.1f %14.9g\n", nb, rule ? "loglog" : "bins", med, 20 / med, check);
+            if (!rule) {   /* the program's way: the speeds over every core */
+                int nt = omp_get_max_threads();
+                for (int k = 0; k < REPS; k++) t[k] = run(s, nt, &check);
+                med = bench_median(t, REPS);
+                printf("%-8zu %-7s %10.3f %12.1f %14.9g  (%d threads)\n", nb, "bins", med, 20 / med, check, nt);
+            }
             sky_spectrum_destroy(s);
         }
         printf("%-8zu bins/loglog time ratio %.2f\n", nb, tb / tl);
