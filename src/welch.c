@@ -109,8 +109,8 @@ static void planner_unlock(void) {}
  * the three passes (mean, window, |X|²) ~9 % each.  Tried and dropped, as
  * they gained nothing measurable: batching the segments through
  * fftw_plan_many_dft_r2c (3.82 µs per 4096-point transform alone, 3.78 µs
- * in batches of 8, slower in batches of 16 or more), FFTW_DESTROY_INPUT
- * and an in-place transform. */
+ * in batches of 8, slower in batches of 16 or more; no gain at 256 or 1024
+ * points either), FFTW_DESTROY_INPUT and an in-place transform. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && !defined(SKYTRAIN_NO_CLONES)
 #define HOT __attribute__((target_clones("avx2", "default")))
 #else
