@@ -169,6 +169,7 @@ struct sky_welch_plan {
     double scale;      /* 1 / (fs Σ w²) */
     double ramp_c;     /* (nperseg − 1)/2: centre of the linear-detrend ramp */
     double ramp_inv;   /* 1 / Σ (i − ramp_c)² */
+    int half_reuse;    /* segment sums from half sums (see segment_sum) */
     fftw_plan fft;     /* r2c, out of place, on fftw_malloc'd arrays */
 };
 
@@ -290,6 +291,11 @@ int sky_welch_plan_create(const sky_welch_config *cfg, sky_welch_plan **out, sky
     double dn = (double)n;
     p->ramp_c = 0.5 * (dn - 1.0);
     p->ramp_inv = 12.0 / (dn * (dn * dn - 1.0));
+    /* pairwise_sum(a, n) is pairwise_sum(a, n/2) + pairwise_sum(a + n/2, n/2)
+     * exactly when n > 512 and n/2 is a multiple of 16 (its split point); with
+     * 50 % overlap the first half of a segment is the second half of the one
+     * before, so its sum can be kept instead of summed again */
+    p->half_reuse = n > 512 && n % 32 == 0 && p->step == n / 2 && cfg->detrend != SKY_DETREND_NONE;
 
     double *in = sky_fftw_malloc(n * sizeof *in);
     fftw_complex *spec = sky_fftw_malloc(p->nfreq * sizeof *spec);
@@ -435,6 +441,8 @@ typedef struct workspace {
     fftw_complex *spec;
     double *blk;
     double *win;
+    double half;       /* Σ of the second half of the last segment transformed ... */
+    int half_ok;       /* ... when the next segment follows it directly (see segment_sum) */
 } workspace;
 
 static size_t page_round(size_t bytes) { return (bytes + 4095) / 4096 * 4096; }
@@ -462,6 +470,22 @@ static void workspace_free(workspace *ws)
     ws->mem = NULL;
 }
 
+/* Σ seg[0..nperseg), the same bits as pairwise_sum(seg, nperseg).  With
+ * half_reuse (50 % overlap, see sky_welch_plan_create) it is the sum of the
+ * two halves' sums, the first half's being the second half of the segment
+ * transformed last with this workspace, when that one came directly before
+ * (half_ok; whoever breaks the sequence — a restart, a new block of another
+ * thread, a failed segment — clears it). */
+static double segment_sum(const sky_welch_plan *p, workspace *ws, const double *seg)
+{
+    size_t n = p->cfg.nperseg;
+    if (!p->half_reuse) return pairwise_sum(seg, n);
+    double first = ws->half_ok ? ws->half : pairwise_sum(seg, n / 2);
+    ws->half = pairwise_sum(seg + n / 2, n / 2);
+    ws->half_ok = 1;
+    return first + ws->half;
+}
+
 /* One whole segment seg[0..nperseg): detrend, window into ws->in and
  * transform into ws->spec. */
 HOT static void transform(const sky_welch_plan *p, workspace *ws, const double *seg)
@@ -473,13 +497,13 @@ HOT static void transform(const sky_welch_plan *p, workspace *ws, const double *
         window_only(in, seg, ws->win, n);
         break;
     case SKY_DETREND_CONSTANT:
-        window_minus_mean(in, seg, ws->win, pairwise_sum(seg, n) / (double)n, n);
+        window_minus_mean(in, seg, ws->win, segment_sum(p, ws, seg) / (double)n, n);
         break;
     case SKY_DETREND_LINEAR: {
         /* Least-squares line m + b (i − c), c = (n−1)/2: m is the mean and
          * b = Σ (i − c) x_i / Σ (i − c)² (the centred ramp is orthogonal to
          * the constant, so the two fits decouple). */
-        double m = pairwise_sum(seg, n) / (double)n;
+        double m = segment_sum(p, ws, seg) / (double)n;
         double b = ramp_dot(seg, p->ramp_c, n) * p->ramp_inv;
         window_minus_line(in, seg, ws->win, m, b, p->ramp_c, n);
         break;
@@ -730,6 +754,13 @@ void sky_welch_destroy(sky_welch *w)
 
 size_t sky_welch_segments(const sky_welch *w) { return w ? w->nseg : 0; }
 
+/* The next segment does not follow the last one: no half sum to reuse. */
+static void break_sequence(sky_welch *w)
+{
+    w->ws.half_ok = 0;
+    w->wy.half_ok = 0;
+}
+
 /* Room in store for one more segment (median only); doubles the capacity. */
 static int grow(sky_welch *w, sky_error *err)
 {
@@ -776,7 +807,10 @@ static int segment(sky_welch *w, const double *seg, const double *yseg, sky_erro
     size_t row = w->nq * p->nfreq;
     if (p->cfg.average == SKY_AVG_MEDIAN) {
         int rc = grow(w, err);
-        if (rc) return rc;
+        if (rc) {
+            break_sequence(w);   /* this segment is not taken */
+            return rc;
+        }
         segment_power(w, seg, yseg, w->store + w->nseg * row, 0);
     } else {
         segment_power(w, seg, yseg, w->blk, w->inblk > 0);
@@ -840,7 +874,9 @@ int sky_welch_push(sky_welch *w, const double *x, size_t n, sky_error *err)
 
 void sky_welch_restart(sky_welch *w)
 {
-    if (w) w->fill = 0;
+    if (!w) return;
+    w->fill = 0;
+    break_sequence(w);
 }
 
 /* Quantity q of the estimate into out[nfreq]; nseg >= 1. */
@@ -903,7 +939,7 @@ int sky_welch_pair_push(sky_welch_pair *w, const double *x, const double *y, siz
 
 void sky_welch_pair_restart(sky_welch_pair *w)
 {
-    if (w) w->core.fill = 0;
+    if (w) sky_welch_restart(&w->core);
 }
 
 size_t sky_welch_pair_segments(const sky_welch_pair *w) { return w ? w->core.nseg : 0; }
@@ -1021,6 +1057,7 @@ static int work(void *arg)
         sh->next_block++;
         mtx_unlock(&sh->lock);
         size_t s0 = j * sh->bseg, s1 = s0 + sh->bseg < sh->nseg ? s0 + sh->bseg : sh->nseg;
+        wk->ws.half_ok = 0;   /* this thread's last block was another one */
         for (size_t s = s0; s < s1; s++) {
             const double *seg = sh->x + s * p->step;
             if (mean) periodogram(p, &wk->ws, seg, wk->ws.blk, s > s0);

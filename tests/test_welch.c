@@ -305,6 +305,51 @@ static void chunking_bitwise(void **state)
     free(x);
 }
 
+/* With 50 % overlap and nperseg > 512, a multiple of 32, a segment's sum
+ * (for its mean) is made of two half sums, the first kept from the segment
+ * before.  Pushing each segment as a piece of its own, with a restart
+ * before each (so nothing is kept), must give the bits of one continuous
+ * push: the kept half sums change nothing. */
+static void half_sums_bitwise(void **state)
+{
+    (void)state;
+    const size_t n = 40000;
+    double *x = malloc(n * sizeof *x);
+    rng_state = 123;
+    for (size_t i = 0; i < n; i++) x[i] = 1e3 + (double)i * 1e-2 + rng_uniform();
+    size_t lens[] = {1024, 4096};
+    for (size_t l = 0; l < 2; l++)
+        for (int d = 1; d < 3; d++)
+            for (int a = 0; a < 2; a++) {
+                sky_welch_config cfg = sky_welch_default();
+                cfg.nperseg = lens[l];
+                cfg.noverlap = lens[l] / 2;
+                cfg.detrend = (sky_detrend)d;
+                cfg.average = (sky_average)a;
+                size_t nf = cfg.nperseg / 2 + 1, step = cfg.nperseg / 2, nseg = (n - step) / step;
+                double *one = malloc(nf * sizeof *one), *sep = malloc(nf * sizeof *sep);
+                sky_welch_plan *p;
+                sky_welch *w;
+                assert_int_equal(sky_welch_estimate(&cfg, x, n, one, NULL), SKY_OK);
+                assert_int_equal(sky_welch_plan_create(&cfg, &p, NULL), SKY_OK);
+                assert_int_equal(sky_welch_create(p, &w, NULL), SKY_OK);
+                for (size_t s = 0; s < nseg; s++) {
+                    sky_welch_restart(w);
+                    assert_int_equal(sky_welch_push(w, x + s * step, cfg.nperseg, NULL), SKY_OK);
+                }
+                assert_int_equal(sky_welch_segments(w), nseg);
+                assert_int_equal(sky_welch_result(w, sep, NULL), SKY_OK);
+                if (memcmp(one, sep, nf * sizeof *one) != 0)
+                    fail_msg("nperseg %zu %s %s: kept half sums change the bits", cfg.nperseg,
+                             sky_detrend_name(cfg.detrend), sky_average_name(cfg.average));
+                sky_welch_destroy(w);
+                sky_welch_plan_destroy(p);
+                free(one);
+                free(sep);
+            }
+    free(x);
+}
+
 /* Several estimators sharing one plan in several threads give the bits of
  * a serial run. */
 typedef struct job {
@@ -898,6 +943,7 @@ int main(void)
         cmocka_unit_test(parseval),
         cmocka_unit_test(sine_power),
         cmocka_unit_test(chunking_bitwise),
+        cmocka_unit_test(half_sums_bitwise),
         cmocka_unit_test(threads_share_plan),
         cmocka_unit_test(threads_one_call),
         cmocka_unit_test(csd_reference),
