@@ -1,5 +1,7 @@
 #define _DEFAULT_SOURCE
 #include <errno.h>
+#include <limits.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,11 +11,79 @@
 #include "internal.h"
 
 struct sky_atomic_file {
-    FILE *stream;
+    FILE *stream; /* NULL once sky_atomic_close has closed it */
     char *path;   /* final name (a symbolic link resolved to its target) */
     char *temp;   /* temporary name; NULL for stdout and for direct writes */
     int direct;   /* the target is not a regular file (a device, a FIFO): written in place */
+    int slot;     /* its entry in the registry of live temporary files, or -1 */
 };
+
+/* The registry of live temporary files, for sky_atomic_remove_all (called from
+ * a signal handler): fixed slots claimed with an atomic compare-and-swap, the
+ * name copied before the slot is marked live, so the handler only ever sees
+ * whole names.  Lock-free: no mutex a signal could interrupt. */
+enum { REG_SLOTS = 16, REG_NAME = PATH_MAX + 16, SLOT_FREE = 0, SLOT_FILLING = 1, SLOT_LIVE = 2 };
+static char reg_name[REG_SLOTS][REG_NAME];
+static atomic_int reg_state[REG_SLOTS];
+
+static int reg_add(const char *temp)
+{
+    size_t len = strlen(temp);
+    if (len >= REG_NAME) return -1;
+    for (int i = 0; i < REG_SLOTS; i++) {
+        int want = SLOT_FREE;
+        if (atomic_compare_exchange_strong(&reg_state[i], &want, SLOT_FILLING)) {
+            memcpy(reg_name[i], temp, len + 1);
+            atomic_store(&reg_state[i], SLOT_LIVE);
+            return i;
+        }
+    }
+    return -1;   /* more than REG_SLOTS outputs at once: not removed by a signal */
+}
+
+static void reg_drop(sky_atomic_file *f)
+{
+    if (f->slot >= 0) atomic_store(&reg_state[f->slot], SLOT_FREE);
+    f->slot = -1;
+}
+
+void sky_atomic_remove_all(void)
+{
+    for (int i = 0; i < REG_SLOTS; i++)
+        if (atomic_load(&reg_state[i]) == SLOT_LIVE) {
+            unlink(reg_name[i]);
+            atomic_store(&reg_state[i], SLOT_FREE);
+        }
+}
+
+/* The temporary name: ".NAME.XXXXXX" beside the target, NAME cut so that the
+ * whole stays within the directory's NAME_MAX (a legal 255-byte NAME would
+ * otherwise give a 263-byte temporary name, which no file system takes). */
+static char *temp_name(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+    size_t base = strlen(path + dirlen);
+    long name_max = NAME_MAX;
+    if (dirlen) {
+        char *dir = sky_strdup(path);
+        if (!dir) return NULL;
+        dir[dirlen] = '\0';
+        long m = pathconf(dir, _PC_NAME_MAX);
+        sky_free(dir);
+        if (m > 0 && m < name_max) name_max = m;
+    } else {
+        long m = pathconf(".", _PC_NAME_MAX);
+        if (m > 0 && m < name_max) name_max = m;
+    }
+    size_t keep = base, extra = 8;   /* "." and ".XXXXXX" */
+    if (keep + extra > (size_t)name_max) keep = (size_t)name_max > extra ? (size_t)name_max - extra : 0;
+    size_t need = dirlen + keep + extra + 1;
+    char *t = sky_malloc(need);
+    if (!t) return NULL;
+    snprintf(t, need, "%.*s.%.*s.XXXXXX", (int)dirlen, path, (int)keep, path + dirlen);
+    return t;
+}
 
 static void release(sky_atomic_file *f);
 
@@ -24,6 +94,7 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
         return sky_fail(err, SKY_EINVAL, "empty output file name");
     sky_atomic_file *f = sky_calloc(1, sizeof *f);
     if (!f) return sky_fail(err, SKY_ENOMEM, "out of memory opening '%s'", path);
+    f->slot = -1;
     if (strcmp(path, "-") == 0) {
         f->path = sky_strdup(path);
         if (!f->path) { sky_free(f); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
@@ -60,12 +131,8 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
     f->path = real ? real : sky_strdup(path);
     if (!f->path) { sky_free(f); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
     /* Temporary beside the target, hidden, same directory so rename is atomic. */
-    const char *slash = strrchr(f->path, '/');
-    size_t dirlen = slash ? (size_t)(slash - f->path) + 1 : 0;
-    size_t need = strlen(f->path) + 16;
-    f->temp = sky_malloc(need);
+    f->temp = temp_name(f->path);
     if (!f->temp) { release(f); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
-    snprintf(f->temp, need, "%.*s.%s.XXXXXX", (int)dirlen, f->path, f->path + dirlen);
     int fd = mkstemp(f->temp);
     if (fd < 0) {
         int e = errno;
@@ -86,6 +153,7 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
         mode = 0666 & ~mask;
     }
     if (fchmod(fd, mode) != 0) { /* not fatal: the file is still ours */ }
+    f->slot = reg_add(f->temp);
     f->stream = fdopen(fd, "w");
     if (!f->stream) {
         int e = errno;
@@ -109,9 +177,32 @@ const char *sky_atomic_path(const sky_atomic_file *f) { return f ? f->path : NUL
 static void release(sky_atomic_file *f)
 {
     if (!f) return;
+    reg_drop(f);
     sky_free(f->temp);
     free(f->path);
     sky_free(f);
+}
+
+/* Flush and close the temporary file; on a write error remove it, free f and
+ * fail. */
+static int close_temp(sky_atomic_file *f, sky_error *err)
+{
+    int bad = ferror(f->stream), e = errno;   /* an earlier failed write: usually still its errno */
+    if (fflush(f->stream) != 0) { bad = 1; e = errno; }
+    if (fclose(f->stream) != 0) { bad = 1; e = errno; }
+    f->stream = NULL;
+    if (!bad) return SKY_OK;
+    unlink(f->temp);
+    sky_fail(err, SKY_EIO, "writing '%s' failed: %s", f->path, e ? strerror(e) : "I/O error");
+    release(f);
+    return SKY_EIO;
+}
+
+int sky_atomic_close(sky_atomic_file *f, sky_error *err)
+{
+    if (!f) return sky_fail(err, SKY_EINVAL, "no output file");
+    if (!f->temp || !f->stream) return SKY_OK;   /* stdout or in place: at commit */
+    return close_temp(f, err);
 }
 
 int sky_atomic_commit(sky_atomic_file *f, sky_error *err)
@@ -135,15 +226,9 @@ int sky_atomic_commit(sky_atomic_file *f, sky_error *err)
         release(f);
         return rc;
     }
-    int bad = ferror(f->stream);
-    if (fflush(f->stream) != 0) bad = 1;
-    int e = errno;
-    if (fclose(f->stream) != 0) { bad = 1; e = errno; }
-    if (bad) {
-        unlink(f->temp);
-        rc = sky_fail(err, SKY_EIO, "writing '%s' failed: %s", f->path, strerror(e));
-    } else if (rename(f->temp, f->path) != 0) {
-        e = errno;
+    if (f->stream && close_temp(f, err)) return SKY_EIO;
+    if (rename(f->temp, f->path) != 0) {
+        int e = errno;
         unlink(f->temp);
         rc = sky_fail(err, SKY_EIO, "cannot move output into place as '%s': %s", f->path, strerror(e));
     }
@@ -155,7 +240,7 @@ void sky_atomic_abort(sky_atomic_file *f)
 {
     if (!f) return;
     if (f->temp) {
-        fclose(f->stream);
+        if (f->stream) fclose(f->stream);
         unlink(f->temp);
     } else if (f->direct) {
         fclose(f->stream);

@@ -172,6 +172,16 @@ static void modes_json(void **state)
     assert_close(tu_json_number(out, "zeta"), 0.2, 1e-13, 0);
     assert_close(tu_json_number(cab, "omega_n"), w0, 1e-13, 0);
     free(out);
+    /* D = 1e8: the slow cabin root −ω0/(D + √(D²−1)) = −9.04e-9 1/s (the form
+     * without cancellation), first by |λ| in both lists; was printed as 0
+     * (issue 11).  JSON has 15 digits: 1e-13 relative. */
+    out = tu_run_ok("modes --damping 1e8 --json");
+    double slow = -w0 / (1e8 + sqrt(1e16 - 1));
+    assert_close(tu_json_number(out, "re"), slow, 1e-13, 0);
+    cab = strstr(out, "\"cabin_modes\"");
+    assert_non_null(cab);
+    assert_close(tu_json_number(cab, "re"), slow, 1e-13, 0);
+    free(out);
 }
 
 static void simulate_outputs(void **state)

@@ -114,6 +114,97 @@ static void eq10_closed_form(void **state)
         }
 }
 
+/* --- high damping: the slow root of λ² + 2Dω0 λ + ω0² (issue 11) --------------
+ * dgeev's absolute error ε‖A‖ ≈ 2Dω0 ε swamped the slow root ≈ −ω0/(2D): at
+ * D = 1e7 λ1·λ2 was off by 1.1 %, at D = 1e8 the root came out 0.  Vieta's
+ * formulas are the reference: λ1 λ2 = ω0² and λ1 + λ2 = −2Dω0, each to a few
+ * ε relative (one rounding in the product, the sum's terms of one sign). */
+static void high_damping_roots(void **state)
+{
+    (void)state;
+    const double Ds[] = {1.5, 1e3, 1e7, 1e8, 1e12, 1e150};
+    for (size_t i = 0; i < sizeof Ds / sizeof Ds[0]; i++) {
+        sky_params p = sky_params_default();
+        p.damping = Ds[i];
+        sky_derived d;
+        assert_int_equal(sky_derive(&p, &d, NULL), SKY_OK);
+        double w0sq = d.omega0 * d.omega0, sum = -2.0 * p.damping * d.omega0;
+        double Ac[4], Bc[6], Cc[6], Dc[9], A[16], C[4];
+        assert_int_equal(sky_ss_cabin(&p, Ac, Bc, Cc, Dc, NULL), SKY_OK);
+        assert_int_equal(sky_ss_eq10(&p, A, C, NULL, NULL), SKY_OK);
+        sky_mode mc[2], m[4];
+        double complex V[16];
+        assert_int_equal(sky_eig(2, Ac, 2, mc, NULL, NULL), SKY_OK);
+        assert_int_equal(sky_eig(4, A, 4, m, V, NULL), SKY_OK);
+        assert_close(creal(mc[0].lambda) * creal(mc[1].lambda), w0sq, 4 * EPS, 0);
+        assert_close(creal(mc[0].lambda) + creal(mc[1].lambda), sum, 4 * EPS, 0);
+        assert_true(cimag(mc[0].lambda) == 0 && cimag(mc[1].lambda) == 0);
+        /* eq. (10): the slow and the fast cabin roots are its first and last mode
+         * (|λ| sorted, ω0/(2D) < Ω < 2Dω0 here), the excitation's ±jΩ between */
+        if (Ds[i] >= 1e3) {
+            assert_close(creal(m[0].lambda) * creal(m[3].lambda), w0sq, 4 * EPS, 0);
+            assert_close(creal(m[0].lambda) + creal(m[3].lambda), sum, 4 * EPS, 0);
+            assert_close(cimag(m[1].lambda), d.Omega, 4 * EPS, 0);
+            assert_close(cimag(m[2].lambda), -d.Omega, 4 * EPS, 0);
+        }
+        /* the eigenvectors of the structured path: residual ‖A v − λ v‖ within
+         * 64 n ε ‖A‖₁ (the bound dgeev's are held to in eig_vs_oracle), unit norm */
+        double nrm = mat_norm1(4, A);
+        for (int k = 0; k < 4; k++) {
+            double res = 0, vn = 0;
+            for (int r = 0; r < 4; r++) {
+                double complex s = -m[k].lambda * V[r + 4 * k];
+                for (int c = 0; c < 4; c++) s += A[r + 4 * c] * V[c + 4 * k];
+                res += creal(s * conj(s));
+                vn += creal(V[r + 4 * k] * conj(V[r + 4 * k]));
+            }
+            assert_close(sqrt(vn), 1.0, 32 * EPS, 0);
+            if (!(sqrt(res) <= 64 * 4 * EPS * nrm))
+                fail_msg("D=%g eigenpair %d residual %.3g > %.3g", Ds[i], k, sqrt(res), 64 * 4 * EPS * nrm);
+        }
+    }
+}
+
+/* --- a matrix without block structure goes to dgeev, whose eigenpairs are
+ * checked by their residual: the eq. (10) matrix turned by an orthogonal
+ * similarity (a plane rotation of rows/columns 2 and 3) has the same
+ * eigenvalues, no zero block, and must give them to 256 ε ‖A‖. */
+static void general_path_checked(void **state)
+{
+    (void)state;
+    sky_params p = sky_params_default();
+    sky_derived d;
+    assert_int_equal(sky_derive(&p, &d, NULL), SKY_OK);
+    double A[16], C[4], R[16] = {0}, T[16], B[16];
+    assert_int_equal(sky_ss_eq10(&p, A, C, NULL, NULL), SKY_OK);
+    double c = cos(0.3), s = sin(0.3);
+    R[0] = R[15] = 1;
+    R[5] = c; R[6] = s; R[9] = -s; R[10] = c;   /* column-major: R(1,1)=c R(2,1)=s R(1,2)=-s R(2,2)=c */
+    for (int i = 0; i < 4; i++)      /* T = A R, B = Rᵀ T */
+        for (int j = 0; j < 4; j++) {
+            double t = 0;
+            for (int k = 0; k < 4; k++) t += A[i + 4 * k] * R[k + 4 * j];
+            T[i + 4 * j] = t;
+        }
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double t = 0;
+            for (int k = 0; k < 4; k++) t += R[k + 4 * i] * T[k + 4 * j];
+            B[i + 4 * j] = t;
+        }
+    int zero_below = 1;
+    for (int i = 2; i < 4; i++)
+        for (int j = 0; j < 2; j++) zero_below &= B[i + 4 * j] == 0;
+    assert_false(zero_below);
+    sky_mode mb[4], ma[4];
+    assert_int_equal(sky_eig(4, B, 4, mb, NULL, NULL), SKY_OK);
+    assert_int_equal(sky_eig(4, A, 4, ma, NULL, NULL), SKY_OK);
+    for (int k = 0; k < 4; k++)
+        if (!(cabs(mb[k].lambda - ma[k].lambda) <= 256 * EPS * mat_norm1(4, A)))
+            fail_msg("eigenvalue %d: %.17g%+.17gj vs %.17g%+.17gj", k, creal(mb[k].lambda), cimag(mb[k].lambda),
+                     creal(ma[k].lambda), cimag(ma[k].lambda));
+}
+
 static void eig_errors(void **state)
 {
     (void)state;
@@ -232,6 +323,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(eig_vs_oracle),      cmocka_unit_test(eq10_closed_form),
         cmocka_unit_test(eig_errors),         cmocka_unit_test(expm_vs_oracle),
+        cmocka_unit_test(high_damping_roots), cmocka_unit_test(general_path_checked),
         cmocka_unit_test(expm_identities),    cmocka_unit_test(discretize_scalar),
     };
     return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);

@@ -9,6 +9,11 @@
  * (/dev/null, a FIFO, /dev/stdout) is written in place; a symbolic link is
  * followed (its target is replaced, the link kept); an existing file keeps
  * its permissions, and one the caller may not write is refused.
+ *
+ * The temporary file is ".NAME.XXXXXX" in PATH's directory, NAME cut so that
+ * it stays within the directory's NAME_MAX (a 255-byte NAME works).  Every
+ * temporary file not yet committed or aborted is listed in a registry (up to
+ * 16 at once) that sky_atomic_remove_all empties, from a signal handler too.
  */
 #ifndef SKYTRAIN_IO_H
 #define SKYTRAIN_IO_H
@@ -31,8 +36,20 @@ const char *sky_atomic_temp_path(const sky_atomic_file *f);
 /* The final path as given to sky_atomic_open. */
 const char *sky_atomic_path(const sky_atomic_file *f);
 /* Flush, close, rename.  Frees f in every case; on failure the temporary
- * file is removed and SKY_EIO returned. */
+ * file is removed and SKY_EIO returned.  After sky_atomic_close only the
+ * rename is left to do. */
 int sky_atomic_commit(sky_atomic_file *f, sky_error *err);
+/* Flush and close the temporary file, reporting any write error (e.g. EFBIG,
+ * ENOSPC), but do not move it into place yet: a later sky_atomic_commit does
+ * (or sky_atomic_abort removes it).  On failure the temporary file is
+ * removed, f freed and SKY_EIO returned.  For stdout and files written in
+ * place it does nothing (their commit flushes). */
+int sky_atomic_close(sky_atomic_file *f, sky_error *err);
+/* Remove every temporary file of an atomic output not yet committed or
+ * aborted (the outputs themselves are untouched).  Async-signal-safe: meant
+ * for a signal handler that ends the program; the sky_atomic_file objects are
+ * not freed and must not be used afterwards. */
+void sky_atomic_remove_all(void);
 /* Close and remove the temporary file, free f.  NULL is a no-op. */
 void sky_atomic_abort(sky_atomic_file *f);
 

@@ -34,6 +34,7 @@ typedef struct cli {
     const char *output;                        /* -o FILE ("-" = stdout)       */
     const char *plot;                          /* --plot FILE                  */
     int json;                                  /* --json                       */
+    const struct option *opts;                 /* the option table (cli_init)  */
 } cli;
 
 /* Option codes for the options every command shares. */
@@ -46,9 +47,16 @@ void cli_init(cli *c, const char *cmd, const char *help, const struct option *ow
 /* Handle a shared option (or getopt's '?'/':'); returns -1 when handled and
  * the loop should go on, or an exit status (0 after --help). */
 int cli_common(cli *c, int opt, const char *arg, char **argv);
-/* After the option loop: no stray operands, config then command-line values,
- * validation.  Returns 0 or an exit status. */
+/* After the option loop: no repeated value option (but those a command
+ * documents as repeatable: map --vary, psd --column), no model parameter that
+ * a sweep replaces (--vary NAME=..., --speeds beside --NAME, --speed), -o and
+ * --plot not the same file, no stray operands, config then command-line
+ * values, validation.  Returns 0 or an exit status. */
 int cli_finish(cli *c, int argc, char **argv);
+/* 1 when paths a and b name the same file: the same st_dev/st_ino when both
+ * exist, else the same path after resolving links, "." and ".." (of the
+ * directory, for a file not yet there). */
+int cli_same_file(const char *a, const char *b);
 
 /* "skytrain: CMD: message" on stderr; returns status. */
 int cli_error(const cli *c, int status, const char *fmt, ...)
@@ -72,16 +80,27 @@ int cli_status_for(int code);
 int cli_check_memory(const cli *c, double bytes, const char *what);
 /* Signal handling for the whole program (main calls it first): SIGPIPE becomes
  * "skytrain: CMD: write error on standard output: Broken pipe" and status 1;
- * SIGINT, SIGTERM and SIGHUP remove the temporary output files first. */
+ * SIGXFSZ is ignored (a write past `ulimit -f` fails with EFBIG: status 1 and
+ * "writing 'FILE' failed: File too large"); every other signal that would end
+ * the program (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1/2, SIGALRM, SIGXCPU,
+ * SIGVTALRM, SIGPROF, the real-time ones, ...) removes the temporary files of
+ * every output not yet in place (sky_atomic_remove_all), then ends it as
+ * before.  A signal the parent ignores stays ignored. */
 void cli_signals_init(const char *cmd);
 
 /* Parse helpers that report through cli_error; return 0 or 2. */
 int cli_double(const cli *c, const char *opt, const char *arg, double *out);
 int cli_count(const cli *c, const char *opt, const char *arg, size_t max, size_t *out);
 
-/* Output: open -o target (stdout by default) atomically. */
+/* Output: open -o target (stdout by default) atomically.  Commit reports any
+ * write error at once, but a regular file is moved into place only by
+ * cli_outputs_finish at the end of the program, after the figures. */
 int cli_open_output(const cli *c, sky_atomic_file **f);
 int cli_commit_output(const cli *c, sky_atomic_file *f);
+/* main, after the command: rc 0 moves the committed -o files into place (a
+ * failure: the message and status 1); rc != 0 removes them.  Returns the
+ * final status. */
+int cli_outputs_finish(int rc);
 /* Write a figure, reporting errors. */
 int cli_plot(const cli *c, const char *path, const sky_plot_panel *panels, size_t n);
 

@@ -1,4 +1,6 @@
 #define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700
+#define _DEFAULT_SOURCE
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -51,6 +53,7 @@ void cli_init(cli *c, const char *cmd, const char *help, const struct option *ow
     c->cmd = cmd;
     c->help = help;
     c->p = sky_params_default();
+    c->opts = opts;
     size_t k = 0;
     for (; own && own[k].name; k++) opts[k] = own[k];
     for (size_t i = 0; i < sizeof shared / sizeof shared[0]; i++) opts[k++] = shared[i];
@@ -112,20 +115,13 @@ int cli_common(cli *c, int opt, const char *arg, char **argv)
     }
 }
 
-/* Temporary output files to remove if a signal ends the program (SIGINT, SIGTERM,
- * SIGHUP, SIGPIPE): copies of their names, and unlink is async-signal-safe. */
-static char pending[4][4096];
-static volatile sig_atomic_t pending_used[4];
-
-static void remove_pending(void)
-{
-    for (int i = 0; i < 4; i++)
-        if (pending_used[i]) unlink(pending[i]);
-}
-
+/* A signal that ends the program removes the temporary files of the outputs
+ * not yet in place first (sky_atomic_remove_all: every atomic output of the
+ * library, figures included, is registered there; unlink is async-signal-safe),
+ * then ends the program by the same signal, as it would have ended. */
 static void on_signal(int sig)
 {
-    remove_pending();
+    sky_atomic_remove_all();
     signal(sig, SIG_DFL);
     raise(sig);
 }
@@ -141,7 +137,7 @@ static volatile sig_atomic_t pipe_len;
 static void on_sigpipe(int sig)
 {
     (void)sig;
-    remove_pending();
+    sky_atomic_remove_all();
     if (pipe_len > 0) {
         ssize_t w = write(STDERR_FILENO, pipe_msg, (size_t)pipe_len);
         (void)w;
@@ -167,6 +163,21 @@ static void set_pipe_target(const char *cmd, const char *path)
     pipe_len = n;
 }
 
+/* Every signal whose default action ends the process, but SIGPIPE (its own
+ * handler) and SIGXFSZ (ignored: a write beyond `ulimit -f` then fails with
+ * EFBIG and is reported like a full disk).  SIGKILL and SIGSTOP cannot be
+ * caught: SIGKILL leaves the hidden temporary file (docs/reliability.md). */
+static const int fatal_signals[] = {
+    SIGHUP, SIGINT, SIGQUIT, SIGILL, SIGTRAP, SIGABRT, SIGBUS, SIGFPE, SIGUSR1, SIGSEGV, SIGUSR2,
+    SIGALRM, SIGTERM, SIGXCPU, SIGVTALRM, SIGPROF, SIGIO, SIGSYS,
+#ifdef SIGSTKFLT
+    SIGSTKFLT,
+#endif
+#ifdef SIGPWR
+    SIGPWR,
+#endif
+};
+
 void cli_signals_init(const char *cmd)
 {
     set_pipe_target(cmd, NULL);
@@ -177,28 +188,21 @@ void cli_signals_init(const char *cmd)
     sigaction(SIGPIPE, &sa, NULL);
     /* a SIGPIPE blocked by the parent would never arrive: then the write fails
      * with EPIPE and the commit reports it */
-    int sigs[] = {SIGINT, SIGTERM, SIGHUP};
-    for (int i = 0; i < 3; i++) {
+    signal(SIGXFSZ, SIG_IGN);
+    /* a stack overflow (SIGSEGV) still gets its cleanup: the handler runs on a
+     * stack of its own */
+    static char altstack[65536];
+    stack_t ss = {.ss_sp = altstack, .ss_size = sizeof altstack, .ss_flags = 0};
+    int onstack = sigaltstack(&ss, NULL) == 0;
+    sa.sa_handler = on_signal;
+    sa.sa_flags = onstack ? SA_ONSTACK : 0;
+    size_t nfixed = sizeof fatal_signals / sizeof fatal_signals[0];
+    for (int i = 0; i < (int)nfixed + (SIGRTMAX - SIGRTMIN + 1); i++) {
+        int sig = i < (int)nfixed ? fatal_signals[i] : SIGRTMIN + (i - (int)nfixed);
         struct sigaction old;
         /* a signal the parent ignores (nohup, a background job) stays ignored */
-        if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN) continue;
-        sa.sa_handler = on_signal;
-        sigaction(sigs[i], &sa, NULL);
-    }
-}
-
-static void track_temp(const char *temp, int add)
-{
-    for (int i = 0; i < 4; i++) {
-        if (add && !pending_used[i]) {
-            snprintf(pending[i], sizeof pending[i], "%s", temp);
-            pending_used[i] = 1;
-            return;
-        }
-        if (!add && pending_used[i] && strcmp(pending[i], temp) == 0) {
-            pending_used[i] = 0;
-            return;
-        }
+        if (sigaction(sig, NULL, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+        sigaction(sig, &sa, NULL);
     }
 }
 
@@ -224,6 +228,38 @@ static int check_writable_dir(const cli *c, const char *opt, const char *path)
     return 0;
 }
 
+/* The file path would write: realpath of the file when it exists (a link is
+ * followed, as sky_atomic_open does), else realpath of its directory and the
+ * last component.  0, or -1 when it cannot be resolved. */
+static int canonical(const char *path, char *out, size_t cap)
+{
+    char *r = realpath(path, NULL);
+    if (r) {
+        int n = snprintf(out, cap, "%s", r);
+        free(r);
+        return n >= 0 && (size_t)n < cap ? 0 : -1;
+    }
+    const char *slash = strrchr(path, '/');
+    char dir[4096];
+    if (!slash) snprintf(dir, sizeof dir, ".");
+    else if (slash == path) snprintf(dir, sizeof dir, "/");
+    else if (snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path) >= (int)sizeof dir) return -1;
+    r = realpath(dir, NULL);
+    if (!r) return -1;
+    int n = snprintf(out, cap, "%s/%s", r, slash ? slash + 1 : path);
+    free(r);
+    return n >= 0 && (size_t)n < cap ? 0 : -1;
+}
+
+int cli_same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (stat(a, &sa) == 0 && stat(b, &sb) == 0) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    static char ca[8200], cb[8200];
+    if (canonical(a, ca, sizeof ca) || canonical(b, cb, sizeof cb)) return strcmp(a, b) == 0;
+    return strcmp(ca, cb) == 0;
+}
+
 int cli_check_plot_path(const cli *c, const char *path)
 {
     const char *dot = strrchr(path, '.');
@@ -232,15 +268,72 @@ int cli_check_plot_path(const cli *c, const char *path)
     return check_writable_dir(c, "--plot", path);
 }
 
+/* Options that may be given more than once, as their --help says; any other
+ * option that takes a value is refused when repeated (flags may repeat). */
+static const struct { const char *cmd, *opt; } repeatable[] = {{"map", "vary"}, {"psd", "column"}};
+
+static int may_repeat(const cli *c, const char *name)
+{
+    for (size_t i = 0; i < sizeof repeatable / sizeof repeatable[0]; i++)
+        if (strcmp(c->cmd, repeatable[i].cmd) == 0 && strcmp(name, repeatable[i].opt) == 0) return 1;
+    return 0;
+}
+
+/* Go over the options once more (getopt_long from the start, the same option
+ * table): a value option given twice, and a model parameter that a sweep of
+ * the command replaces (--vary NAME=..., --speeds), is an error, not a value
+ * silently dropped.  One mechanism for every command. */
+static int check_repeats(const cli *c, int argc, char **argv)
+{
+    enum { MAXOPT = 64 };
+    const char *first[MAXOPT] = {0};
+    int save = optind, rc = 0;
+    size_t nopt = 0;
+    while (nopt < MAXOPT && c->opts[nopt].name) nopt++;
+    size_t out_idx = nopt;
+    for (size_t i = 0; i < nopt; i++)
+        if (c->opts[i].val == 'o') out_idx = i;
+    optind = 0;   /* glibc: start over */
+    for (int opt, li; rc == 0 && (li = -1, opt = getopt_long(argc, argv, ":ho:", c->opts, &li)) != -1;) {
+        if (opt == 'o' && li < 0) li = (int)out_idx;
+        if (li < 0 || (size_t)li >= nopt || c->opts[li].has_arg == no_argument) continue;
+        const char *name = c->opts[li].name;
+        if (first[li] && !may_repeat(c, name))
+            rc = cli_error(c, EXIT_USAGE, "%s%s given twice ('%s' and '%s'): give it once",
+                           opt == 'o' ? "-o/--" : "--", name, first[li], optarg);
+        if (!first[li]) first[li] = optarg;
+        const char *swept = NULL;
+        int param = -1;
+        char pname[64];
+        if (strcmp(name, "vary") == 0) {
+            size_t k = strcspn(optarg, "=");
+            if (optarg[k] == '=' && k < sizeof pname) {
+                snprintf(pname, sizeof pname, "%.*s", (int)k, optarg);
+                param = sky_param_index(pname);
+                swept = "--vary";
+            }
+        } else if (strcmp(name, "speeds") == 0) {
+            param = sky_param_index("speed");
+            swept = "--speeds";
+        }
+        if (rc == 0 && param >= 0 && c->param_arg[param])
+            rc = cli_error(c, EXIT_USAGE, "--%s %s would be ignored: %s %s sets %s at every point; drop one of them",
+                           sky_param_name(param), c->param_arg[param], swept, optarg, sky_param_name(param));
+    }
+    optind = save;
+    return rc;
+}
+
 int cli_finish(cli *c, int argc, char **argv)
 {
-    /* output paths first, so that nothing is computed or written for a bad one */
     int prc;
+    if ((prc = check_repeats(c, argc, argv))) return prc;
+    /* output paths first, so that nothing is computed or written for a bad one */
     if (c->plot && (prc = cli_check_plot_path(c, c->plot))) return prc;
     if (c->output && strcmp(c->output, "-") != 0 && (prc = check_writable_dir(c, "-o", c->output)))
         return prc;
-    if (c->plot && c->output && strcmp(c->plot, c->output) == 0)
-        return cli_error(c, EXIT_USAGE, "-o and --plot name the same file '%s'", c->output);
+    if (c->plot && c->output && strcmp(c->output, "-") != 0 && cli_same_file(c->plot, c->output))
+        return cli_error(c, EXIT_USAGE, "-o %s and --plot %s name the same file", c->output, c->plot);
     if (optind < argc)
         return cli_error(c, EXIT_USAGE, "unexpected argument '%s' (see skytrain %s --help)",
                          argv[optind], c->cmd);
@@ -333,22 +426,49 @@ int cli_open_output(const cli *c, sky_atomic_file **f)
     sky_error e;
     if (sky_atomic_open(c->output ? c->output : "-", f, &e)) return cli_lib_error(c, &e);
     const char *t = sky_atomic_temp_path(*f);
-    if (t && c->output && strcmp(t, c->output) != 0) track_temp(t, 1);
     /* a broken pipe names the output: standard output, or a FIFO written in place */
     set_pipe_target(c->cmd, t && c->output && strcmp(t, c->output) == 0 ? c->output : NULL);
     return 0;
 }
 
+/* -o FILE is moved into place last, when the command has ended well
+ * (cli_outputs_finish): after its figures, so that an interrupted or failed
+ * run never leaves a new FILE beside an old figure.  Until then it is a
+ * closed temporary file in the registry that a signal empties. */
+enum { MAX_DEFERRED = 4 };
+static sky_atomic_file *deferred[MAX_DEFERRED];
+static const char *deferred_cmd[MAX_DEFERRED];
+
 int cli_commit_output(const cli *c, sky_atomic_file *f)
 {
     sky_error e;
     const char *t = sky_atomic_temp_path(f);
-    char keep[4096] = "";
-    if (t) snprintf(keep, sizeof keep, "%s", t);
-    int rc = sky_atomic_commit(f, &e);
-    if (keep[0]) track_temp(keep, 0);
-    if (rc) return cli_lib_error(c, &e);
+    int temp = t && strcmp(t, sky_atomic_path(f)) != 0;   /* not stdout, not in place */
+    for (int i = 0; temp && i < MAX_DEFERRED; i++)
+        if (!deferred[i]) {
+            if (sky_atomic_close(f, &e)) return cli_lib_error(c, &e);   /* write errors now */
+            deferred[i] = f;
+            deferred_cmd[i] = c->cmd;
+            return 0;
+        }
+    if (sky_atomic_commit(f, &e)) return cli_lib_error(c, &e);
     return 0;
+}
+
+int cli_outputs_finish(int rc)
+{
+    for (int i = 0; i < MAX_DEFERRED; i++) {
+        if (!deferred[i]) continue;
+        sky_error e;
+        if (rc) {
+            sky_atomic_abort(deferred[i]);
+        } else if (sky_atomic_commit(deferred[i], &e)) {
+            fprintf(stderr, "skytrain: %s: %s\n", deferred_cmd[i], e.msg);
+            rc = EXIT_RUNTIME;
+        }
+        deferred[i] = NULL;
+    }
+    return rc;
 }
 
 int cli_plot(const cli *c, const char *path, const sky_plot_panel *panels, size_t n)

@@ -76,7 +76,8 @@ int main(int argc, char **argv)
     for (size_t i = 0; argc > 1 && i < NCOMMANDS; i++)
         if (strcmp(argv[1], commands[i].name) == 0) cmd = commands[i].name;
     cli_signals_init(cmd);
-    return finish_stdout(run(argc, argv), cmd);
+    /* -o FILE goes into place last, only when the command ended well */
+    return finish_stdout(cli_outputs_finish(run(argc, argv)), cmd);
 }
 
 static int run(int argc, char **argv)

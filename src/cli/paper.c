@@ -116,6 +116,16 @@ int cmd_paper(int argc, char **argv)
         return cli_error(&c, EXIT_RUNTIME, "--outdir '%s' is not a directory", outdir);
     if (access(outdir, W_OK) != 0)
         return cli_error(&c, EXIT_RUNTIME, "--outdir '%s' is not writable", outdir);
+    /* -o must not be one of the figures (compared as files, not as strings) */
+    static const char *const figs[] = {"fig4-resonance.png", "fig4-resonance.svg", "fig5-simulation.png",
+                                       "fig5-simulation.svg"};
+    for (size_t k = 0; c.output && strcmp(c.output, "-") != 0 && k < sizeof figs / sizeof figs[0]; k++) {
+        char fig[4200];
+        snprintf(fig, sizeof fig, "%s/%s", outdir, figs[k]);
+        if (cli_same_file(c.output, fig))
+            return cli_error(&c, EXIT_USAGE, "-o %s is the figure %s that --outdir %s receives; name another file",
+                             c.output, fig, outdir);
+    }
 
     sky_error e;
     sky_params pd = c.p, pu = c.p;            /* damped base case, undamped twin */
@@ -175,7 +185,7 @@ int cmd_paper(int argc, char **argv)
                            pct(rows[i].undamped, rows[i].paper), pct(rows[i].damped, rows[i].undamped)};
             for (int k = 0; k < 5; k++) {
                 if (!isfinite(v[k])) snprintf(cell[k], sizeof cell[k], "-");
-                else if (k >= 3) snprintf(cell[k], sizeof cell[k], "%+.2f", v[k]);
+                else if (k >= 3) snprintf(cell[k], sizeof cell[k], "%+.2f", fabs(v[k]) < 0.005 ? 0.0 : v[k]);   /* no "-0.00" */
                 else snprintf(cell[k], sizeof cell[k], "%.6g", v[k]);
             }
             fprintf(o, "%-18s %-7s %10s %12s %12s %9s %9s  %s\n", rows[i].key, rows[i].unit, cell[0],
