@@ -124,20 +124,22 @@ char *sky_csv_trim(char *s, size_t len, size_t *out_len)
     return s;
 }
 
-size_t sky_csv_split(char *s, char **fields, size_t max)
+size_t sky_csv_split_at(char *s, char sep, char **fields, size_t max)
 {
     size_t k = 0;
     for (;;) {
-        char *comma = strchr(s, ',');
-        size_t len = comma ? (size_t)(comma - s) : strlen(s), tl;
+        char *at = strchr(s, sep);
+        size_t len = at ? (size_t)(at - s) : strlen(s), tl;
         char *t = sky_csv_trim(s, len, &tl);
         t[tl] = '\0';
         if (k < max) fields[k] = t;
         k++;
-        if (!comma) return k;
-        s = comma + 1;
+        if (!at) return k;
+        s = at + 1;
     }
 }
+
+size_t sky_csv_split(char *s, char **fields, size_t max) { return sky_csv_split_at(s, ',', fields, max); }
 
 char *sky_csv_unquote(char *s)
 {

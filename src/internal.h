@@ -106,6 +106,8 @@ size_t sky_csv_count_fields(const char *s);
  * without surrounding blanks.  Stores the first max into fields[0..max) and
  * returns the count, which may exceed max. */
 size_t sky_csv_split(char *s, char **fields, size_t max);
+/* The same at another separator (';', a tab). */
+size_t sky_csv_split_at(char *s, char sep, char **fields, size_t max);
 
 /* Blanks trimmed from the len bytes at s (not written to): returns the start
  * and writes the trimmed length to *out_len. */

@@ -290,22 +290,6 @@ static size_t count_sep(const char *s, char sep)
     return k;
 }
 
-/* sky_csv_split at sep instead of commas. */
-static size_t split_sep(char *s, char sep, char **fields, size_t max)
-{
-    size_t k = 0;
-    for (;;) {
-        char *at = strchr(s, sep);
-        size_t len = at ? (size_t)(at - s) : strlen(s), tl;
-        char *t = sky_csv_trim(s, len, &tl);
-        t[tl] = '\0';
-        if (k < max) fields[k] = t;
-        k++;
-        if (!at) return k;
-        s = at + 1;
-    }
-}
-
 /* The separator of a header line: ';' if it holds one, else ',' if it
  * holds one, else a tab if it holds one, else ','. */
 static char detect_sep(const char *h)
@@ -338,7 +322,7 @@ static int open_reader(const char *path, const sky_profile_options *opt, sky_pro
     pr->mul = sky_malloc(width * sizeof *pr->mul);
     pr->div = sky_malloc(width * sizeof *pr->div);
     if (!pr->fields || !pr->mul || !pr->div) goto nomem;
-    split_sep(r->line, pr->sep, pr->fields, width);
+    sky_csv_split_at(r->line, pr->sep, pr->fields, width);
     if (width < 2) {
         rc = sky_fail(err, SKY_EPARSE, "%s:%zu: header '%.60s' has no signal column "
                       "(need distance, then signal columns, separated by commas, semicolons or tabs)", path,
@@ -491,7 +475,7 @@ static int read_raw(sky_profile_reader *pr, sky_error *err)
     size_t line = r->lineno;
     if (strlen(r->line) != (size_t)len)
         return sky_fail(err, SKY_EPARSE, "%s:%zu: line contains a NUL byte", path, line);
-    size_t nf = split_sep(r->line, pr->sep, pr->fields, pr->width);
+    size_t nf = sky_csv_split_at(r->line, pr->sep, pr->fields, pr->width);
     if (nf != pr->width) {
         /* too few fields: would another separator give the header's count?  (split_sep cut the line at
            the separator, so count the other one inside the nf fields) */

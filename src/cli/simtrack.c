@@ -67,6 +67,9 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
     if (rc) { sky_profile_destroy(prof); return rc; }
     sky_track_run r;
     rc = sky_track_simulate(&c->p, prof, La, Lb, fs_min, &r, &e);
+    /* what the reader mended, once the run is under way (a refusal stays one line) */
+    for (size_t i = 0; !rc && i < prof->nnotes; i++)
+        fprintf(stderr, "skytrain: %s: note: %s\n", c->cmd, prof->notes[i]);
     sky_profile_destroy(prof);
     if (rc) {
         if (e.code == SKY_ENOMEM) return cli_lib_error(c, &e);
