@@ -107,7 +107,7 @@ static const char csd_help[] =
     "  --x NAME           the first signal (the conjugated one)\n"
     "  --y NAME           the second signal\n"
     WELCH_HELP
-    "  -o FILE            write the CSV there (atomically)     [standard output]\n"
+    "  -o FILE            write the CSV there (atomically)       [standard output]\n"
     "  --plot FILE        |Pxy| and coherence over frequency: .png .svg .pdf\n"
     "\n"
     "Left/right coherence of a profile tells whether the 'two independent rails'\n"
@@ -196,13 +196,17 @@ static const char tfestimate_help[] =
     "                     OUT acc (m/s^2), phi (rad) or yc (m), as skytrain freqresp;\n"
     "                     over a distance axis at f = v n with v = --speed (km/h)\n"
     WELCH_HELP
-    "  -o FILE            write the CSV there (atomically)     [standard output]\n"
+    "  -o FILE            write the CSV there (atomically)       [standard output]\n"
     "  --plot FILE        Bode diagram of H1 (and the model): .png .svg .pdf\n"
     "\n"
-    "Example:  skytrain track --length 2000 --dx 0.25 -o p.csv\n"
-    "          skytrain simulate --track p.csv -o sim.csv\n"
+    "Read H only where the input has power: beyond the band a profile excites, and at\n"
+    "the notches of the axle/bogie average, the coherence can stay high on window\n"
+    "leakage alone while H1 is off (docs/system-id.md).\n"
+    "\n"
+    "Example:  skytrain track --spectrum ore-low-crosslevel --length 20000 --dx 0.25 -o p.csv\n"
+    "          skytrain simulate --track p.csv --axle-spacing 0 --bogie-spacing 0 -o sim.csv\n"
     "          skytrain tfestimate sim.csv --input beta --output ay --model beta:acc \\\n"
-    "                  --nperseg 4096 --plot bode.png\n\n";
+    "                  --nperseg 16384 --noverlap 12288 --plot bode.png\n\n";
 
 int cmd_tfestimate(int argc, char **argv)
 {
