@@ -1,6 +1,8 @@
 #define _DEFAULT_SOURCE
 #include <errno.h>
 #include <limits.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -133,9 +135,16 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
     /* Temporary beside the target, hidden, same directory so rename is atomic. */
     f->temp = temp_name(f->path);
     if (!f->temp) { release(f); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
-    int fd = mkstemp(f->temp);
+    /* create and register with every signal blocked: a signal between the two
+     * would leave the file unlisted, so not removed */
+    sigset_t all, old;
+    sigfillset(&all);
+    int masked = pthread_sigmask(SIG_BLOCK, &all, &old) == 0;
+    int fd = mkstemp(f->temp), mk_errno = errno;
+    if (fd >= 0) f->slot = reg_add(f->temp);
+    if (masked) pthread_sigmask(SIG_SETMASK, &old, NULL);
     if (fd < 0) {
-        int e = errno;
+        int e = mk_errno;
         sky_fail(err, SKY_EIO, "cannot create output '%s': %s", path, strerror(e));
         sky_free(f->temp);
         f->temp = NULL;
@@ -153,7 +162,6 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
         mode = 0666 & ~mask;
     }
     if (fchmod(fd, mode) != 0) { /* not fatal: the file is still ours */ }
-    f->slot = reg_add(f->temp);
     f->stream = fdopen(fd, "w");
     if (!f->stream) {
         int e = errno;

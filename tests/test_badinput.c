@@ -21,6 +21,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 
@@ -646,6 +647,29 @@ static const bcase cases[] = {
      "skytrain: track: write error on standard output: No space left on device", 0, 0, 0},
     {"help-dev-full", NULL, NULL, NULL, "track --help >/dev/full", 1,
      "skytrain: track: write error on standard output: No space left on device", 0, 0, 0},
+    /* a legal name of 255 bytes (the output's is this case's name and ".out"): the
+     * temporary name must stay within NAME_MAX too (it was NAME + 8 bytes) */
+    {"output-name-of-255-bytes-xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx", NULL, NULL, NULL, "params --json -o @OUTFILE@", 0, NULL, 0, 0, 0},
+    /* -o and --plot, -o and paper's figures: compared as files, not as strings */
+    {"output-is-the-plot", NULL, NULL, NULL, "resonance --points 3 -o @OUT@/./a.png --plot @OUT@/a.png", 2,
+     "skytrain: resonance: -o @OUT@/./a.png and --plot @OUT@/a.png name the same file", 0, 0, 0},
+    {"output-is-the-plot-dotdot", NULL, NULL, NULL, "resonance --points 3 -o @OUT@/../out/a.png --plot @OUT@/a.png", 2,
+     "skytrain: resonance: -o @OUT@/../out/a.png and --plot @OUT@/a.png name the same file", 0, 0, 0},
+    {"output-is-a-paper-figure", NULL, NULL, NULL, "paper --outdir @OUT@ -o @OUT@/./fig4-resonance.png", 2,
+     "skytrain: paper: -o @OUT@/./fig4-resonance.png is the figure @OUT@/fig4-resonance.png that --outdir @OUT@ "
+     "receives; name another file", 0, 0, 0},
+    /* options given twice, and a model parameter that a sweep replaces */
+    {"option-given-twice", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --spectrum iso8608-a --speeds 10:20:10 -o @OUTFILE@", 2,
+     "skytrain: rms: --spectrum given twice ('ore-low-crosslevel' and 'iso8608-a'): give it once", 0, 0, 0},
+    {"output-given-twice", NULL, NULL, NULL, "params -o @OUTFILE@ --output @OUT@/other.txt", 2,
+     "skytrain: params: -o/--output given twice ('@OUTFILE@' and '@OUT@/other.txt'): give it once", 0, 0, 0},
+    {"parameter-given-twice", NULL, NULL, NULL, "params --b 0.5 --b=0.6 -o @OUTFILE@", 2,
+     "skytrain: params: --b given twice ('0.5' and '0.6'): give it once", 0, 0, 0},
+    {"map-vary-and-parameter", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:10:1 --vary b=0.1:0.5:3 --b 0.5 -o @OUTFILE@", 2,
+     "skytrain: map: --b 0.5 would be ignored: --vary b=0.1:0.5:3 sets b at every point; drop one of them", 0, 0, 0},
+    {"rms-speeds-and-speed", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 10:20:10 --speed 30 -o @OUTFILE@", 2,
+     "skytrain: rms: --speed 30 would be ignored: --speeds 10:20:10 sets speed at every point; drop one of them", 0, 0, 0},
 };
 #define NCASES (sizeof cases / sizeof cases[0])
 
@@ -1028,7 +1052,125 @@ static void disk_fills(void **state)
     assert_string_equal(left, "filler");
     free(left);
     unlink(path);
-    empty_dir(g_out);   /* the table itself was written before the figure */
+    /* the table is moved into place only after the figure: none beside no figure */
+    left = dir_entries(g_out);
+    assert_string_equal(left, "");
+    free(left);
+}
+
+/* ------------------------------------------------------ signals, file size */
+
+/* Start skytrain with argv (stderr into g_dir/stderr.txt), in dir; with
+ * fsize > 0 under `ulimit -f` of fsize bytes.  Returns the pid. */
+static pid_t start(char *const argv[], off_t fsize)
+{
+    char errfile[512];
+    snprintf(errfile, sizeof errfile, "%s/stderr.txt", g_dir);
+    pid_t pid = fork();
+    if (pid == 0) {
+        int fd = open(errfile, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) dup2(fd, 2);
+        int nul = open("/dev/null", O_WRONLY);
+        if (nul >= 0) dup2(nul, 1);
+        /* as a shell starts it: nothing ignored, nothing blocked */
+        sigset_t none;
+        sigemptyset(&none);
+        sigprocmask(SIG_SETMASK, &none, NULL);
+        for (int sig = 1; sig < NSIG; sig++) signal(sig, SIG_DFL);
+        if (fsize > 0) {
+            struct rlimit rl = {(rlim_t)fsize, (rlim_t)fsize};
+            setrlimit(RLIMIT_FSIZE, &rl);
+        }
+        execv(tu_bin(), argv);
+        _exit(127);
+    }
+    return pid;
+}
+
+/* 1 when dir holds an entry whose name starts with prefix. */
+static int has_entry(const char *dir, const char *prefix)
+{
+    DIR *d = opendir(dir);
+    if (!d) return 0;
+    struct dirent *e;
+    int hit = 0;
+    while (!hit && (e = readdir(d))) hit = strncmp(e->d_name, prefix, strlen(prefix)) == 0;
+    closedir(d);
+    return hit;
+}
+
+/* A signal that ends the program while it writes the table or its figure
+ * leaves the old table and figure as they were and no temporary file: every
+ * fatal catchable signal, not only SIGINT/SIGTERM/SIGHUP (issue 11: SIGQUIT,
+ * SIGUSR1, SIGALRM, SIGXCPU left the temporary file; the figure's temporary
+ * file was not removed even on SIGINT, and the new table stood beside the old
+ * figure).  The signal is sent as soon as the temporary file it aims at
+ * appears (polled every 0.2 ms); the program dies by that very signal. */
+static void signals_leave_nothing(void **state)
+{
+    (void)state;
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGVTALRM,
+                               SIGPROF};
+    char csv[600], png[600];
+    snprintf(csv, sizeof csv, "%s/r.csv", g_out);
+    snprintf(png, sizeof png, "%s/r.png", g_out);
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        write_input(csv, "old table\n", NULL);
+        write_input(png, "old figure\n", NULL);
+        /* 200 000 points: about 0.1 s for the table and as much for the figure here */
+        char *argv[] = {"skytrain", "resonance", "--ratios", "0,1", "--points", "200000", "-o", csv, "--plot", png, NULL};
+        const char *aim = i % 2 ? ".r.csv." : ".r.png.";
+        pid_t pid = start(argv, 0);
+        assert_true(pid > 0);
+        int st = 0, seen = 0;
+        for (int k = 0; k < 100000 && !seen; k++) {   /* at most 20 s */
+            if (has_entry(g_out, aim)) seen = 1;
+            else if (waitpid(pid, &st, WNOHANG) == pid) break;
+            else usleep(200);
+        }
+        if (!seen) fail_msg("signal %d: the run ended before %s... appeared (status %d)", sigs[i], aim, st);
+        assert_int_equal(kill(pid, sigs[i]), 0);
+        assert_int_equal(waitpid(pid, &st, 0), pid);
+        if (!WIFSIGNALED(st) || WTERMSIG(st) != sigs[i])
+            fail_msg("signal %d during %s: wait status %#x, not killed by it", sigs[i], aim, st);
+        char *left = dir_entries(g_out);
+        if (strcmp(left, "r.csv r.png") != 0 && strcmp(left, "r.png r.csv") != 0)
+            fail_msg("signal %d during %s: the output directory holds '%s'", sigs[i], aim, left);
+        free(left);
+        char *a = tu_read_file(csv, NULL), *b = tu_read_file(png, NULL);
+        assert_string_equal(a, "old table\n");
+        assert_string_equal(b, "old figure\n");
+        free(a);
+        free(b);
+    }
+    empty_dir(g_out);
+}
+
+/* `ulimit -f`: SIGXFSZ is ignored, the write fails with EFBIG and is reported
+ * like a full disk (exit 1, one line), the temporary file removed (issue 11:
+ * killed by SIGXFSZ without a word, a 100 KB temporary file left). */
+static void file_size_limit(void **state)
+{
+    (void)state;
+    char out[600], want[700];
+    snprintf(out, sizeof out, "%s/s.csv", g_out);
+    char *argv[] = {"skytrain", "simulate", "--duration", "100", "-o", out, NULL};
+    pid_t pid = start(argv, 100 << 10);
+    assert_true(pid > 0);
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    if (WIFSIGNALED(st)) fail_msg("killed by signal %d", WTERMSIG(st));
+    assert_int_equal(WEXITSTATUS(st), 1);
+    char errfile[512];
+    snprintf(errfile, sizeof errfile, "%s/stderr.txt", g_dir);
+    char *err = tu_read_file(errfile, NULL);
+    unlink(errfile);
+    snprintf(want, sizeof want, "skytrain: simulate: writing '%s' failed: File too large", out);
+    expect_line("ulimit -f 100", err, want);
+    free(err);
+    char *left = dir_entries(g_out);
+    assert_string_equal(left, "");
+    free(left);
 }
 
 /* ---------------------------------------------------------------- driver */
@@ -1108,6 +1250,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(memory_refused),
         cmocka_unit_test_teardown(read_only_directory, mnt_teardown),
         cmocka_unit_test_teardown(disk_fills, mnt_teardown),
+        cmocka_unit_test(signals_leave_nothing),
+        cmocka_unit_test(file_size_limit),
     };
     return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }
