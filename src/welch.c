@@ -887,6 +887,20 @@ static void result_row(const sky_welch *w, size_t q, double *out)
            w->store ? w->store + q * nf : NULL, w->nq * nf, w->scratch, out);
 }
 
+/* A PSD bin that is not finite: the samples' squares (|X|² of a segment)
+ * left a double's range.  The input is finite (the readers check), so this
+ * is an input too large to estimate, not a computing failure. */
+static int check_finite(const double *v, size_t nf, const char *what, sky_error *err)
+{
+    for (size_t k = 0; k < nf; k++)
+        if (!isfinite(v[k]))
+            return sky_fail(err, SKY_ERANGE,
+                            "the %s overflows a double at frequency bin %zu: the samples are too large (a "
+                            "segment's |FFT|^2 leaves the range of a double); rescale the data (e.g. mm to km)",
+                            what, k);
+    return SKY_OK;
+}
+
 static int need_segment(const sky_welch *w, sky_error *err)
 {
     if (w->nseg > 0) return SKY_OK;
@@ -901,7 +915,7 @@ int sky_welch_result(const sky_welch *w, double *psd, sky_error *err)
     int rc = need_segment(w, err);
     if (rc) return rc;
     result_row(w, 0, psd);
-    return SKY_OK;
+    return check_finite(psd, w->p->nfreq, "PSD", err);
 }
 
 /* ------------------------------------------------------------------ pairs */
@@ -960,8 +974,11 @@ int sky_welch_pair_result(const sky_welch_pair *w, double *pxx, double *pyy, dou
     result_row(c, 2, ri);
     result_row(c, 3, ri + nf);
     for (size_t k = 0; k < nf; k++) pxy[k] = CMPLX(ri[k], ri[nf + k]);
+    rc = check_finite(pxx, nf, "PSD of x", err);
+    if (!rc) rc = check_finite(pyy, nf, "PSD of y", err);
+    if (!rc) rc = check_finite(ri, 2 * nf, "cross spectrum", err);
     sky_free(ri);
-    return SKY_OK;
+    return rc;
 }
 
 void sky_welch_coherence(const double *pxx, const double *pyy, const double complex *pxy, size_t nf,
@@ -1171,8 +1188,9 @@ int sky_welch_estimate(const sky_welch_config *cfg, const double *x, size_t n, d
     size_t nseg = (n - cfg->noverlap) / p->step, bseg = block_segments(p);
     size_t nt = thread_count((nseg + bseg - 1) / bseg);
     if (nt > 1 && estimate_threaded(p, x, nseg, nt, psd) == SKY_OK) {
+        rc = check_finite(psd, p->nfreq, "PSD", err);
         sky_welch_plan_destroy(p);
-        return SKY_OK;
+        return rc;
     }
 #endif
     if ((rc = sky_welch_create(p, &w, err)) == SKY_OK && (rc = sky_welch_push(w, x, n, err)) == SKY_OK)

@@ -912,6 +912,49 @@ static void invalid(void **state)
     sky_welch_plan_destroy(p);
 }
 
+/* Issue 11: finite samples whose periodogram leaves a double's range.
+ * Scaling by a power of two commutes with every rounding (no overflow or
+ * underflow on the way), so x·2^500 gives exactly 2^1000 times x's PSD; at
+ * 2^520 a segment's |FFT|² (about (512·2^520)² = 2^1058) overflows, and the
+ * estimate is an SKY_ERANGE error instead of a table of inf. */
+static void overflow_is_an_error(void **state)
+{
+    (void)state;
+    const size_t n = 2048, N = 512, nf = N / 2 + 1;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    double *ref = malloc(nf * sizeof *ref), *psd = malloc(nf * sizeof *psd), *pyy = malloc(nf * sizeof *pyy);
+    double complex *pxy = malloc(nf * sizeof *pxy);
+    for (size_t i = 0; i < n; i++) x[i] = sin(0.37 * (double)i) + 0.25 * cos(1.9 * (double)i);
+    sky_welch_config cfg = sky_welch_default();
+    cfg.nperseg = N;
+    sky_error e;
+    assert_int_equal(sky_welch_estimate(&cfg, x, n, ref, &e), SKY_OK);
+    for (size_t i = 0; i < n; i++) y[i] = ldexp(x[i], 500);
+    assert_int_equal(sky_welch_estimate(&cfg, y, n, psd, &e), SKY_OK);
+    for (size_t k = 0; k < nf; k++) assert_true(psd[k] == ldexp(ref[k], 1000));   /* exact, see above */
+    for (size_t i = 0; i < n; i++) y[i] = ldexp(x[i], 520);
+    for (int avg = 0; avg < 2; avg++) {
+        cfg.average = (sky_average)avg;
+        assert_int_equal(sky_welch_estimate(&cfg, y, n, psd, &e), SKY_ERANGE);
+        assert_non_null(strstr(e.msg, "overflows a double"));
+        sky_welch_plan *p;
+        sky_welch *w;
+        assert_int_equal(sky_welch_plan_create(&cfg, &p, NULL), SKY_OK);
+        assert_int_equal(sky_welch_create(p, &w, NULL), SKY_OK);
+        assert_int_equal(sky_welch_push(w, y, n, NULL), SKY_OK);
+        assert_int_equal(sky_welch_result(w, psd, &e), SKY_ERANGE);
+        sky_welch_destroy(w);
+        sky_welch_pair *pr;
+        assert_int_equal(sky_welch_pair_create(p, &pr, NULL), SKY_OK);
+        assert_int_equal(sky_welch_pair_push(pr, x, y, n, NULL), SKY_OK);   /* Pyy and Pxy overflow */
+        assert_int_equal(sky_welch_pair_result(pr, psd, pyy, pxy, &e), SKY_ERANGE);
+        assert_non_null(strstr(e.msg, "PSD of y"));
+        sky_welch_pair_destroy(pr);
+        sky_welch_plan_destroy(p);
+    }
+    free(x); free(y); free(ref); free(psd); free(pyy); free(pxy);
+}
+
 static void names_defaults(void **state)
 {
     (void)state;
@@ -953,6 +996,7 @@ int main(void)
         cmocka_unit_test(pair_faults),
         cmocka_unit_test(invalid),
         cmocka_unit_test(names_defaults),
+        cmocka_unit_test(overflow_is_an_error),
     };
     return cmocka_run_group_tests_name("welch", tests, NULL, NULL);
 }
