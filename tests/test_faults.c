@@ -327,6 +327,49 @@ static int run_beta_sim(void *ctx, sky_error *e)
     return rc;
 }
 
+/* The profile through the band-limited simulation (simulate --track). */
+static int run_track_sim(void *ctx, sky_error *e)
+{
+    (void)ctx;
+    sky_profile *prof;
+    int rc = sky_profile_read(profile_path, &prof, e);
+    if (rc) return rc;
+    sky_params p = sky_params_default();
+    p.speed = 10;
+    sky_track_run run;
+    rc = sky_track_simulate(&p, prof, 2, 6, 200, &run, e);
+    sky_profile_destroy(prof);
+    if (!rc) sky_track_run_free(&run);
+    return rc;
+}
+
+/* The measured-data pipeline: the cross-level of the profile into Welch,
+ * and its bins as a spectrum into the RMS integral (rms --profile). */
+static int run_measure_rms(void *ctx, sky_error *e)
+{
+    (void)ctx;
+    sky_measure_request q = sky_measure_default();
+    q.kind = SKY_MEASURE_CROSSLEVEL;
+    q.welch.nperseg = 256;
+    q.welch.noverlap = 192;
+    sky_measure *m;
+    int rc = sky_measure_run(profile_path, &q, &m, e);
+    if (rc) return rc;
+    sky_spectrum *s;
+    rc = sky_spectrum_from_table("faults", sky_measure_freq(m), sky_measure_psd(m, 0), sky_measure_nfreq(m),
+                                 SKY_Q_CROSSLEVEL, SKY_TABLE_BINS, &s, e);
+    sky_measure_destroy(m);
+    if (rc) return rc;
+    sky_track_input in;
+    sky_params p = sky_params_default();
+    p.speed = 30 / 3.6;
+    sky_rms r;
+    rc = sky_track_input_init(&in, s, e);
+    if (!rc) rc = sky_rms_eval(&p, &in, &r, e);
+    sky_spectrum_destroy(s);
+    return rc;
+}
+
 static void test_synthesis(void **state)
 {
     (void)state;
@@ -338,6 +381,8 @@ static void test_synthesis(void **state)
     sweep_case cases[] = {
         {"track synthesis", run_synth, synth_same, NULL, NULL, &c},
         {"profile -> beta -> sim", run_beta_sim, NULL, NULL, NULL, NULL},
+        {"profile -> sky_track_simulate", run_track_sim, NULL, NULL, NULL, NULL},
+        {"profile -> sky_measure_run -> bins -> rms", run_measure_rms, NULL, NULL, NULL, NULL},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) sweep(&cases[i]);
     sky_spectrum_destroy(c.s);
@@ -525,6 +570,8 @@ static void test_program(void **state)
     sweep_cli("skytrain psd", args);
     sweep_cli("skytrain track", "track --spectrum ore-low-crosslevel --length 100 --dx 0.25 --seed 7");
     sweep_cli("skytrain rms", "rms --spectrum ore-low-crosslevel --speeds 10:40:10");
+    snprintf(args, sizeof args, "rms --profile %s --nperseg 64 --speeds 10:40:10", small);
+    sweep_cli("skytrain rms --profile", args);
     sweep_cli("skytrain map", "map --spectrum ore-low-crosslevel --speeds 10:40:10 --vary b=0.1:0.4:4 --quiet");
 }
 #else
