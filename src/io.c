@@ -49,8 +49,17 @@ static void reg_drop(sky_atomic_file *f)
     f->slot = -1;
 }
 
+/* Creations under way (between mkstemp and the registry entry, with signals
+ * blocked in the creating thread; a signal to the process then runs its
+ * handler in another thread, which waits here until they are listed), and
+ * whether the registry has been emptied for good (a creation after that
+ * removes its own file). */
+static atomic_int creating, emptied;
+
 void sky_atomic_remove_all(void)
 {
+    atomic_store(&emptied, 1);
+    for (long k = 0; atomic_load(&creating) > 0 && k < 200000000L; k++) { /* a few instructions each */ }
     for (int i = 0; i < REG_SLOTS; i++)
         if (atomic_load(&reg_state[i]) == SLOT_LIVE) {
             unlink(reg_name[i]);
@@ -135,13 +144,17 @@ int sky_atomic_open(const char *path, sky_atomic_file **out, sky_error *err)
     /* Temporary beside the target, hidden, same directory so rename is atomic. */
     f->temp = temp_name(f->path);
     if (!f->temp) { release(f); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
-    /* create and register with every signal blocked: a signal between the two
-     * would leave the file unlisted, so not removed */
+    /* create and register with every signal blocked in this thread, and
+     * counted in `creating` for a handler running in another: a signal between
+     * the two would leave the file unlisted, so not removed */
     sigset_t all, old;
     sigfillset(&all);
     int masked = pthread_sigmask(SIG_BLOCK, &all, &old) == 0;
+    atomic_fetch_add(&creating, 1);
     int fd = mkstemp(f->temp), mk_errno = errno;
     if (fd >= 0) f->slot = reg_add(f->temp);
+    atomic_fetch_sub(&creating, 1);
+    if (fd >= 0 && atomic_load(&emptied)) unlink(f->temp);   /* the program is ending by a signal */
     if (masked) pthread_sigmask(SIG_SETMASK, &old, NULL);
     if (fd < 0) {
         int e = mk_errno;

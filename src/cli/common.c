@@ -206,15 +206,25 @@ void cli_signals_init(const char *cmd)
     }
 }
 
+/* The directory part of path into dir ("." for a bare name, "/" at the root);
+ * the last component, or NULL when dir was too small. */
+static const char *split_dir(const char *path, char *dir, size_t cap)
+{
+    const char *slash = strrchr(path, '/');
+    int n;
+    if (!slash) n = snprintf(dir, cap, ".");
+    else if (slash == path) n = snprintf(dir, cap, "/");
+    else n = snprintf(dir, cap, "%.*s", (int)(slash - path), path);
+    if (n < 0 || (size_t)n >= cap) return NULL;
+    return slash ? slash + 1 : path;
+}
+
 /* The directory part of path must exist and be writable. */
 static int check_writable_dir(const cli *c, const char *opt, const char *path)
 {
     char dir[4096];
     if (!*path) return cli_error(c, EXIT_USAGE, "%s needs a file name (got '')", opt);
-    const char *slash = strrchr(path, '/');
-    if (!slash) snprintf(dir, sizeof dir, ".");
-    else if (slash == path) snprintf(dir, sizeof dir, "/");
-    else snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    split_dir(path, dir, sizeof dir);
     struct stat st;
     if (stat(dir, &st) != 0)
         return cli_error(c, EXIT_RUNTIME, "%s %s: directory '%s' does not exist", opt, path, dir);
@@ -239,14 +249,10 @@ static int canonical(const char *path, char *out, size_t cap)
         free(r);
         return n >= 0 && (size_t)n < cap ? 0 : -1;
     }
-    const char *slash = strrchr(path, '/');
     char dir[4096];
-    if (!slash) snprintf(dir, sizeof dir, ".");
-    else if (slash == path) snprintf(dir, sizeof dir, "/");
-    else if (snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path) >= (int)sizeof dir) return -1;
-    r = realpath(dir, NULL);
-    if (!r) return -1;
-    int n = snprintf(out, cap, "%s/%s", r, slash ? slash + 1 : path);
+    const char *base = split_dir(path, dir, sizeof dir);
+    if (!base || !(r = realpath(dir, NULL))) return -1;
+    int n = snprintf(out, cap, "%s/%s", r, base);
     free(r);
     return n >= 0 && (size_t)n < cap ? 0 : -1;
 }
