@@ -75,18 +75,15 @@ static char *temp_name(const char *path)
     const char *slash = strrchr(path, '/');
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
     size_t base = strlen(path + dirlen);
-    long name_max = NAME_MAX;
-    if (dirlen) {
-        char *dir = sky_strdup(path);
-        if (!dir) return NULL;
+    long name_max = NAME_MAX, m = -1;
+    char dir[PATH_MAX];
+    if (!dirlen) m = pathconf(".", _PC_NAME_MAX);
+    else if (dirlen < sizeof dir) {
+        memcpy(dir, path, dirlen);
         dir[dirlen] = '\0';
-        long m = pathconf(dir, _PC_NAME_MAX);
-        sky_free(dir);
-        if (m > 0 && m < name_max) name_max = m;
-    } else {
-        long m = pathconf(".", _PC_NAME_MAX);
-        if (m > 0 && m < name_max) name_max = m;
+        m = pathconf(dir, _PC_NAME_MAX);
     }
+    if (m > 0 && m < name_max) name_max = m;
     size_t keep = base, extra = 8;   /* "." and ".XXXXXX" */
     if (keep + extra > (size_t)name_max) keep = (size_t)name_max > extra ? (size_t)name_max - extra : 0;
     size_t need = dirlen + keep + extra + 1;

@@ -165,6 +165,31 @@ static void high_damping_roots(void **state)
     }
 }
 
+/* --- the closed form keeps its squares in range: [[s, s], [−s, s]] has the
+ * eigenvalues s(1 ± j) exactly for any s, and diag-block triangular
+ * [[s, 1], [0, 2s]] the real pair s, 2s; at s = 1e300 ((a−d)/2)² would
+ * overflow and at 1e-300 underflow without the power-of-two scaling.  The
+ * results are exact but for a rounding of the square root: 4 ε. */
+static void closed_form_range(void **state)
+{
+    (void)state;
+    const double ss[] = {1e-300, 1e-150, 1.0, 1e150, 1e300};
+    for (size_t i = 0; i < sizeof ss / sizeof ss[0]; i++) {
+        double s = ss[i];
+        double A[4] = {s, -s, s, s};   /* column-major [[s, s], [−s, s]] */
+        sky_mode m[2];
+        assert_int_equal(sky_eig(2, A, 2, m, NULL, NULL), SKY_OK);
+        assert_close(creal(m[0].lambda), s, 4 * EPS, 0);
+        assert_close(cimag(m[0].lambda), s, 4 * EPS, 0);
+        assert_close(cimag(m[1].lambda), -s, 4 * EPS, 0);
+        double B[4] = {s, 0, 1e-300, 2 * s};   /* [[s, 1e-300], [0, 2s]]: upper triangular */
+        assert_int_equal(sky_eig(2, B, 2, m, NULL, NULL), SKY_OK);
+        assert_close(creal(m[0].lambda), s, 4 * EPS, 0);
+        assert_close(creal(m[1].lambda), 2 * s, 4 * EPS, 0);
+        assert_true(cimag(m[0].lambda) == 0 && cimag(m[1].lambda) == 0);
+    }
+}
+
 /* --- a matrix without block structure goes to dgeev, whose eigenpairs are
  * checked by their residual: the eq. (10) matrix turned by an orthogonal
  * similarity (a plane rotation of rows/columns 2 and 3) has the same
@@ -324,6 +349,7 @@ int main(void)
         cmocka_unit_test(eig_vs_oracle),      cmocka_unit_test(eq10_closed_form),
         cmocka_unit_test(eig_errors),         cmocka_unit_test(expm_vs_oracle),
         cmocka_unit_test(high_damping_roots), cmocka_unit_test(general_path_checked),
+        cmocka_unit_test(closed_form_range),
         cmocka_unit_test(expm_identities),    cmocka_unit_test(discretize_scalar),
     };
     return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);

@@ -27,8 +27,12 @@ const char cli_model_help[] =
     "  --gravity G        gravitational acceleration, m/s^2     [9.81]\n"
     "  --config FILE      read the same keys from an INI file (command line wins)\n"
     "  -o, --output FILE  write the result to FILE instead of standard output\n"
-    "                     (written whole or not at all; freqresp: -o FILE only)\n"
-    "  -h, --help         this text\n";
+    "                     (written whole or not at all, and put in place after any\n"
+    "                     figure; freqresp: -o FILE only)\n"
+    "  -h, --help         this text\n"
+    "An option that takes a value is given once (map --vary and psd --column repeat);\n"
+    "a model option that the command sweeps (--speed beside --speeds, --NAME beside\n"
+    "map --vary NAME=...) is refused.\n";
 
 static const struct option shared[] = {
     {"mass", required_argument, NULL, OPT_PARAM0 + 0},
