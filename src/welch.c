@@ -987,6 +987,10 @@ void sky_welch_coherence(const double *pxx, const double *pyy, const double comp
     for (size_t k = 0; k < nf; k++) {
         double re = creal(pxy[k]), im = cimag(pxy[k]);
         coh[k] = (re * re + im * im) / pxx[k] / pyy[k];
+        if (!isfinite(coh[k]) && pxx[k] > 0 && pyy[k] > 0) {   /* |Pxy|² overflowed: the same, scaled */
+            double m = hypot(re, im);
+            coh[k] = (m / pxx[k]) * (m / pyy[k]);
+        }
     }
 }
 

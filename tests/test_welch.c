@@ -952,6 +952,13 @@ static void overflow_is_an_error(void **state)
         sky_welch_pair_destroy(pr);
         sky_welch_plan_destroy(p);
     }
+    /* a coherence whose |Pxy|² overflows although Pxx, Pyy and Pxy are
+     * finite: formed scaled, exactly 1 and 0.25 here (powers of two) */
+    double cx[2] = {0x1p700, 0x1p700}, cy[2] = {0x1p700, 0x1p702}, coh[2];
+    double complex cxy[2] = {CMPLX(0x1p700, 0), CMPLX(0, 0x1p700)};
+    sky_welch_coherence(cx, cy, cxy, 2, coh);
+    assert_true(coh[0] == 1.0);
+    assert_true(coh[1] == 0.25);
     free(x); free(y); free(ref); free(psd); free(pyy); free(pxy);
 }
 
