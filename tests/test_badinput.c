@@ -1109,17 +1109,24 @@ static int has_entry(const char *dir, const char *prefix)
 static void signals_leave_nothing(void **state)
 {
     (void)state;
+    /* the last two: the issue's `map … -o m.csv --plot m.png` */
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGVTALRM,
-                               SIGPROF};
+                               SIGPROF, SIGINT, SIGINT};
+    enum { NSIG_RES = 10 };
     char csv[600], png[600];
-    snprintf(csv, sizeof csv, "%s/r.csv", g_out);
-    snprintf(png, sizeof png, "%s/r.png", g_out);
     for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        int map = i >= NSIG_RES;
+        snprintf(csv, sizeof csv, "%s/%s.csv", g_out, map ? "m" : "r");
+        snprintf(png, sizeof png, "%s/%s.png", g_out, map ? "m" : "r");
         write_input(csv, "old table\n", NULL);
         write_input(png, "old figure\n", NULL);
-        /* 200 000 points: about 0.1 s for the table and as much for the figure here */
-        char *argv[] = {"skytrain", "resonance", "--ratios", "0,1", "--points", "200000", "-o", csv, "--plot", png, NULL};
-        const char *aim = i % 2 ? ".r.csv." : ".r.png.";
+        /* resonance, 200 000 points: about 0.1 s for the table and as much for the
+         * figure here; map, 181 x 400 points: 0.3 s */
+        char *rargv[] = {"skytrain", "resonance", "--ratios", "0,1", "--points", "200000", "-o", csv, "--plot", png, NULL};
+        char *margv[] = {"skytrain", "map", "--spectrum", "ore-low-crosslevel", "--speeds", "10:100:0.5", "--vary",
+                         "b=0.05:0.6:400", "-o", csv, "--plot", png, NULL};
+        char *const *argv = map ? margv : rargv;
+        const char *aim = map ? (i % 2 ? ".m.csv." : ".m.png.") : i % 2 ? ".r.csv." : ".r.png.";
         pid_t pid = start(argv, 0);
         assert_true(pid > 0);
         int st = 0, seen = 0;
@@ -1132,9 +1139,11 @@ static void signals_leave_nothing(void **state)
         assert_int_equal(kill(pid, sigs[i]), 0);
         assert_int_equal(waitpid(pid, &st, 0), pid);
         if (!WIFSIGNALED(st) || WTERMSIG(st) != sigs[i])
-            fail_msg("signal %d during %s: wait status %#x, not killed by it", sigs[i], aim, st);
-        char *left = dir_entries(g_out);
-        if (strcmp(left, "r.csv r.png") != 0 && strcmp(left, "r.png r.csv") != 0)
+            fail_msg("signal %d during %s: wait status %#x, not killed by it", sigs[i], aim, (unsigned)st);
+        char *left = dir_entries(g_out), want1[16], want2[16];
+        snprintf(want1, sizeof want1, "%s.csv %s.png", map ? "m" : "r", map ? "m" : "r");
+        snprintf(want2, sizeof want2, "%s.png %s.csv", map ? "m" : "r", map ? "m" : "r");
+        if (strcmp(left, want1) != 0 && strcmp(left, want2) != 0)
             fail_msg("signal %d during %s: the output directory holds '%s'", sigs[i], aim, left);
         free(left);
         char *a = tu_read_file(csv, NULL), *b = tu_read_file(png, NULL);
@@ -1142,6 +1151,7 @@ static void signals_leave_nothing(void **state)
         assert_string_equal(b, "old figure\n");
         free(a);
         free(b);
+        empty_dir(g_out);
     }
     empty_dir(g_out);
 }

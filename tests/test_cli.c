@@ -232,6 +232,25 @@ static void outputs_are_atomic(void **state)
     assert_int_equal(stat(path, &st), -1);
     snprintf(args, sizeof args, "resonance --points 3 -o %s/same.png --plot %s/same.png", dir, dir);
     tu_run_fails(args, 2, "same file");
+    /* two names of one file (a hard link, a symbolic link): the same file too,
+     * found by st_dev/st_ino (the names differ as strings); both stay as they were */
+    char ha[100], hb[100], hs[100];
+    snprintf(ha, sizeof ha, "%s/h.png", dir);
+    snprintf(hb, sizeof hb, "%s/hard.png", dir);
+    snprintf(hs, sizeof hs, "%s/soft.png", dir);
+    FILE *hf = fopen(ha, "w");
+    fputs("old", hf);
+    fclose(hf);
+    assert_int_equal(link(ha, hb), 0);
+    assert_int_equal(symlink(ha, hs), 0);
+    snprintf(args, sizeof args, "resonance --points 3 -o %s --plot %s", hb, ha);
+    tu_run_fails(args, 2, "name the same file");
+    snprintf(args, sizeof args, "resonance --points 3 -o %s --plot %s", ha, hs);
+    tu_run_fails(args, 2, "name the same file");
+    char *old_h = tu_read_file(ha, NULL);
+    assert_string_equal(old_h, "old");
+    free(old_h);
+    unlink(ha); unlink(hb); unlink(hs);
     /* a device is written in place, not replaced */
     out = tu_run_ok("params -o /dev/null");
     free(out);
