@@ -1,7 +1,10 @@
 /* skytrain — command-line program: dispatches to one command per word. */
+#define _GNU_SOURCE   /* fopencookie */
 #include <errno.h>
 #include <stdio.h>
+#include <stdio_ext.h>
 #include <string.h>
+#include <unistd.h>
 #include "cli.h"
 
 static const struct {
@@ -70,14 +73,65 @@ static int finish_stdout(int rc, const char *cmd)
 
 static int run(int argc, char **argv);
 
+/* Warnings and notes ("skytrain: CMD: warning: …") belong to a run that
+ * succeeds; a failure says one line, its error (docs/reliability.md).  So
+ * standard error (unless a terminal, which shows progress) is held in a
+ * buffer while the command runs.  It goes out before the first byte of
+ * standard output (a command writes its result there once it has it, so
+ * the notes keep their place before it), or at the end of a run that
+ * succeeded; at a failure only the buffer's last line, the error, is
+ * written.  glibc: the pending bytes are held[0, __fpending). */
+static char held[1 << 18];
+
+static ssize_t stdout_write(void *cookie, const char *buf, size_t n)
+{
+    (void)cookie;
+    fflush(stderr);
+    size_t done = 0;
+    while (done < n) {
+        ssize_t w = write(1, buf + done, n - done);
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) return done ? (ssize_t)done : -1;
+        done += (size_t)w;
+    }
+    return (ssize_t)n;
+}
+
+static int hold_stderr(void)
+{
+    if (isatty(2) || setvbuf(stderr, held, _IOFBF, sizeof held) != 0) return 0;
+    FILE *out = fopencookie(NULL, "w", (cookie_io_functions_t){.write = stdout_write});
+    if (out) {
+        setvbuf(out, NULL, _IOFBF, BUFSIZ);
+        stdout = out;
+    }
+    return 1;
+}
+
+static int release_stderr(int holding, int rc)
+{
+    size_t n = holding ? __fpending(stderr) : 0;
+    if (rc != EXIT_OK && n > 1 && n <= sizeof held) {
+        static char last[sizeof held];
+        size_t end = held[n - 1] == '\n' ? n - 1 : n, beg = end;
+        while (beg > 0 && held[beg - 1] != '\n') beg--;
+        memcpy(last, held + beg, n - beg);
+        __fpurge(stderr);
+        fwrite(last, 1, n - beg, stderr);
+    }
+    fflush(stderr);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     const char *cmd = NULL;
     for (size_t i = 0; argc > 1 && i < NCOMMANDS; i++)
         if (strcmp(argv[1], commands[i].name) == 0) cmd = commands[i].name;
     cli_signals_init(cmd);
+    int holding = hold_stderr();
     /* -o FILE goes into place last, only when the command ended well */
-    return finish_stdout(cli_outputs_finish(run(argc, argv)), cmd);
+    return release_stderr(holding, finish_stdout(cli_outputs_finish(run(argc, argv)), cmd));
 }
 
 static int run(int argc, char **argv)
