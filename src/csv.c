@@ -8,50 +8,107 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include "internal.h"
 
 int sky_csv_open(sky_csv_reader *r, const char *path)
 {
     *r = (sky_csv_reader){0};
     r->path = path;
+    r->size = -1;
     struct stat st;
     if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {   /* fopen would succeed, every read fail */
         errno = EISDIR;
         return -1;
     }
     r->f = fopen(path, "r");
-    return r->f ? 0 : -1;
+    if (!r->f) return -1;
+    if (fstat(fileno(r->f), &st) == 0 && S_ISREG(st.st_mode)) r->size = (long long)st.st_size;
+    return 0;
 }
 
 void sky_csv_close(sky_csv_reader *r)
 {
     if (r->f) fclose(r->f);
-    free(r->line);   /* getline's buffer is the C library's */
+    sky_free(r->line);
+    sky_free(r->buf);
     r->f = NULL;
-    r->line = NULL;
+    r->line = r->buf = NULL;
     r->cap = 0;
 }
 
 int sky_csv_rewind(sky_csv_reader *r)
 {
-    if (fseek(r->f, 0, SEEK_SET) != 0) return -1;
-    clearerr(r->f);
+    if (lseek(fileno(r->f), 0, SEEK_SET) < 0) return -1;
+    r->bpos = r->blen = 0;
+    r->eof = 0;
+    r->offset = 0;
     r->lineno = 0;
     return 0;
 }
 
+/* A failed line: why (errno, SKY_CSV_NUL or SKY_CSV_LONG) for sky_csv_read_error. */
+static long line_fails(sky_csv_reader *r, int why, int errnum)
+{
+    r->bad = why;
+    errno = errnum;
+    return -2;
+}
+
+/* The bytes of the next line go straight from the file (read(2), so a pipe
+ * delivers what it has) through a 64 KiB buffer into r->line, checked for
+ * NUL bytes and the length limit as they come: a binary file or a file
+ * without line ends costs one buffer and at most the limit, not its size. */
 long sky_csv_next(sky_csv_reader *r)
 {
-    if (sky_fault_hit()) { errno = ENOMEM; return -2; }
-    errno = 0;
-    ssize_t n = getline(&r->line, &r->cap, r->f);
-    /* getline fails with ENOMEM without setting the stream's error flag */
-    if (n < 0) return ferror(r->f) || errno == ENOMEM ? -2 : -1;
+    if (sky_fault_hit()) return line_fails(r, 0, ENOMEM);
+    if (!r->buf && !(r->buf = sky_malloc(SKY_CSV_BUF))) return line_fails(r, 0, ENOMEM);
+    size_t n = 0;
+    int any = 0;
+    for (;;) {
+        if (r->bpos == r->blen) {
+            if (r->eof) break;
+            ssize_t got;
+            do got = read(fileno(r->f), r->buf, SKY_CSV_BUF); while (got < 0 && errno == EINTR);
+            if (got < 0) return line_fails(r, 0, errno);
+            r->bpos = 0;
+            r->blen = (size_t)got;
+            if (got == 0) { r->eof = 1; break; }
+        }
+        any = 1;
+        const char *at = r->buf + r->bpos, *nl = memchr(at, '\n', r->blen - r->bpos);
+        size_t chunk = nl ? (size_t)(nl - at) : r->blen - r->bpos;
+        const char *nul = memchr(at, '\0', chunk);
+        if (nul) {
+            r->bad_at = n + (size_t)(nul - at) + 1;
+            return line_fails(r, SKY_CSV_NUL, 0);
+        }
+        if (chunk > SKY_CSV_LINE_MAX - n) {
+            /* bad_at: 1 if it holds a CR (CR-only line ends), else 0 */
+            r->bad_at = (n && memchr(r->line, '\r', n)) || memchr(at, '\r', chunk);
+            return line_fails(r, SKY_CSV_LONG, 0);
+        }
+        if (n + chunk + 1 > r->cap) {   /* grow by doubling, to the limit */
+            size_t cap = r->cap ? r->cap : 256;
+            while (cap < n + chunk + 1) cap *= 2;
+            if (cap > SKY_CSV_LINE_MAX + 1) cap = SKY_CSV_LINE_MAX + 1;
+            char *grown = sky_realloc(r->line, cap);
+            if (!grown) return line_fails(r, 0, ENOMEM);
+            r->line = grown;
+            r->cap = cap;
+        }
+        memcpy(r->line + n, at, chunk);
+        n += chunk;
+        r->bpos += chunk + (nl != NULL);
+        r->offset += chunk + (nl != NULL);
+        if (nl) break;
+    }
+    if (!any) return -1;
+    r->line[n] = '\0';
     r->lineno++;
-    if (n > 0 && r->line[n - 1] == '\n') r->line[--n] = '\0';
     if (n > 0 && r->line[n - 1] == '\r') r->line[--n] = '\0';
     if (r->lineno == 1 && n >= 3 && memcmp(r->line, "\xEF\xBB\xBF", 3) == 0) {
-        memmove(r->line, r->line + 3, (size_t)n - 2);   /* UTF-8 byte-order mark */
+        memmove(r->line, r->line + 3, n - 2);   /* UTF-8 byte-order mark */
         n -= 3;
     }
     return (long)n;
@@ -66,9 +123,18 @@ long sky_csv_next_record(sky_csv_reader *r)
 
 int sky_csv_read_error(const sky_csv_reader *r, sky_error *err)
 {
+    size_t line = r->lineno + 1;
+    if (r->bad == SKY_CSV_NUL)
+        return sky_fail(err, SKY_EPARSE, "%s:%zu: line contains a NUL byte (byte %zu of the line): a binary file, "
+                        "not CSV text", r->path, line, r->bad_at);
+    if (r->bad == SKY_CSV_LONG)
+        return sky_fail(err, SKY_EPARSE, "%s:%zu: line longer than %u bytes%s", r->path, line, SKY_CSV_LINE_MAX,
+                        r->bad_at ? ": it holds CR characters, so CR-only line ends (old Mac format)? save the "
+                                    "file with LF or CRLF line ends"
+                                  : " (the limit of a CSV line; a file without line ends?)");
     if (errno == ENOMEM)
-        return sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory reading the line", r->path, r->lineno + 1);
-    return sky_fail(err, SKY_EIO, "%s:%zu: read error: %s", r->path, r->lineno + 1, strerror(errno));
+        return sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory reading the line", r->path, line);
+    return sky_fail(err, SKY_EIO, "%s:%zu: read error: %s", r->path, line, strerror(errno));
 }
 
 int sky_csv_header(sky_csv_reader *r, sky_error *err)
@@ -78,8 +144,6 @@ int sky_csv_header(sky_csv_reader *r, sky_error *err)
     if (len == -1)
         return sky_fail(err, SKY_EPARSE, "%s:%zu: %s", r->path, r->lineno ? r->lineno : 1,
                         r->lineno ? "no header row (only blank or comment lines)" : "empty file");
-    if (strlen(r->line) != (size_t)len)
-        return sky_fail(err, SKY_EPARSE, "%s:%zu: header contains a NUL byte", r->path, r->lineno);
     if (strchr(r->line, '\r'))
         return sky_fail(err, SKY_EPARSE, "%s:%zu: CR-only line ends (old Mac format); save the file with LF or "
                         "CRLF line ends", r->path, r->lineno);
@@ -92,8 +156,6 @@ int sky_csv_row(sky_csv_reader *r, char **fields, size_t width, sky_error *err)
     long len = sky_csv_next_record(r);
     if (len == -2) return -sky_csv_read_error(r, err);
     if (len == -1) return 1;
-    if (strlen(r->line) != (size_t)len)
-        return -sky_fail(err, SKY_EPARSE, "%s:%zu: line contains a NUL byte", r->path, r->lineno);
     size_t nf = sky_csv_split(r->line, fields, width);
     if (nf != width)
         return -sky_fail(err, SKY_EPARSE, "%s:%zu: row has %zu field%s, the header (line %zu) has %zu", r->path,

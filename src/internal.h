@@ -44,17 +44,31 @@ extern const double sky_gk21_x[11], sky_gk21_wk[11], sky_gk21_wg[5];
 
 /* ------------------------------------------------------------ CSV lines
  * The line machinery of the CSV readers (profile.c, comfort.c, spectrum.c),
- * in csv.c.  Lines may be of any length (getline's growing buffer, no fixed
- * size); a line ends in LF, CRLF, or CR before the end of the file; line 1
- * may start with a UTF-8 byte-order mark, which is dropped.  Fields are separated by commas; blanks are ' ' and '\t'. */
+ * in csv.c.  A line holds at most SKY_CSV_LINE_MAX bytes (not counting its
+ * LF; docs/profiles.md says why 16 MiB) and no NUL byte: both are refused
+ * as soon as the bytes are read, so a binary file or one without line ends
+ * costs at most the limit, not its size.  A line ends in LF or CRLF; line 1
+ * may start with a UTF-8 byte-order mark, which is dropped.  Fields are
+ * separated by commas; blanks are ' ' and '\t'. */
+#define SKY_CSV_LINE_MAX (16u << 20)
+#define SKY_CSV_BUF (64u << 10)        /* the read buffer                   */
+enum { SKY_CSV_NUL = 1, SKY_CSV_LONG = 2 };   /* sky_csv_reader.bad        */
 typedef struct sky_csv_reader {
     const char *path;     /* for messages ("PATH:LINE: ..."); not owned       */
-    FILE *f;              /* owned: sky_csv_open opens, sky_csv_close closes  */
+    FILE *f;              /* owned: sky_csv_open opens, sky_csv_close closes;
+                             read with read(2) on its descriptor, not stdio   */
     char *line;           /* the current line, NUL-terminated, without its end
-                             of line (getline's buffer: the C library's)      */
+                             of line                                          */
     size_t cap;           /* bytes allocated at line                          */
     size_t lineno;        /* 1-based number of the line in `line`; 0 before   */
     size_t header_line;   /* set by sky_csv_header                            */
+    char *buf;            /* the read buffer, SKY_CSV_BUF bytes (on first use) */
+    size_t bpos, blen;    /* its bytes not yet taken: buf[bpos..blen)         */
+    int eof;              /* read(2) gave the end                             */
+    int bad;              /* why the last -2: 0 (errno), SKY_CSV_NUL, _LONG   */
+    size_t bad_at;        /* NUL: its byte in the line; LONG: 1 if CRs seen   */
+    unsigned long long offset;  /* bytes of the file before the next line     */
+    long long size;       /* the file's size in bytes if regular, else -1     */
 } sky_csv_reader;
 
 /* Open path for reading into r (every other field zero).  Returns 0, or -1
@@ -65,18 +79,21 @@ int sky_csv_open(sky_csv_reader *r, const char *path);
 void sky_csv_close(sky_csv_reader *r);
 
 /* Back to the start of the file: line numbers restart at 1 (and a
- * byte-order mark is dropped again).  Returns 0, or -1 with errno from fseek
+ * byte-order mark is dropped again).  Returns 0, or -1 with errno from lseek
  * (then r is unchanged). */
 int sky_csv_rewind(sky_csv_reader *r);
 
 /* Read the next line into r->line (lineno counts it).  Returns its length in
- * bytes (it may hold NUL bytes, so strlen(r->line) can be less), -1 at the
- * end of the file, -2 on a read error (errno tells which). */
+ * bytes, -1 at the end of the file, -2 when the line cannot be had: a read
+ * error or no memory (errno tells which), a NUL byte or a line longer than
+ * SKY_CSV_LINE_MAX (r->bad tells which); sky_csv_read_error words it. */
 long sky_csv_next(sky_csv_reader *r);
 
 /* Record the error of a -2 from sky_csv_next (errno still set): SKY_ENOMEM
- * ("PATH:LINE: out of memory reading the line") or SKY_EIO ("PATH:LINE: read
- * error: ...").  Returns the code. */
+ * ("PATH:LINE: out of memory reading the line"), SKY_EIO ("PATH:LINE: read
+ * error: ..."), or SKY_EPARSE ("PATH:LINE: line contains a NUL byte (byte B
+ * of the line): a binary file, not CSV text", "PATH:LINE: line longer than
+ * 16777216 bytes ...").  Returns the code. */
 int sky_csv_read_error(const sky_csv_reader *r, sky_error *err);
 
 /* sky_csv_next, passing over the lines sky_csv_skipped() skips. */
@@ -84,15 +101,14 @@ long sky_csv_next_record(sky_csv_reader *r);
 
 /* Find the header: the first line that is not skipped, in r->line with its
  * number in r->lineno and r->header_line.  Returns SKY_OK, or records and
- * returns SKY_EIO ("PATH:LINE: read error: ...") or SKY_EPARSE ("empty
- * file", "no header row (only blank or comment lines)", "header contains a
- * NUL byte"). */
+ * returns sky_csv_read_error's errors or SKY_EPARSE ("empty file", "no
+ * header row (only blank or comment lines)", "CR-only line ends ..."). */
 int sky_csv_header(sky_csv_reader *r, sky_error *err);
 
 /* Read the next data row (after sky_csv_header) and split it into
  * fields[0..width).  Returns 0 with a row, 1 at the end of the file, or
- * −code after recording the error: SKY_EIO (read error) or SKY_EPARSE ("line
- * contains a NUL byte", "row has N fields, the header (line H) has width"). */
+ * −code after recording the error: sky_csv_read_error's, or SKY_EPARSE
+ * ("row has N fields, the header (line H) has width"). */
 int sky_csv_row(sky_csv_reader *r, char **fields, size_t width, sky_error *err);
 
 /* Is s a line to skip: empty, blanks only, or a comment ('#' first after

@@ -6,6 +6,7 @@
 #include "skytrain/measure.h"
 
 enum { BLOCK = 65536, PROGRESS_ROWS = 1 << 20 };
+#define BLOCK_BYTES ((size_t)64 << 20)   /* the most a block of rows takes */
 
 struct sky_measure {
     sky_profile_reader *reader;
@@ -124,6 +125,28 @@ static int check_request(const sky_measure_request *q, sky_error *err)
     return SKY_OK;
 }
 
+/* The rows of a block: 65536, fewer when the columns used would take more
+ * than BLOCK_BYTES (a block of 10^5 columns of 65536 rows was 52 GB). */
+static size_t block_rows(size_t ncols)
+{
+    size_t r = BLOCK_BYTES / sizeof(double) / (ncols ? ncols : 1);
+    return r > BLOCK ? BLOCK : r ? r : 1;
+}
+
+/* The Welch plan, the estimators and the frequencies, once the first rows
+ * are in: nothing that scales with nperseg is allocated before. */
+static int start(sky_measure *m, const sky_welch_config *cfg, int is_pair, size_t nest, sky_welch_plan **plan,
+                 sky_welch **est, sky_welch_pair **pair, sky_error *err)
+{
+    int rc = sky_welch_plan_create(cfg, plan, err);
+    if (rc) return rc;
+    m->nf = sky_welch_nfreq(*plan);
+    if (!(m->freq = sky_malloc(m->nf * sizeof *m->freq))) return sky_fail(err, SKY_ENOMEM, "out of memory");
+    if (is_pair) return sky_welch_pair_create(*plan, pair, err);
+    for (size_t i = 0; !rc && i < nest; i++) rc = sky_welch_create(*plan, &est[i], err);
+    return rc;
+}
+
 int sky_measure_run(const char *path, const sky_measure_request *req, sky_measure **out, sky_error *err)
 {
     if (!out) return sky_fail(err, SKY_EINVAL, "NULL output pointer");
@@ -135,9 +158,8 @@ int sky_measure_run(const char *path, const sky_measure_request *req, sky_measur
     sky_welch_config cfg = req->welch;
     cfg.fs = 1.0;   /* set once the step is known: the same bits as a plan made with it */
     sky_welch_plan *plan = NULL;
-    if ((rc = sky_welch_plan_create(&cfg, &plan, err))) return rc;
     sky_measure *m = sky_calloc(1, sizeof *m);
-    if (!m) { sky_welch_plan_destroy(plan); return sky_fail(err, SKY_ENOMEM, "out of memory"); }
+    if (!m) return sky_fail(err, SKY_ENOMEM, "out of memory");
     sky_welch **est = NULL;
     sky_welch_pair *pair = NULL;
     int is_pair = req->kind == SKY_MEASURE_PAIR;
@@ -150,21 +172,38 @@ int sky_measure_run(const char *path, const sky_measure_request *req, sky_measur
     sub = sky_malloc((cap + 2) * sizeof *sub);
     if (!src || !sub) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
     if ((rc = resolve(path, req, m->reader, src, sub, &m->ns, err))) goto out;
-    m->nf = sky_welch_nfreq(plan);
+    /* a segment longer than the file can be (from its size: no segment can come) makes no plan; the rows
+       are still read, without being pushed, so that an error in them is reported first */
+    size_t maxn;
+    int hopeless = sky_profile_reader_bound(m->reader, NULL, NULL, &maxn) && maxn < cfg.nperseg;
     nest = is_pair ? 0 : m->ns;
     est = sky_calloc(nest ? nest : 1, sizeof *est);
-    col = sky_malloc(nc * sizeof *col);
-    buf = sky_malloc((nc + 1) * (size_t)BLOCK * sizeof *buf);
+    col = sky_calloc(nc, sizeof *col);   /* NULL: a column not used, which the reader skips */
     m->psd = sky_calloc(m->ns, sizeof *m->psd);
     m->name = sky_calloc(m->ns, sizeof *m->name);
     m->unit = sky_calloc(m->ns, sizeof *m->unit);
-    m->freq = sky_malloc(m->nf * sizeof *m->freq);
-    if (!est || !col || !buf || !m->psd || !m->name || !m->unit || !m->freq) {
-        rc = sky_fail(err, SKY_ENOMEM, "out of memory");
+    if (!est || !col || !m->psd || !m->name || !m->unit) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
+    /* the block holds the columns used (and Δz for a difference) */
+    size_t nused = 0, ndz = 0, block;
+    unsigned char *used = sky_calloc(nc, 1);   /* src and sub may name a column twice */
+    if (!used) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
+    for (size_t i = 0; i < m->ns; i++) {
+        long pick[2] = {src[i], sub[i]};
+        for (int j = 0; j < 2; j++)
+            if (pick[j] >= 0 && !used[pick[j]]) { used[pick[j]] = 1; nused++; }
+        ndz |= sub[i] >= 0;
+    }
+    block = block_rows(nused + ndz);
+    buf = sky_malloc((nused + ndz) * block * sizeof *buf);
+    for (size_t j = 0, k = 0; buf && j < nc; j++)
+        if (used[j]) col[j] = buf + k++ * block;
+    sky_free(used);
+    if (!buf) {
+        rc = sky_fail(err, SKY_ENOMEM, "%s: out of memory for a block of %zu rows of %zu columns (%.3g MB)", path,
+                      block, nused + ndz, (double)((nused + ndz) * block * sizeof *buf) / 1e6);
         goto out;
     }
-    dz = buf + nc * (size_t)BLOCK;
-    for (size_t j = 0; j < nc; j++) col[j] = buf + j * (size_t)BLOCK;
+    if (ndz) dz = buf + nused * block;
     for (size_t i = 0; i < m->ns; i++) {
         const char *nm = sky_profile_reader_name(m->reader, (size_t)src[i]);
         char both[160];
@@ -175,13 +214,28 @@ int sky_measure_run(const char *path, const sky_measure_request *req, sky_measur
         if (!(m->name[i] = sky_strdup(nm))) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
         m->unit[i] = sky_profile_reader_unit(m->reader, (size_t)src[i]);
     }
-    if (is_pair) rc = sky_welch_pair_create(plan, &pair, err);
-    for (size_t i = 0; !rc && i < nest; i++) rc = sky_welch_create(plan, &est[i], err);
-    if (rc) goto out;
     size_t rows = 0, shown = 0;
     for (size_t got;;) {
-        if ((rc = sky_profile_next(m->reader, col, BLOCK, &got, err))) goto out;
+        if ((rc = sky_profile_next(m->reader, col, block, &got, err))) goto out;
+        int whole = 0;
+        if (!plan && !hopeless) {   /* the first rows are in: are they all, and enough for a segment? */
+            whole = got < block && !sky_profile_reader_piece_end(m->reader);
+            size_t none;
+            if (whole && got && (rc = sky_profile_next(m->reader, col, block, &none, err))) goto out;   /* the end */
+            if (whole && got < cfg.nperseg) {
+                rc = sky_fail(err, SKY_EINVAL, "%s: %zu samples, fewer than one segment (--nperseg %zu)", path, got,
+                              cfg.nperseg);
+                goto out;
+            }
+            if ((rc = start(m, &cfg, is_pair, nest, &plan, est, &pair, err))) goto out;
+        }
         if (got == 0) break;
+        rows += got;
+        if (req->progress && rows - shown >= PROGRESS_ROWS) {
+            req->progress(rows, req->progress_ctx);
+            shown = rows;
+        }
+        if (hopeless) continue;
         if (is_pair) {
             rc = sky_welch_pair_push(pair, col[src[0]], col[src[1]], got, err);
         } else {
@@ -199,13 +253,9 @@ int sky_measure_run(const char *path, const sky_measure_request *req, sky_measur
             if (is_pair) sky_welch_pair_restart(pair);
             for (size_t i = 0; i < nest; i++) sky_welch_restart(est[i]);
         }
-        rows += got;
-        if (req->progress && rows - shown >= PROGRESS_ROWS) {
-            req->progress(rows, req->progress_ctx);
-            shown = rows;
-        }
+        if (whole) break;   /* the end was read already */
     }
-    m->segments = is_pair ? sky_welch_pair_segments(pair) : sky_welch_segments(est[0]);
+    m->segments = !plan ? 0 : is_pair ? sky_welch_pair_segments(pair) : sky_welch_segments(est[0]);
     if (m->segments == 0) {
         rc = sky_fail(err, SKY_EINVAL, "%s: %zu samples, fewer than one segment (--nperseg %zu)", path, rows,
                       cfg.nperseg);

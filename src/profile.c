@@ -132,6 +132,57 @@ static int name_eq(const char *a, const char *b)
     }
 }
 
+/* A hash of the name as name_eq sees it (FNV-1a over the lower-case
+ * characters other than '_', '-' and blanks): equal names hash equal. */
+static uint64_t name_hash(const char *s)
+{
+    uint64_t h = 1469598103934665603u;
+    for (; *s; s++)
+        if (*s != '_' && *s != '-' && *s != ' ' && *s != '\t') {
+            h ^= (unsigned char)tolower((unsigned char)*s);
+            h *= 1099511628211u;
+        }
+    return h;
+}
+
+/* The names seen so far, for the duplicate check of a header: open
+ * addressing over 2^k >= 2 n slots, so each look-up takes O(1) expected and
+ * the header O(n) (comparing every pair took 10 s at 10^5 columns). */
+typedef struct name_set {
+    size_t mask;
+    size_t *slot;             /* column + 1, 0: empty                       */
+    uint64_t *hash;
+} name_set;
+
+static int name_set_init(name_set *t, size_t n)
+{
+    size_t cap = 16;
+    while (cap < 2 * n && cap < SIZE_MAX / 4) cap *= 2;
+    t->mask = cap - 1;
+    t->slot = sky_calloc(cap, sizeof *t->slot);
+    t->hash = sky_malloc(cap * sizeof *t->hash);
+    return t->slot && t->hash ? 0 : -1;
+}
+
+static void name_set_free(name_set *t)
+{
+    sky_free(t->slot);
+    sky_free(t->hash);
+}
+
+/* The earlier column whose name equals names[c] (as name_eq), or c after
+ * adding it. */
+static size_t name_set_add(name_set *t, char *const *names, size_t c)
+{
+    uint64_t h = name_hash(names[c]);
+    size_t i = (size_t)h & t->mask;
+    for (; t->slot[i]; i = (i + 1) & t->mask)
+        if (t->hash[i] == h && name_eq(names[t->slot[i] - 1], names[c])) return t->slot[i] - 1;
+    t->slot[i] = c + 1;
+    t->hash[i] = h;
+    return c;
+}
+
 void sky_profile_destroy(sky_profile *p)
 {
     if (!p) return;
@@ -223,6 +274,7 @@ struct sky_profile_reader {
     sky_error derr;
     sky_profile_stats st;
     double *mean, *m2;        /* per column: Welford sums of the output     */
+    unsigned long long body_at;   /* bytes before the first line after the header */
     char **notes;
     size_t nnotes;
 };
@@ -281,6 +333,28 @@ void sky_profile_reader_step(const sky_profile_reader *pr, double *x0, double *d
     if (n) *n = m;
 }
 
+int sky_profile_reader_bound(const sky_profile_reader *pr, size_t *bytes, size_t *rows, size_t *samples)
+{
+    size_t b = SIZE_MAX, n = SIZE_MAX, m = SIZE_MAX;
+    int known = pr->r.size >= 0;
+    if (known) {
+        unsigned long long size = (unsigned long long)pr->r.size;
+        unsigned long long rest = size > pr->body_at ? size - pr->body_at : 0;
+        b = rest < SIZE_MAX ? (size_t)rest : SIZE_MAX;
+        /* k rows take at least k·width + (k − 1) bytes: x of one character, every signal field empty,
+           the separators, and an LF between rows */
+        unsigned long long k = (rest + 1) / ((unsigned long long)pr->width + 1);
+        n = k < SIZE_MAX ? (size_t)k : SIZE_MAX;
+        /* between two rows of a piece at most max_gap missing rows are filled */
+        size_t per = pr->max_gap < SIZE_MAX ? pr->max_gap + 1 : SIZE_MAX;
+        m = n == 0 ? 0 : n - 1 > (SIZE_MAX - 1) / per ? SIZE_MAX : (n - 1) * per + 1;
+    }
+    if (bytes) *bytes = b;
+    if (rows) *rows = n;
+    if (samples) *samples = m;
+    return known;
+}
+
 static const char *sep_name(char s) { return s == ',' ? "','" : s == ';' ? "';'" : "tab"; }
 
 static size_t count_sep(const char *s, char sep)
@@ -310,6 +384,7 @@ static int open_reader(const char *path, const sky_profile_options *opt, sky_pro
     pr->series = series;
     pr->max_gap = opt ? opt->max_gap : SKY_PROFILE_MAX_GAP;
     int rc = SKY_OK;
+    name_set seen = {0, NULL, NULL};
     if (sky_csv_open(&pr->r, pr->path)) {
         rc = sky_fail(err, SKY_EIO, "%s: cannot open: %s", path, strerror(errno));
         goto fail;
@@ -336,6 +411,7 @@ static int open_reader(const char *path, const sky_profile_options *opt, sky_pro
     if (!pr->names || !pr->units || !pr->is_m) goto nomem;
     pr->width = width;
     pr->nc = nc;
+    if (name_set_init(&seen, nc)) goto nomem;
     for (size_t c = 0; c < width; c++) {
         char *name = sky_csv_unquote(pr->fields[c]);
         size_t basecap = strlen(name) + 2;   /* the whole name: "a [m] b" becomes "a b" */
@@ -380,17 +456,17 @@ static int open_reader(const char *path, const sky_profile_options *opt, sky_pro
                           c + 1, name);
             goto fail;
         }
-        for (size_t d = 0; d + 1 < c; d++)
-            if (name_eq(pr->names[d], base)) {
-                if (strcmp(pr->names[d], base) == 0)
-                    rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column name '%.60s' appears twice (columns %zu and %zu)",
-                                  path, r->lineno, base, d + 2, c + 1);
-                else
-                    rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column names '%.60s' (column %zu) and '%.60s' (column "
-                                  "%zu) are the same name (case, '_', '-' and blanks do not count)", path,
-                                  r->lineno, pr->names[d], d + 2, base, c + 1);
-                goto fail;
-            }
+        size_t d = name_set_add(&seen, pr->names, c - 1);
+        if (d != c - 1) {
+            if (strcmp(pr->names[d], base) == 0)
+                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column name '%.60s' appears twice (columns %zu and %zu)",
+                              path, r->lineno, base, d + 2, c + 1);
+            else
+                rc = sky_fail(err, SKY_EPARSE, "%s:%zu: column names '%.60s' (column %zu) and '%.60s' (column "
+                              "%zu) are the same name (case, '_', '-' and blanks do not count)", path,
+                              r->lineno, pr->names[d], d + 2, base, c + 1);
+            goto fail;
+        }
         /* lengths in m; in series mode, any other unit is kept as it is */
         int convert = u.kind == UNIT_LENGTH;
         pr->mul[c] = convert ? u.mul : 1.0;
@@ -421,11 +497,14 @@ static int open_reader(const char *path, const sky_profile_options *opt, sky_pro
         !pr->Lk || !pr->hasL || !pr->pend || !pr->mean || !pr->m2)
         goto nomem;
     pr->dx_nom = NAN;
+    pr->body_at = r->offset;
+    name_set_free(&seen);
     *out = pr;
     return SKY_OK;
 nomem:
     rc = sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory", path, pr->r.lineno);
 fail:
+    name_set_free(&seen);
     sky_profile_close(pr);
     return rc;
 }
@@ -473,8 +552,6 @@ static int read_raw(sky_profile_reader *pr, sky_error *err)
     if (len == -2) return sky_csv_read_error(r, err);
     if (len == -1) return 1;
     size_t line = r->lineno;
-    if (strlen(r->line) != (size_t)len)
-        return sky_fail(err, SKY_EPARSE, "%s:%zu: line contains a NUL byte", path, line);
     size_t nf = sky_csv_split_at(r->line, pr->sep, pr->fields, pr->width);
     if (nf != pr->width) {
         /* too few fields: would another separator give the header's count?  (split_sep cut the line at
@@ -1007,7 +1084,8 @@ int sky_profile_next(sky_profile_reader *pr, double *const *cols, size_t max, si
         }
         if (ev == EV_ROW) {
             if (k == max) { pr->held = 1; break; }
-            for (size_t c = 0; c < pr->nc; c++) cols[c][k] = pr->orow[c];
+            for (size_t c = 0; c < pr->nc; c++)
+                if (cols[c]) cols[c][k] = pr->orow[c];   /* NULL: a column not asked for */
             k++;
             continue;   /* also at k == max: a piece that ends here is reported with these rows */
         }
@@ -1048,7 +1126,8 @@ int sky_profile_read_opts(const char *path, const sky_profile_options *opt, sky_
         if (!(p->names[c] = sky_strdup(pr->names[c]))) goto nomem;
     for (;;) {
         if (n == cap) {   /* grow: a new block with every column copied over */
-            size_t ncap = cap ? 2 * cap : 1024;
+            /* the first block: 1024 rows, fewer for a wide file (at most LOOK_DOUBLES numbers) */
+            size_t ncap = cap ? 2 * cap : nc < LOOK_DOUBLES / 1024 ? 1024 : LOOK_DOUBLES / nc < 16 ? 16 : LOOK_DOUBLES / nc;
             if (ncap > SIZE_MAX / sizeof(double) / nc) goto nomem;
             double *grown = sky_malloc(ncap * nc * sizeof *grown);
             if (!grown) goto nomem;

@@ -3,6 +3,8 @@
 #include "testutil.h"
 #include "../src/internal.h"   /* sky_fault_arm: the allocation-failure hook */
 #include "skytrain/profile.h"
+#include <fcntl.h>
+#include <time.h>
 
 static sky_profile *read_ok(const char *text)
 {
@@ -627,8 +629,9 @@ static void malformed(void **state)
     assert_int_equal(write(fd, nul, sizeof nul - 1), (ssize_t)(sizeof nul - 1));
     close(fd);
     assert_int_equal(sky_profile_read(path, &p, &e), SKY_EPARSE);
-    char want[64];
-    snprintf(want, sizeof want, "%s:3: line contains a NUL byte", path);
+    char want[160];
+    snprintf(want, sizeof want, "%s:3: line contains a NUL byte (byte 4 of the line): a binary file, not CSV text",
+             path);
     assert_string_equal(e.msg, want);
     unlink(path);
 
@@ -675,6 +678,207 @@ static void malformed(void **state)
     expect_error("x_m,a_mm\n0,1\n1,1\n2,1\n3,1,2\n4,q\n", SKY_EPARSE, 5, "row has 3 fields");
 }
 
+/* ---- cost before the first byte (issue 11) ------------------------------ */
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* A header of n signal columns c0_mm..c(n-1)_mm, then `last` as column n + 2
+ * (if not NULL), then three rows of ones: in a temporary file. */
+static char *wide_file(size_t n, const char *last)
+{
+    char path[] = "/tmp/skytrain-test-wideXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs("x_m", f);
+    for (size_t c = 0; c < n; c++) fprintf(f, ",c%zu_mm", c);
+    if (last) fprintf(f, ",%s", last);
+    fputc('\n', f);
+    for (int r = 0; r < 3; r++) {
+        fprintf(f, "%d", r);
+        for (size_t c = 0; c < n + (last != NULL); c++) fputs(",1", f);
+        fputc('\n', f);
+    }
+    assert_int_equal(fclose(f), 0);
+    return strdup(path);
+}
+
+/* The header check is linear: 10^5 columns open in well under 2 s (it
+ * compared every pair: 10.6 s), and a clash is still found with the
+ * columns it names, at the end of the header too. */
+static void wide_header_linear(void **state)
+{
+    (void)state;
+    sky_error e;
+    char *path = wide_file(100000, NULL);
+    double t0 = now_s();
+    sky_profile *p = NULL;
+    assert_int_equal(sky_profile_read(path, &p, &e), SKY_OK);
+    double t = now_s() - t0;
+    print_message("  10^5 columns read whole in %.3f s\n", t);
+    assert_true(t < 2.0);   /* measured 0.1 s here: 20x for a shared machine */
+    assert_int_equal(p->ncols, 100000);
+    assert_int_equal(p->n, 3);
+    assert_int_equal(sky_profile_column(p, "C99999"), 99999);
+    sky_profile_destroy(p);
+    unlink(path);
+    free(path);
+    /* clashes: the same name, and the same name by name_eq's rules, each named with both columns */
+    const char *clash[][2] = {{"c7_mm", "column name 'c7' appears twice (columns 9 and 100002)"},
+                              {"C_70-0 [mm]", "column names 'c700' (column 702) and 'C_70-0' (column 100002) are the "
+                                              "same name (case, '_', '-' and blanks do not count)"}};
+    for (int i = 0; i < 2; i++) {
+        path = wide_file(100000, clash[i][0]);
+        p = (sky_profile *)&p;
+        assert_int_equal(sky_profile_read(path, &p, &e), SKY_EPARSE);
+        assert_null(p);
+        char want[400];
+        snprintf(want, sizeof want, "%s:1: %s", path, clash[i][1]);
+        assert_string_equal(e.msg, want);
+        unlink(path);
+        free(path);
+    }
+}
+
+/* Write `head`, then n bytes of c, then `tail` into a temporary file. */
+static char *fill_file(const char *head, int c, size_t n, const char *tail)
+{
+    char path[] = "/tmp/skytrain-test-fillXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs(head, f);
+    char chunk[65536];
+    memset(chunk, c, sizeof chunk);
+    for (size_t k = 0; k < n; k += sizeof chunk) fwrite(chunk, 1, n - k < sizeof chunk ? n - k : sizeof chunk, f);
+    fputs(tail, f);
+    assert_int_equal(fclose(f), 0);
+    return strdup(path);
+}
+
+static void expect_file_error(const char *path, const char *what)
+{
+    sky_error e;
+    sky_profile *p = (sky_profile *)&p;
+    assert_int_equal(sky_profile_read(path, &p, &e), SKY_EPARSE);
+    assert_null(p);
+    char want[400];
+    snprintf(want, sizeof want, "%s:%s", path, what);
+    assert_string_equal(e.msg, want);
+}
+
+/* Lines of at most SKY_CSV_LINE_MAX bytes (16 MiB) are read, a longer one is
+ * refused at its line, a CR-only file is told as such, and a NUL byte
+ * anywhere (a comment too, which used to pass as blank) is refused. */
+static void line_limits(void **state)
+{
+    (void)state;
+    const size_t max = SKY_CSV_LINE_MAX;
+    assert_int_equal(max, 16777216);   /* the documented limit */
+    /* a comment of exactly the limit (the '#' and max − 1 more bytes) is fine */
+    char *path = fill_file("x_m,a_mm\n0,1\n#", 'c', max - 1, "\n1,2\n2,3\n");
+    sky_error e;
+    sky_profile *p = NULL;
+    assert_int_equal(sky_profile_read(path, &p, &e), SKY_OK);
+    assert_int_equal(p->n, 3);
+    sky_profile_destroy(p);
+    unlink(path);
+    free(path);
+    /* one byte more is refused, at its line */
+    path = fill_file("x_m,a_mm\n0,1\n#", 'c', max, "\n1,2\n2,3\n");
+    expect_file_error(path, "3: line longer than 16777216 bytes (the limit of a CSV line; a file without line ends?)");
+    unlink(path);
+    free(path);
+    /* so is a file without line ends, after the limit and not its size */
+    path = fill_file("", 'x', max + 4096, "");
+    expect_file_error(path, "1: line longer than 16777216 bytes (the limit of a CSV line; a file without line ends?)");
+    unlink(path);
+    free(path);
+    /* a long CR-only file says so */
+    path = fill_file("x_m,a_mm\r0,1\r1,2\r", '\r', max, "");
+    expect_file_error(path, "1: line longer than 16777216 bytes: it holds CR characters, so CR-only line ends (old "
+                            "Mac format)? save the file with LF or CRLF line ends");
+    unlink(path);
+    free(path);
+    /* NUL bytes: in a comment, before the header, and a file of nothing else */
+    char nul[] = "/tmp/skytrain-test-nul2XXXXXX";
+    int fd = mkstemp(nul);
+    assert_true(fd >= 0);
+    static const char text[] = "x_m,a_mm\n0,1\n# a\0b\n1,2\n2,3\n";
+    assert_int_equal(write(fd, text, sizeof text - 1), (ssize_t)(sizeof text - 1));
+    close(fd);
+    expect_file_error(nul, "3: line contains a NUL byte (byte 4 of the line): a binary file, not CSV text");
+    /* 1 GB of NUL bytes (a sparse file): refused at the first buffer, in no time */
+    fd = open(nul, O_WRONLY | O_TRUNC);
+    assert_true(fd >= 0);
+    assert_int_equal(ftruncate(fd, (off_t)1 << 30), 0);
+    close(fd);
+    double t0 = now_s();
+    expect_file_error(nul, "1: line contains a NUL byte (byte 1 of the line): a binary file, not CSV text");
+    double t = now_s() - t0;
+    print_message("  1 GB of NUL bytes refused in %.4f s\n", t);
+    assert_true(t < 1.0);   /* measured 0.0001 s; reading the gigabyte took 6 s */
+    unlink(nul);
+}
+
+/* The size bound: a row takes at least width + 1 bytes, a piece gives at
+ * most (rows − 1)(max_gap + 1) + 1 samples; a pipe has none. */
+static void size_bound(void **state)
+{
+    (void)state;
+    sky_error e;
+    /* header "x_m,a_mm,b_mm\n" (14 bytes), then 32 bytes: width 3, rows <= (32 + 1)/4 = 8 */
+    char *path = tu_write_temp("x_m,a_mm,b_mm\n0,1,2\n1,2,3\n2,3,4\n3,4,5\n4.5,5,6\n", ".csv");
+    sky_profile_reader *r;
+    assert_int_equal(sky_profile_open(path, &r, &e), SKY_OK);
+    size_t bytes, rows, samples;
+    assert_int_equal(sky_profile_reader_bound(r, &bytes, &rows, &samples), 1);
+    assert_int_equal(bytes, 32);
+    assert_int_equal(rows, 8);
+    assert_int_equal(samples, (rows - 1) * (SKY_PROFILE_MAX_GAP + 1) + 1);
+    sky_profile_close(r);
+    unlink(path);
+    free(path);
+    /* the bound is reached: rows of the fewest bytes ("k,", the signal missing), the gaps the most */
+    char text[4096], *q = text;
+    q += sprintf(q, "x_m,a_mm\n0,0\n");
+    for (int k = 1; k <= 8; k++) q += sprintf(q, "%d,\n", k);   /* 8 missing values: a short gap */
+    q += sprintf(q, "9,0");                                   /* the last row without its LF */
+    path = tu_write_temp(text, ".csv");
+    assert_int_equal(sky_profile_open(path, &r, &e), SKY_OK);
+    assert_int_equal(sky_profile_reader_bound(r, NULL, &rows, &samples), 1);
+    double a[64];
+    double *cols[1] = {a};
+    size_t got, n = 0;
+    do {
+        assert_int_equal(sky_profile_next(r, cols, 64, &got, &e), SKY_OK);
+        n += got;
+    } while (got);
+    assert_int_equal(n, 10);
+    assert_int_equal(rows, 10);   /* (3·10 − 1 + 1)/3 */
+    assert_true(samples >= n);
+    sky_profile_close(r);
+    unlink(path);
+    free(path);
+    /* a pipe: no bound */
+    int fd[2];
+    assert_int_equal(pipe(fd), 0);
+    assert_true(write(fd[1], "x_m,a_mm\n0,1\n1,2\n", 17) == 17);
+    close(fd[1]);
+    char dev[64];
+    snprintf(dev, sizeof dev, "/dev/fd/%d", fd[0]);
+    assert_int_equal(sky_profile_open(dev, &r, &e), SKY_OK);
+    assert_int_equal(sky_profile_reader_bound(r, &bytes, &rows, &samples), 0);
+    assert_true(bytes == SIZE_MAX && rows == SIZE_MAX && samples == SIZE_MAX);
+    sky_profile_close(r);
+    close(fd[0]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -693,6 +897,9 @@ int main(void)
         cmocka_unit_test(refusals_decided_by_their_line),
         cmocka_unit_test(allocation_failures),
         cmocka_unit_test(malformed),
+        cmocka_unit_test(wide_header_linear),
+        cmocka_unit_test(line_limits),
+        cmocka_unit_test(size_bound),
     };
     return cmocka_run_group_tests_name("profile", tests, NULL, NULL);
 }

@@ -76,7 +76,13 @@ int sky_profile_read_opts(const char *path, const sky_profile_options *opt, sky_
  * cols[c][0..*got), with every check sky_profile_read makes as it goes.
  * *got = 0 means the end, where fewer than two rows in all is an error
  * ("header only: no data rows", "only one data row").  After an error the
- * reader only reports the end.  The same messages as sky_profile_read. */
+ * reader only reports the end.  The same messages as sky_profile_read.
+ * A NULL cols[c] skips column c (it is read and checked all the same), so
+ * a caller that needs few columns of a wide file holds blocks of those only.
+ * Lines hold at most 16 MiB (16777216 bytes) and no NUL byte, each refused
+ * at its line as soon as it is read ("line longer than 16777216 bytes",
+ * "line contains a NUL byte (byte B of the line): a binary file, not CSV
+ * text"), so a binary file or one without line ends costs at most that. */
 typedef struct sky_profile_reader sky_profile_reader;
 int sky_profile_open(const char *path, sky_profile_reader **out, sky_error *err);
 
@@ -109,6 +115,16 @@ int sky_profile_next(sky_profile_reader *r, double *const *cols, size_t max, siz
 /* So far: first distance x0 [m], step dx = (x_last − x0)/(n − 1) [m] (0
  * before two rows) and rows n; any pointer may be NULL. */
 void sky_profile_reader_step(const sky_profile_reader *r, double *x0, double *dx, size_t *n);
+/* Before any row is read: an upper bound of what the rest of the file can
+ * deliver, from its size at open, for checks that should not wait for the
+ * rows (a Welch segment longer than the file).  A row takes at least width + 1
+ * bytes (an x of one character, every signal field empty, the separators and
+ * its LF; the last row may lack the LF), and a piece gives at most
+ * (rows − 1)(max_gap + 1) + 1 samples per column (the filled gaps between
+ * rows).  Returns 1 with the bytes after the header, that bound on the rows
+ * and on the samples per column; 0, with all three SIZE_MAX, when the input
+ * is not a regular file (a pipe: no bound).  Any pointer may be NULL. */
+int sky_profile_reader_bound(const sky_profile_reader *r, size_t *bytes, size_t *rows, size_t *samples);
 /* Open with options (NULL: the defaults of sky_profile_open). */
 int sky_profile_open_opts(const char *path, const sky_profile_options *opt, sky_profile_reader **out,
                           sky_error *err);
