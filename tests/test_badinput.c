@@ -663,6 +663,9 @@ static const bcase cases[] = {
      "skytrain: rms: --spectrum given twice ('ore-low-crosslevel' and 'iso8608-a'): give it once", 0, 0, 0},
     {"output-given-twice", NULL, NULL, NULL, "params -o @OUTFILE@ --output @OUT@/other.txt", 2,
      "skytrain: params: -o/--output given twice ('@OUTFILE@' and '@OUT@/other.txt'): give it once", 0, 0, 0},
+    {"tfestimate-o-given-twice", NULL, NULL, NULL,   /* its --output is the response column, not -o */
+     "tfestimate @OUT@/pair.csv --input a --output b -o @OUTFILE@ -o @OUT@/other.csv", 2,
+     "skytrain: tfestimate: -o given twice ('@OUTFILE@' and '@OUT@/other.csv'): give it once", 0, 0, 0},
     {"parameter-given-twice", NULL, NULL, NULL, "params --b 0.5 --b=0.6 -o @OUTFILE@", 2,
      "skytrain: params: --b given twice ('0.5' and '0.6'): give it once", 0, 0, 0},
     {"map-vary-and-parameter", NULL, NULL, NULL,

@@ -296,7 +296,7 @@ static int may_repeat(const cli *c, const char *name)
 static int check_repeats(const cli *c, int argc, char **argv)
 {
     enum { MAXOPT = 64 };
-    const char *first[MAXOPT] = {0};
+    const char *first[MAXOPT + 1] = {0};
     int save = optind, rc = 0;
     size_t nopt = 0;
     while (nopt < MAXOPT && c->opts[nopt].name) nopt++;
@@ -305,12 +305,13 @@ static int check_repeats(const cli *c, int argc, char **argv)
         if (c->opts[i].val == 'o') out_idx = i;
     optind = 0;   /* glibc: start over */
     for (int opt, li; rc == 0 && (li = -1, opt = getopt_long(argc, argv, ":ho:", c->opts, &li)) != -1;) {
-        if (opt == 'o' && li < 0) li = (int)out_idx;
-        if (li < 0 || (size_t)li >= nopt || c->opts[li].has_arg == no_argument) continue;
-        const char *name = c->opts[li].name;
+        if (opt == 'o' && li < 0) li = (int)out_idx;   /* nopt: the table has -o's long name for another option */
+        if (li < 0 || (size_t)li > nopt || (li < (int)nopt && c->opts[li].has_arg == no_argument)) continue;
+        const char *name = li < (int)nopt ? c->opts[li].name : "o";
+        char shown[80];
+        snprintf(shown, sizeof shown, "%s%s", opt != 'o' ? "--" : li < (int)nopt ? "-o/--" : "-", name);
         if (first[li] && !may_repeat(c, name))
-            rc = cli_error(c, EXIT_USAGE, "%s%s given twice ('%s' and '%s'): give it once",
-                           opt == 'o' ? "-o/--" : "--", name, first[li], optarg);
+            rc = cli_error(c, EXIT_USAGE, "%s given twice ('%s' and '%s'): give it once", shown, first[li], optarg);
         if (!first[li]) first[li] = optarg;
         const char *swept = NULL;
         int param = -1;
