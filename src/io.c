@@ -61,10 +61,7 @@ void sky_atomic_remove_all(void)
     atomic_store(&emptied, 1);
     for (long k = 0; atomic_load(&creating) > 0 && k < 200000000L; k++) { /* a few instructions each */ }
     for (int i = 0; i < REG_SLOTS; i++)
-        if (atomic_load(&reg_state[i]) == SLOT_LIVE) {
-            unlink(reg_name[i]);
-            atomic_store(&reg_state[i], SLOT_FREE);
-        }
+        if (atomic_load(&reg_state[i]) == SLOT_LIVE) unlink(reg_name[i]);   /* the slot stays its file's */
 }
 
 /* The temporary name: ".NAME.XXXXXX" beside the target, NAME cut so that the

@@ -723,6 +723,53 @@ static void derive_extremes(void **state)
     tu_run_fails("params --gravity 1e-320 --mass 1e-10", 2, "g is too small");
 }
 
+/* The library's side of "nothing left behind" (issue 11), in a child process
+ * (sky_atomic_remove_all is for a program about to end: after it, the
+ * process's later outputs cannot be committed).  Two outputs under way, one of
+ * them with a 255-byte name (its temporary name must fit NAME_MAX too):
+ * sky_atomic_remove_all leaves the directory empty; the objects can still be
+ * aborted, and a commit fails rather than putting an output in place. */
+static int remove_all_child(const char *dir)
+{
+    char a[600], b[600];
+    snprintf(a, sizeof a, "%s/a.csv", dir);
+    int n = snprintf(b, sizeof b, "%s/", dir);
+    memset(b + n, 'n', 255);
+    b[n + 255] = '\0';
+    sky_atomic_file *fa, *fb;
+    if (sky_atomic_open(a, &fa, NULL) || sky_atomic_open(b, &fb, NULL)) return 10;
+    fputs("a\n", sky_atomic_stream(fa));
+    fputs("b\n", sky_atomic_stream(fb));
+    if (fflush(sky_atomic_stream(fa)) || fflush(sky_atomic_stream(fb))) return 11;
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "test $(ls -A '%s' | wc -l) = 2", dir);
+    if (system(cmd) != 0) return 12;               /* both temporary files are there */
+    sky_atomic_remove_all();
+    snprintf(cmd, sizeof cmd, "test -z \"$(ls -A '%s')\"", dir);
+    if (system(cmd) != 0) return 13;               /* and gone */
+    sky_error e;
+    if (sky_atomic_commit(fb, &e) != SKY_EIO) return 14;
+    sky_atomic_abort(fa);
+    if (system(cmd) != 0) return 15;               /* nothing was put in place */
+    return 0;
+}
+
+static void atomic_remove_all(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/skytrain-edges-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    fflush(NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) _exit(remove_all_child(dir));
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st));
+    if (WEXITSTATUS(st) != 0) fail_msg("remove_all_child failed at step %d", WEXITSTATUS(st));
+    assert_int_equal(rmdir(dir), 0);   /* empty */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -742,6 +789,7 @@ int main(void)
         cmocka_unit_test(spectra_at_zero),
         cmocka_unit_test(rms_band_beyond_double),
         cmocka_unit_test(derive_extremes),
+        cmocka_unit_test(atomic_remove_all),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -47,8 +47,10 @@ int sky_atomic_commit(sky_atomic_file *f, sky_error *err);
 int sky_atomic_close(sky_atomic_file *f, sky_error *err);
 /* Remove every temporary file of an atomic output not yet committed or
  * aborted (the outputs themselves are untouched).  Async-signal-safe: meant
- * for a signal handler that ends the program; the sky_atomic_file objects are
- * not freed and must not be used afterwards. */
+ * for a signal handler that ends the program.  The sky_atomic_file objects
+ * stay valid: sky_atomic_abort frees them, sky_atomic_commit fails (SKY_EIO,
+ * nothing to move into place); a file opened afterwards removes its own
+ * temporary file at once, so that its commit fails too. */
 void sky_atomic_remove_all(void);
 /* Close and remove the temporary file, free f.  NULL is a no-op. */
 void sky_atomic_abort(sky_atomic_file *f);
