@@ -61,6 +61,7 @@ help:
 	@echo "  make sanitize   the test suite under AddressSanitizer + UBSan (build-san/)"
 	@echo "  make valgrind   the cmocka tests under valgrind memcheck"
 	@echo "  make fuzz       each libFuzzer target for FUZZ_SECONDS (60) s (build-fuzz/)"
+	@echo "  make soak       the property test with SOAK_COUNT (20000) random cases, SOAK_SEED (1)"
 	@echo "  make install    PREFIX=$(PREFIX) DESTDIR=... ; make uninstall"
 	@echo "  make clean      remove build/, build-san/ and build-fuzz/"
 
@@ -121,6 +122,16 @@ run-tests: build $(TEST_BIN)
 	 fi; \
 	 echo "tests: $$pass passed, $$fail failed"; \
 	 [ $$fail -eq 0 ]
+
+# The property test (tests/test_property.c) at length: random command lines
+# and profiles; make test runs its default 600 cases.  make soak SOAK_COUNT=N SOAK_SEED=S
+SOAK_COUNT ?= 20000
+SOAK_SEED  ?= 1
+.PHONY: soak
+soak: all
+	@$(MAKE) --no-print-directory build $(B)/tests/test_property
+	SKYTRAIN_BIN=$(abspath $(PROGRAM)) SKYTRAIN_TOP=$(abspath .) PROPERTY_COUNT=$(SOAK_COUNT) \
+	  PROPERTY_SEED=$(SOAK_SEED) $(B)/tests/test_property
 
 # ----------------------------------------------------------------- bench
 $(B)/bench/%: bench/%.c $(STATIC)
