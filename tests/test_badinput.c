@@ -324,6 +324,29 @@ static void check_wide_psd(const char *out)
     free(b);
 }
 
+/* Issue 11, cost before the first byte: a file of NUL bytes, a line past
+ * the 16 MiB limit, 10^5 columns of which one is asked for. */
+static void gen_profile_nul(FILE *f) { put_n(f, '\0', 1 << 20); }
+
+static void gen_profile_overlong(FILE *f)
+{
+    fputs("x_m,left_mm\n0,1\n0.1,", f);
+    put_n(f, '7', (16 << 20) + 1);
+}
+
+static void gen_profile_100k(FILE *f)   /* column c5 holds profile_plain's values */
+{
+    static const char *const c5[6] = {"1", "2", "3", "1", "0", "2"};
+    fputs("x_m", f);
+    for (int j = 0; j < 100000; j++) fprintf(f, ",c%d_mm", j);
+    fputc('\n', f);
+    for (int r = 0; r < 6; r++) {
+        fprintf(f, "%g", 0.1 * r);
+        for (int j = 0; j < 100000; j++) fprintf(f, ",%s", j == 5 ? c5[r] : "9");
+        fputc('\n', f);
+    }
+}
+
 /* ----------------------------------------------------------- the catalogue */
 
 typedef struct bcase {
@@ -673,6 +696,17 @@ static const bcase cases[] = {
      "skytrain: map: --b 0.5 would be ignored: --vary b=0.1:0.5:3 sets b at every point; drop one of them", 0, 0, 0},
     {"rms-speeds-and-speed", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 10:20:10 --speed 30 -o @OUTFILE@", 2,
      "skytrain: rms: --speed 30 would be ignored: --speeds 10:20:10 sets speed at every point; drop one of them", 0, 0, 0},
+    /* issue 11, cost before the first byte: refused at once, not after reading (or allocating) the file's size */
+    {"profile-nul-bytes", ".csv", NULL, gen_profile_nul, PSD, 2,
+     "skytrain: psd: @IN@:1: line contains a NUL byte (byte 1 of the line): a binary file, not CSV text", 0, 0, 0},
+    {"profile-line-over-16MiB", ".csv", NULL, gen_profile_overlong, PSD, 2,
+     "skytrain: psd: @IN@:3: line longer than 16777216 bytes (the limit of a CSV line; a file without line ends?)",
+     0, 0, 0},
+    {"profile-segment-beyond-file", ".csv", "x_m,left_mm\n0,1\n0.1,2\n0.2,3\n", NULL,
+     "psd @IN@ --nperseg 4000000 -o @OUTFILE@", 2,
+     "skytrain: psd: @IN@: 3 samples, fewer than one segment (--nperseg 4000000)", 0, 0, 0},
+    {"profile-100000-columns", ".csv", NULL, gen_profile_100k, "psd @IN@ --column c5 --nperseg 4 -o @OUTFILE@", 0,
+     NULL, "x_m,c5_mm\n0,1\n0.1,2\n0.2,3\n0.3,1\n0.4,0\n0.5,2\n", 0, 0},
 };
 #define NCASES (sizeof cases / sizeof cases[0])
 
@@ -781,6 +815,9 @@ static const char *gen_about(void (*gen)(FILE *))
         {gen_accel_wide, "header t_s,ay,ax,az,ay,ay,... (5002 columns)"},
         {gen_accel_mega, "6 s at 200 Hz, line 101 holds a field of 4 MB of digits"},
         {gen_accel_megacomment, "6 s at 200 Hz with a comment line of 4 MB"},
+        {gen_profile_nul, "1 MiB of NUL bytes"},
+        {gen_profile_overlong, "row 3 holds 16 MiB + 1 digits and no line end"},
+        {gen_profile_100k, "x_m and 100000 signal columns c0_mm..c99999_mm, 6 rows"},
     };
     for (size_t i = 0; i < sizeof a / sizeof a[0]; i++)
         if (a[i].gen == gen) return a[i].about;

@@ -3,6 +3,7 @@
  * the exact steady response of the profile itself. */
 #include "testutil.h"
 #include <fftw3.h>
+#include <sys/resource.h>
 
 #define PI 3.14159265358979323846
 
@@ -533,12 +534,140 @@ static void pieces(void **state)
     free(lr);
 }
 
+/* ---- cost before the first byte (issue 11) ------------------------------ */
+
+/* A file of ncol signal columns c0_mm.. and nrow rows, value (3r + 7c) % 10
+ * mm (and the same columns' values into want[c·nrow + r] in m, for the
+ * columns c < nwant). */
+static char *grid_file(size_t ncol, size_t nrow, double *want, size_t nwant)
+{
+    char tmpl[] = "/tmp/skytrain-measured-wide-XXXXXX.csv";
+    int fd = mkstemps(tmpl, 4);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs("x_m", f);
+    for (size_t c = 0; c < ncol; c++) fprintf(f, ",c%zu_mm", c);
+    fputc('\n', f);
+    for (size_t r = 0; r < nrow; r++) {
+        fprintf(f, "%zu", r);
+        for (size_t c = 0; c < ncol; c++) {
+            int v = (int)((3 * r + 7 * c) % 10);
+            fputc(',', f);
+            fputc('0' + v, f);
+            if (c < nwant) want[c * nrow + r] = v / 1000.0;   /* the reader's mm → m */
+        }
+        fputc('\n', f);
+    }
+    assert_int_equal(fclose(f), 0);
+    return strdup(tmpl);
+}
+
+/* The PSDs sky_measure_run gives for the named columns equal sky_welch's
+ * one-call estimate of the same samples bit for bit (the same segments and
+ * sums, pushed in other blocks). */
+static void expect_columns(const char *path, const char *const *names, const size_t *idx, size_t k,
+                           const double *want, size_t nrow, size_t nperseg)
+{
+    sky_measure_request q = sky_measure_default();
+    q.columns = names;
+    q.ncolumns = k;
+    q.welch.nperseg = nperseg;
+    q.welch.noverlap = nperseg / 2;
+    sky_measure *m;
+    sky_error e;
+    if (sky_measure_run(path, &q, &m, &e)) fail_msg("%s", e.msg);
+    assert_int_equal(sky_measure_nseries(m), k);
+    sky_welch_config cfg = q.welch;
+    cfg.fs = 1.0;   /* dx = 1 m */
+    size_t nf = nperseg / 2 + 1;
+    double *ref = malloc(nf * sizeof *ref);
+    for (size_t i = 0; i < k; i++) {
+        if (sky_welch_estimate(&cfg, want + idx[i] * nrow, nrow, ref, &e)) fail_msg("%s", e.msg);
+        assert_memory_equal(sky_measure_psd(m, i), ref, nf * sizeof *ref);
+    }
+    free(ref);
+    sky_measure_destroy(m);
+}
+
+/* One column of 10^5: the block holds that column only (it was 10^5 × 65536
+ * doubles, 52 GB: "out of memory"); and many columns at once: blocks of
+ * fewer rows (1025 columns: 8184 rows within 64 MB), the same numbers. */
+static void wide_files(void **state)
+{
+    (void)state;
+    size_t nrow = 40;
+    double *want = malloc(100000 * sizeof *want);
+    char *path = grid_file(100000, nrow, want, 1);
+    const char *one[] = {"c0"};
+    size_t i0[] = {0};
+    expect_columns(path, one, i0, 1, want, nrow, 16);
+    unlink(path);
+    free(path);
+    free(want);
+    /* 1025 columns of 8200 rows: two blocks, the second of 16 rows */
+    nrow = 8200;
+    want = malloc(1025 * nrow * sizeof *want);
+    path = grid_file(1025, nrow, want, 1025);
+    sky_measure_request q = sky_measure_default();
+    q.welch.nperseg = 512;
+    q.welch.noverlap = 256;
+    sky_measure *m;
+    sky_error e;
+    if (sky_measure_run(path, &q, &m, &e)) fail_msg("%s", e.msg);
+    assert_int_equal(sky_measure_nseries(m), 1025);
+    sky_welch_config cfg = q.welch;
+    double ref[257];
+    for (size_t c = 0; c < 1025; c += 256) {   /* columns 0, 256, …, 1024 */
+        if (sky_welch_estimate(&cfg, want + c * nrow, nrow, ref, &e)) fail_msg("%s", e.msg);
+        assert_memory_equal(sky_measure_psd(m, c), ref, sizeof ref);
+    }
+    sky_measure_destroy(m);
+    unlink(path);
+    free(path);
+    free(want);
+}
+
+/* A segment longer than the file can hold: no plan is made (it took 1.97 GB
+ * and 7.8 s at nperseg 10^8), the count of samples is reported, and an error
+ * in the rows still comes first. */
+static void segment_beyond_file(void **state)
+{
+    (void)state;
+    char *path = tu_write_temp("x_m,crosslevel_mm\n0,1\n1,2\n2,3\n3,4\n", ".csv");
+    sky_measure_request q = sky_measure_default();
+    q.welch.nperseg = 100000000;
+    q.welch.noverlap = 0;
+    sky_measure *m = (sky_measure *)&m;
+    sky_error e;
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    long before = ru.ru_maxrss;
+    assert_int_equal(sky_measure_run(path, &q, &m, &e), SKY_EINVAL);
+    getrusage(RUSAGE_SELF, &ru);
+    assert_null(m);
+    char want[300];
+    snprintf(want, sizeof want, "%s: 4 samples, fewer than one segment (--nperseg 100000000)", path);
+    assert_string_equal(e.msg, want);
+    print_message("  nperseg 1e8 on 4 rows: peak RSS %ld KiB before, %ld KiB after\n", before, ru.ru_maxrss);
+    /* the window and FFTW arrays of 10^8 points alone are 1.6 GB: the peak would grow by that */
+    assert_true(ru.ru_maxrss < before + 256 * 1024);
+    unlink(path);
+    free(path);
+    path = tu_write_temp("x_m,crosslevel_mm\n0,1\n1,2\n2,-inf\n3,4\n", ".csv");
+    assert_int_equal(sky_measure_run(path, &q, &m, &e), SKY_EPARSE);
+    snprintf(want, sizeof want, "%s:4: column 2 (crosslevel): '-inf' is not finite", path);
+    assert_string_equal(e.msg, want);
+    unlink(path);
+    free(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(bins_against_scipy), cmocka_unit_test(from_arrays), cmocka_unit_test(rules),
         cmocka_unit_test(profile_exact),      cmocka_unit_test(big_table),   cmocka_unit_test(cli_rules),
         cmocka_unit_test(coarse_and_formats), cmocka_unit_test(jittered),    cmocka_unit_test(pieces),
+        cmocka_unit_test(wide_files),         cmocka_unit_test(segment_beyond_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

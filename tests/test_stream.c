@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/types.h>
+#include <time.h>
 
 #if defined(__SANITIZE_ADDRESS__)
 #define UNDER_ASAN 1
@@ -398,6 +399,135 @@ static void test_rms_profile_pipe(void **state)
     assert_true(rss_big < rss_small + 8 * 1024);
 }
 
+/* ---- cost before the first byte (issue 11): the program's time and memory */
+
+/* Run skytrain with argv (argv[0] "skytrain"), stdin from /dev/null, stderr
+ * into *err (caller frees); its exit status (-1: a signal), peak RSS in KiB
+ * and wall time in s. */
+static int run_costs(char *const argv[], long *rss_kb, double *secs, char **err)
+{
+    char errpath[128];
+    snprintf(errpath, sizeof errpath, "%s/costs.err", dir);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int in = open("/dev/null", O_RDONLY), e = open(errpath, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        dup2(in, 0);
+        dup2(e, 2);
+        execv(tu_bin(), argv);
+        _exit(127);
+    }
+    int st;
+    struct rusage ru;
+    assert_int_equal(wait4(pid, &st, 0, &ru), pid);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    *secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    *rss_kb = ru.ru_maxrss;
+    *err = tu_read_file(errpath, NULL);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* psd of one column of a 10^5-column file: the header check was quadratic
+ * (10.6 s) and the block 10^5 × 65536 doubles (52 GB: "out of memory"). */
+static void cli_wide_file(void **state)
+{
+    (void)state;
+    char path[128], out[128];
+    snprintf(path, sizeof path, "%s/wide.csv", dir);
+    snprintf(out, sizeof out, "%s/wide-psd.csv", dir);
+    FILE *f = fopen(path, "w");
+    fputs("x_m", f);
+    for (int c = 0; c < 100000; c++) fprintf(f, ",c%d_mm", c);
+    fputc('\n', f);
+    for (int r = 0; r < 20; r++) {
+        fprintf(f, "%d", r);
+        for (int c = 0; c < 100000; c++) fprintf(f, ",%d", (r * 3 + c) % 10);
+        fputc('\n', f);
+    }
+    fclose(f);
+    char *argv[] = {"skytrain", "psd", path, "--column", "c5", "--nperseg", "8", "-o", out, NULL};
+    long rss;
+    double t;
+    char *err;
+    int rc = run_costs(argv, &rss, &t, &err);
+    print_message("  psd of 1 of 10^5 columns: exit %d, %.2f s, peak RSS %ld KiB\n", rc, t, rss);
+    if (rc != 0) fail_msg("exit %d: %s", rc, err);
+    free(err);
+    char *psd = tu_read_file(out, NULL);
+    assert_non_null(psd);
+    assert_true(strncmp(psd, "n_cpm,c5_psd\n", 13) == 0);
+    free(psd);
+    assert_true(t < 5.0);               /* measured 0.15-0.4 s (a loaded machine); it took 10.6 s */
+    if (UNDER_ASAN) return;
+    assert_true(rss < 256 * 1024);      /* measured 33 MB (the reader's 10^5 names and step window) */
+}
+
+/* A segment longer than the file can hold: refused from the file's size
+ * without the Welch plan (10^8 points took 1.97 GB and 7.8 s); a file of
+ * NUL bytes and a line without an end cost the first buffer and at most the
+ * 16 MiB line limit (they cost their size: 1.5 GB, 2.1 GB). */
+static void cli_costs_before_reading(void **state)
+{
+    (void)state;
+    char path[128], out[128];
+    snprintf(path, sizeof path, "%s/short.csv", dir);
+    snprintf(out, sizeof out, "%s/short-psd.csv", dir);
+    FILE *f = fopen(path, "w");
+    fputs("x_m,left_mm,right [mm]\n", f);
+    for (long i = 0; i < 40000; i++) row(f, i);
+    fclose(f);
+    char *argv[] = {"skytrain", "psd", path, "--nperseg", "4000000", "-o", out, NULL};
+    long rss;
+    double t;
+    char *err, want[300];
+    int rc = run_costs(argv, &rss, &t, &err);
+    print_message("  psd --nperseg 4e6 on 40000 rows: exit %d, %.2f s, peak RSS %ld KiB\n", rc, t, rss);
+    snprintf(want, sizeof want, "skytrain: psd: %s: 40000 samples, fewer than one segment (--nperseg 4000000)\n",
+             path);
+    assert_int_equal(rc, 2);
+    assert_string_equal(err, want);
+    free(err);
+    assert_int_equal(access(out, F_OK), -1);
+    assert_true(t < 2.0);               /* measured 0.05 s */
+    if (!UNDER_ASAN) assert_true(rss < 64 * 1024);   /* measured 8 MB; the plan alone is 100 MB */
+    /* 2 GB of NUL bytes (sparse) */
+    snprintf(path, sizeof path, "%s/nul.csv", dir);
+    int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    assert_int_equal(ftruncate(fd, (off_t)2 << 30), 0);
+    close(fd);
+    char *argv2[] = {"skytrain", "psd", path, "-o", out, NULL};
+    rc = run_costs(argv2, &rss, &t, &err);
+    print_message("  psd of 2 GB of NUL bytes: exit %d, %.3f s, peak RSS %ld KiB\n", rc, t, rss);
+    snprintf(want, sizeof want, "skytrain: psd: %s:1: line contains a NUL byte (byte 1 of the line): a binary file, "
+             "not CSV text\n", path);
+    assert_int_equal(rc, 2);
+    assert_string_equal(err, want);
+    free(err);
+    assert_true(t < 2.0);               /* measured 0.01 s */
+    if (!UNDER_ASAN) assert_true(rss < 64 * 1024);   /* measured 7 MB */
+    unlink(path);
+    /* a 100 MB line without a line end, after a header */
+    snprintf(path, sizeof path, "%s/longline.csv", dir);
+    f = fopen(path, "w");
+    fputs("x_m,left_mm\n0,1\n", f);
+    static char chunk[1 << 20];
+    memset(chunk, '7', sizeof chunk);
+    for (int k = 0; k < 100; k++) fwrite(chunk, 1, sizeof chunk, f);
+    fclose(f);
+    rc = run_costs(argv2 /* path is the same buffer */, &rss, &t, &err);
+    print_message("  psd of a 100 MB line: exit %d, %.3f s, peak RSS %ld KiB\n", rc, t, rss);
+    snprintf(want, sizeof want, "skytrain: psd: %s:3: line longer than 16777216 bytes (the limit of a CSV line; a "
+             "file without line ends?)\n", path);
+    assert_int_equal(rc, 2);
+    assert_string_equal(err, want);
+    free(err);
+    assert_true(t < 2.0);               /* measured 0.02 s */
+    if (!UNDER_ASAN) assert_true(rss < 64 * 1024);   /* the 16 MiB limit and the program: measured 24 MB */
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -408,6 +538,8 @@ int main(void)
         cmocka_unit_test(test_set_fs),
         cmocka_unit_test(test_psd_pipe),
         cmocka_unit_test(test_rms_profile_pipe),
+        cmocka_unit_test(cli_wide_file),
+        cmocka_unit_test(cli_costs_before_reading),
     };
     return cmocka_run_group_tests_name("stream", tests, setup, teardown);
 }

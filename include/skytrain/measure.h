@@ -14,6 +14,16 @@
  *     (one PSD; what the cabin model's bogie roll needs);
  *   - a pair x, y (the cross-spectrum, for csd and tfestimate).
  * The numbers are those of sky_welch on the same samples.
+ *
+ * Costs before the first result: the header (linear in its columns); the
+ * blocks of rows hold only the columns the series use, at most 64 MB
+ * (65536 rows, fewer for many columns); the Welch plan and estimators
+ * (memory about nperseg per series) are made only after the first block is
+ * read, and not at all when the record cannot fill one segment: a regular
+ * file whose size cannot hold nperseg samples (sky_profile_reader_bound) is
+ * read on without them, for the errors in its rows, and then refused; so is
+ * a record whose first block is all of it.  Through a pipe a longer record
+ * makes them after its first block.
  */
 #ifndef SKYTRAIN_MEASURE_H
 #define SKYTRAIN_MEASURE_H
@@ -54,8 +64,10 @@ typedef struct sky_measure sky_measure;
 /* Run the pipeline on path ("-" or /dev/stdin for standard input).  Errors:
  * the reader's (SKY_EIO, SKY_EPARSE "FILE:LINE: what"), SKY_EPARSE "FILE:LINE:
  * no column 'NAME' (columns: …)" naming the header line, SKY_EINVAL for
- * fewer samples than one segment ("FILE: N samples in its longest piece,
- * fewer than one segment of nperseg") or a bad request, SKY_ENOMEM. */
+ * fewer samples than one segment ("FILE: N samples, fewer than one segment
+ * (--nperseg P)") or a bad request (the Welch settings are checked when the
+ * plan is made, after the first block), SKY_ENOMEM ("FILE: out of memory
+ * for a block of R rows of C columns (M MB)" for the block). */
 int sky_measure_run(const char *path, const sky_measure_request *req, sky_measure **out, sky_error *err);
 void sky_measure_destroy(sky_measure *m);   /* NULL is a no-op */
 
