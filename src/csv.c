@@ -1,7 +1,8 @@
 /* The line machinery of the CSV readers (declared in internal.h): reading
- * lines of any length, skipping blank and comment lines, splitting at commas
- * and strict numbers, with the "PATH:LINE: what" messages they share. */
-#define _POSIX_C_SOURCE 200809L   /* getline */
+ * lines (up to 16 MiB, no NUL byte), skipping blank and comment lines,
+ * splitting at commas and strict numbers, with the "PATH:LINE: what"
+ * messages they share. */
+#define _POSIX_C_SOURCE 200809L   /* fileno, read */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>

@@ -1,8 +1,8 @@
 /* Track profiles as CSV (include/skytrain/profile.h; the format with every
  * rule and example: docs/profiles.md).
  *
- * Line by line (any length; LF or CRLF endings; an optional UTF-8 byte-order
- * mark): blank lines and '#' comments are skipped anywhere; the first other
+ * Line by line (up to 16 MiB, no NUL byte; LF or CRLF endings; an optional
+ * UTF-8 byte-order mark): blank lines and '#' comments are skipped anywhere; the first other
  * line is the header, whose separator (';', else ',', else a tab) every row
  * must use; names carry their unit ("x [km]", "left_mm"), lengths are
  * converted to m (series mode: a time axis in s, other units kept); rows
