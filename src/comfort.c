@@ -58,7 +58,8 @@ int sky_percentile(const double *v, size_t n, double p, double *out, sky_error *
 
 double sky_comfort_nmv(double ax95, double ay95, double az95)
 {
-    return 6.0 * sqrt(ax95 * ax95 + ay95 * ay95 + az95 * az95);
+    double v = 6.0 * sqrt(ax95 * ax95 + ay95 * ay95 + az95 * az95);
+    return isfinite(v) || !isfinite(ax95 + ay95 + az95) ? v : 6.0 * hypot(hypot(ax95, ay95), az95);   /* squares overflowed */
 }
 
 /* ---------------------------------------------------------- one axis */
@@ -76,13 +77,45 @@ static void ksum_add(ksum *k, double x)
 }
 static double ksum_value(const ksum *k) { return k->s + k->c; }
 
+/* Σ y² = 4^e (s + c) of samples of any size: the squares of samples up to
+ * DBL_MAX overflow, so once a sample reaches 2^SSQ_BIG the sum is kept in
+ * units of 4^e (e grows, a power of two: exact).  Below that e = 0, and the
+ * sums are the plain ones bit for bit. */
+enum { SSQ_BIG = 480 };
+typedef struct ssq { ksum k; int e; } ssq;
+static void ssq_rescale(ssq *q, int e)   /* to a larger e */
+{
+    q->k.s = ldexp(q->k.s, 2 * (q->e - e));
+    q->k.c = ldexp(q->k.c, 2 * (q->e - e));
+    q->e = e;
+}
+static void ssq_add(ssq *q, double y)
+{
+    double t = ldexp(y, -q->e);
+    if (fabs(t) >= 0x1p480) {
+        int ey;
+        frexp(y, &ey);
+        ssq_rescale(q, ey - SSQ_BIG + 20);   /* |y| / 2^e < 2^460 */
+        t = ldexp(y, -q->e);
+    }
+    ksum_add(&q->k, t * t);
+}
+static void ssq_merge(ssq *into, ssq *from)
+{
+    if (from->e > into->e) ssq_rescale(into, from->e);
+    else if (from->e < into->e) ssq_rescale(from, into->e);
+    ksum_add(&into->k, ksum_value(&from->k));
+}
+/* sqrt(Σ y² / n) */
+static double ssq_rms(const ssq *q, double n) { return ldexp(sqrt(ksum_value(&q->k) / n), q->e); }
+
 struct sky_comfort_axis {
     sky_wfilter *f;
     double fs;
     size_t wlen;           /* samples per window     */
     size_t count;          /* samples pushed         */
-    ksum total;            /* Σ y² over all samples  */
-    ksum win;              /* Σ y² in the open window */
+    ssq total;             /* Σ y² over all samples  */
+    ssq win;               /* Σ y² in the open window */
     size_t wcount;         /* samples in it          */
     double *series;
     size_t nwin, cap;
@@ -138,14 +171,15 @@ int sky_comfort_axis_push(sky_comfort_axis *a, const double *x, size_t n, sky_er
         size_t m = n < CHUNK ? n : CHUNK;
         sky_wfilter_run(a->f, x, a->buf, m);
         for (size_t i = 0; i < m; i++) {
-            double y2 = a->buf[i] * a->buf[i];
-            ksum_add(&a->win, y2);
+            if (!isfinite(a->buf[i]))
+                return sky_fail(err, SKY_ERANGE, "the weighted signal overflows a double at sample %zu (input %g): "
+                                "the accelerations are too large; rescale them", a->count + i, x[i]);
+            ssq_add(&a->win, a->buf[i]);
             if (++a->wcount == a->wlen) {
-                double ws = ksum_value(&a->win);
-                int rc = add_window(a, sqrt(ws / (double)a->wlen), err);
+                int rc = add_window(a, ssq_rms(&a->win, (double)a->wlen), err);
                 if (rc) return rc;
-                ksum_add(&a->total, ws);
-                a->win = (ksum){0, 0};
+                ssq_merge(&a->total, &a->win);
+                a->win = (ssq){{0, 0}, 0};
                 a->wcount = 0;
             }
         }
@@ -161,7 +195,9 @@ size_t sky_comfort_axis_samples(const sky_comfort_axis *a) { return a->count; }
 double sky_comfort_axis_rms(const sky_comfort_axis *a)
 {
     if (!a->count) return NAN;
-    return sqrt((ksum_value(&a->total) + ksum_value(&a->win)) / (double)a->count);
+    int e = a->total.e > a->win.e ? a->total.e : a->win.e;
+    double v = ldexp(ksum_value(&a->total.k), 2 * (a->total.e - e)) + ldexp(ksum_value(&a->win.k), 2 * (a->win.e - e));
+    return ldexp(sqrt(v / (double)a->count), e);
 }
 
 size_t sky_comfort_axis_windows(const sky_comfort_axis *a) { return a->nwin; }
@@ -274,6 +310,7 @@ struct sky_accel_reader {
     char **fields;
     double *vals;         /* one row's values (width; kept from pass 1) */
     size_t rows_read;     /* in pass 2                 */
+    double amax[3];       /* max |sample| per axis (pass 1) */
     sky_accel_info info;
 };
 
@@ -452,6 +489,8 @@ int sky_accel_open(const char *path, double fs, sky_accel_reader **out, sky_erro
         hprev = h;
         n++;
         r->info.last_line = r->csv.lineno;
+        for (int a = 0; a < 3; a++)
+            if (r->col[a] >= 0) r->amax[a] = fmax(r->amax[a], fabs(vals[r->col[a]]));
     }
     if (n < 2) {
         rc = sky_fail(err, SKY_EPARSE, "%s:%zu: %s; need at least 2 rows", path, n ? r->info.last_line : r->csv.header_line,
@@ -540,6 +579,12 @@ int sky_comfort_file(const char *path, double fs, sky_comfort_report **out, sky_
     }
     rep->welch = sky_sperling_welch_config(rate, in->n);
     if ((rc = sky_welch_plan_create(&rep->welch, &plan, err))) goto out;
+    /* Welch (for Wz) sees an axis whose samples reach 2^400 scaled by 2^-k
+     * (a power of two: exact), so that its periodograms stay in range;
+     * Wz = (2 S)^0.15 then takes the factor 4^k back as 2^(0.3 k). */
+    int wk[3] = {0, 0, 0};
+    for (int a = 0; a < 3; a++)
+        if (rd->amax[a] >= 0x1p400) frexp(rd->amax[a], &wk[a]);
     for (int a = 0; a < 3; a++) {
         rep->rms[a] = rep->a95[a] = rep->wz[a] = NAN;
         if (!in->has[a]) continue;
@@ -561,6 +606,8 @@ int sky_comfort_file(const char *path, double fs, sky_comfort_report **out, sky_
         for (int a = 0; a < 3; a++) {
             if (!ax[a]) continue;
             if ((rc = sky_comfort_axis_push(ax[a], buf[a], got, err))) goto out;
+            if (wk[a])
+                for (size_t i = 0; i < got; i++) buf[a][i] = ldexp(buf[a][i], -wk[a]);
             if ((rc = sky_welch_push(we[a], buf[a], got, err))) goto out;
         }
     }
@@ -581,6 +628,7 @@ int sky_comfort_file(const char *path, double fs, sky_comfort_report **out, sky_
         memcpy(rep->series[a], sky_comfort_axis_series(ax[a]), rep->nwin * sizeof *rep->series[a]);
         if ((rc = sky_welch_result(we[a], psd, err))) goto out;
         if ((rc = sky_sperling_wz_psd(fr, psd, nf, a != SKY_AXIS_Z, &rep->wz[a], err))) goto out;
+        if (wk[a]) rep->wz[a] *= ldexp(exp2(0.3 * (wk[a] % 20)), 6 * (wk[a] / 20));   /* 2^(0.3 k), 0.3 k not rounded */
     }
     rep->nmv = in->has[0] && in->has[1] && in->has[2] ? sky_comfort_nmv(rep->a95[0], rep->a95[1], rep->a95[2]) : NAN;
     rep->lateral = in->has[1] ? 6.0 * rep->a95[1] : NAN;

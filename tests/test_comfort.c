@@ -308,6 +308,58 @@ static void file_matches_signal(void **state)
     free(path);
 }
 
+/* Issue 11: accelerations whose squares overflow.  The same record times
+ * 2^600 (printed with 17 digits: exact) must give 2^600 times the RMS, the
+ * a_95 and the series exactly (the filter, the sums of squares and the
+ * percentile are linear, and scaling by a power of two commutes with their
+ * roundings), N_MV likewise to a few ulps (a hypot in place of the overflowing
+ * squares), and Wz = (2 ∫ B² P df)^0.15 times 2^(0.3·600) = 2^180 to 8 ulps
+ * (Welch sees the samples scaled by 2^-k, k the largest one's exponent, and
+ * Wz is multiplied back by 2^(6·(k div 20))·exp2(0.3·(k mod 20)): pow, exp2
+ * and the product each within an ulp, 0.3·(k mod 20) < 6 rounded by half an
+ * ulp of 4, about 3 ulps of the factor).  Before: "percentile: value 0 is
+ * NaN" (y² overflowed to inf, inf − inf in the compensated sum). */
+static void huge_accelerations(void **state)
+{
+    (void)state;
+    size_t n = (size_t)(12 * FS);
+    char *buf[2];
+    for (int v = 0; v < 2; v++) {
+        char *b = malloc(200 + n * 120), *p = b;   /* rows of at most 11 + 3·26 bytes */
+        p += sprintf(p, "t_s,ax,ay,az\n");
+        for (size_t k = 0; k < n; k++) {
+            p += sprintf(p, "%.6f", (double)k / FS);
+            for (int a = 0; a < 3; a++) {
+                double x = OFF[a] + AMP[a] * sin(2 * M_PI * FRQ[a] * (double)k / FS);
+                p += sprintf(p, ",%.17g", v ? ldexp(x, 600) : x);
+            }
+            *p++ = '\n';
+        }
+        *p = '\0';
+        buf[v] = tu_write_temp(b, ".csv");
+        free(b);
+    }
+    sky_comfort_report *r[2];
+    sky_error e;
+    for (int v = 0; v < 2; v++)
+        if (sky_comfort_file(buf[v], 0, &r[v], &e)) fail_msg("%s", e.msg);
+    for (int a = 0; a < 3; a++) {
+        assert_true(r[1]->rms[a] == ldexp(r[0]->rms[a], 600));
+        assert_true(r[1]->a95[a] == ldexp(r[0]->a95[a], 600));
+        for (size_t w = 0; w < r[0]->nwin; w++) assert_true(r[1]->series[a][w] == ldexp(r[0]->series[a][w], 600));
+        assert_true(isfinite(r[1]->wz[a]));
+        assert_close(r[1]->wz[a], ldexp(r[0]->wz[a], 180), 8 * EPS, 0);
+    }
+    assert_true(isfinite(r[1]->nmv));
+    assert_close(r[1]->nmv, ldexp(r[0]->nmv, 600), 4 * EPS, 0);
+    assert_true(r[1]->lateral == ldexp(r[0]->lateral, 600));
+    for (int v = 0; v < 2; v++) {
+        sky_comfort_report_destroy(r[v]);
+        unlink(buf[v]);
+        free(buf[v]);
+    }
+}
+
 /* Only ay: no N_MV (NaN / null), the lateral contribution 6·a_Y95. */
 static void lateral_only(void **state)
 {
@@ -573,6 +625,7 @@ int main(void)
         cmocka_unit_test(reader_skips_unit_columns),
         cmocka_unit_test(reader_chunks),     cmocka_unit_test(weighting_command),
         cmocka_unit_test(comfort_command_usage),
+        cmocka_unit_test(huge_accelerations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
