@@ -770,6 +770,57 @@ static void atomic_remove_all(void **state)
     assert_int_equal(rmdir(dir), 0);   /* empty */
 }
 
+/* Issue 11: "a nearly full /tmp gives wrong RMS with exit 0" — rms --profile
+ * wrote the Welch table to /tmp/skytrain-psd-XXXXXX unchecked and read a
+ * truncated table back.  The bins now go to the spectrum as arrays, and the
+ * only temporary files left are the atomic outputs' own, beside the output.
+ * In a private mount namespace with a read-only 64 KiB /tmp (skipped where
+ * unshare or mount is not permitted), and again with TMPDIR naming a
+ * directory that does not exist, rms --profile and map --profile (profile
+ * on standard input, so /tmp is not needed to read it) exit 0 with the
+ * bytes of a normal run. */
+static void no_temporary_files(void **state)
+{
+    (void)state;
+    if (system("unshare -m sh -c 'mount -t tmpfs -o ro,size=64k tmpfs /tmp && ! touch /tmp/x' >/dev/null 2>&1") != 0)
+        skip();
+    if (strncmp(tu_bin(), "/tmp/", 5) == 0) skip();   /* the program itself would be hidden */
+    char args[1024];
+    char *path = tu_write_temp("", ".csv");
+    snprintf(args, sizeof args, "track --spectrum ore-low-crosslevel --length 3000 --dx 0.25 --seed 3 -o %s", path);
+    free(tu_run_ok(args));
+    static const char *const cmd[] = {"rms --profile - --speeds 20:80:30 --nperseg 4096",
+                                      "map --profile - --speeds 20:80:30 --nperseg 4096 --threads 1"};
+    for (int i = 0; i < 2; i++) {
+        char *ref, *out, *err;
+        snprintf(args, sizeof args, "%s < %s", cmd[i], path);
+        assert_int_equal(tu_run(args, &ref, &err), 0);
+        free(err);
+        assert_non_null(strstr(ref, "\n20,"));
+        char sh[2048];
+        snprintf(sh, sizeof sh, "unshare -m sh -c 'mount -t tmpfs -o ro,size=64k tmpfs /tmp && exec %s %s' < %s",
+                 tu_bin(), cmd[i], path);
+        FILE *p = popen(sh, "r");
+        assert_non_null(p);
+        out = calloc(1, 1 << 16);
+        size_t n = fread(out, 1, (1 << 16) - 1, p);
+        out[n] = '\0';
+        assert_int_equal(pclose(p), 0);
+        assert_string_equal(out, ref);
+        free(out);
+        snprintf(args, sizeof args, "%s < %s", cmd[i], path);
+        setenv("TMPDIR", "/nonexistent-skytrain-tmpdir", 1);
+        assert_int_equal(tu_run(args, &out, &err), 0);
+        unsetenv("TMPDIR");
+        assert_string_equal(out, ref);
+        free(out);
+        free(err);
+        free(ref);
+    }
+    unlink(path);
+    free(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -790,6 +841,7 @@ int main(void)
         cmocka_unit_test(rms_band_beyond_double),
         cmocka_unit_test(derive_extremes),
         cmocka_unit_test(atomic_remove_all),
+        cmocka_unit_test(no_temporary_files),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
