@@ -198,19 +198,16 @@ static int integrate(const integrand *f, const double *brk, size_t nbrk, double 
     int rc = SKY_OK;
     for (size_t it = 1;; it++) {
         if (it % 4096 == 0) sums(P, np, tv, te);   /* no drift of the running sums */
-        double all = 0;
-        int done = 1;
+        int done = 1, finite = 1;   /* each output on its own: their sum may overflow when none does */
         for (int q = 0; q < NOUT; q++) {
             if (!(te[q] <= rtol * fabs(tv[q])) && tv[q] != 0) done = 0;
-            all += tv[q];
+            finite &= isfinite(tv[q]) != 0;
         }
-        if (!isfinite(all)) {   /* no inf is meant here (an undamped resonance never gets this far) */
+        if (!finite) {   /* no inf is meant here (an undamped resonance never gets this far) */
             size_t at = 0;
-            for (size_t i = 0; i < np; i++) {
-                double v = 0;
-                for (int q = 0; q < NOUT; q++) v += P[i].val[q];
-                if (!isfinite(v)) { at = i; break; }
-            }
+            for (size_t i = 0, hit = 0; i < np && !hit; i++)
+                for (int q = 0; q < NOUT && !hit; q++)
+                    if (!isfinite(P[i].val[q])) { at = i; hit = 1; }
             rc = sky_fail(err, SKY_EDOMAIN,
                           "the RMS integrand is not finite between n = %g and %g cycles/m (wavelengths %g to %g m): "
                           "the response or the spectrum leaves the range of a double there; narrow the band",
