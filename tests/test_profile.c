@@ -708,7 +708,7 @@ static char *wide_file(size_t n, const char *last)
     return strdup(path);
 }
 
-/* The header check is linear: 10^5 columns open in well under 2 s (it
+/* The header check is linear: 10^5 columns read in under 5 s (0.4 s here; it
  * compared every pair: 10.6 s), and a clash is still found with the
  * columns it names, at the end of the header too. */
 static void wide_header_linear(void **state)
@@ -721,7 +721,8 @@ static void wide_header_linear(void **state)
     assert_int_equal(sky_profile_read(path, &p, &e), SKY_OK);
     double t = now_s() - t0;
     print_message("  10^5 columns read whole in %.3f s\n", t);
-    assert_true(t < 2.0);   /* measured 0.1 s here: 20x for a shared machine */
+    if (!getenv("SKYTRAIN_UNDER_VALGRIND"))   /* memcheck runs some 50 times slower */
+        assert_true(t < 5.0);   /* measured 0.1-0.4 s here (over 10x for a shared machine); it took 10.6 s */
     assert_int_equal(p->ncols, 100000);
     assert_int_equal(p->n, 3);
     assert_int_equal(sky_profile_column(p, "C99999"), 99999);
@@ -822,7 +823,7 @@ static void line_limits(void **state)
     expect_file_error(nul, "1: line contains a NUL byte (byte 1 of the line): a binary file, not CSV text");
     double t = now_s() - t0;
     print_message("  1 GB of NUL bytes refused in %.4f s\n", t);
-    assert_true(t < 1.0);   /* measured 0.0001 s; reading the gigabyte took 6 s */
+    if (!getenv("SKYTRAIN_UNDER_VALGRIND")) assert_true(t < 1.0);   /* measured 0.0001 s; reading 1.5 GB took 6 s */
     unlink(nul);
 }
 
