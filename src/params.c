@@ -101,6 +101,11 @@ int sky_derive(const sky_params *p, sky_derived *d, sky_error *err)
                         "(l_c = %g m, m = %g kg, J_C = %g kg m^2, g = %g m/s^2): %s",
                         p->lc, p->mass, p->inertia, p->gravity, why);
     }
+    if (isfinite(d->omega0) && !isfinite(2.0 * p->damping * d->omega0))
+        return sky_fail(err, SKY_EDOMAIN,
+                        "damping D = %g makes the damper rate 2 D omega0 overflow a double (omega0 = %g 1/s): at "
+                        "such damping the cabin is locked to the bogie; use D <= %g",
+                        p->damping, d->omega0, 1e300 / d->omega0);
     if (!isfinite(d->omega0) || !isfinite(d->eta) || !isfinite(d->joint_acc) || d->omega0 <= 0)
         return sky_fail(err, SKY_EDOMAIN,
                         "derived quantities overflow for these parameters (omega0 = %g 1/s, eta = %g)",
