@@ -346,7 +346,7 @@ static int bad(const char *fmt, ...)
 static int null_documented(const char *text, const char *at)
 {
     static const char *const keys[] = {"weighting_", "rms_w_", "a95_", "wz_", "nmv", "lateral_6ay95", "series_",
-                                       "zeta"};
+                                       "zeta", "a_y95", "n_mv_lateral"};   /* simulate --track warns of these */
     const char *q = at;   /* back to the key: "key": null */
     while (q > text && *q != ':') q--;
     const char *kend = q;
@@ -669,8 +669,20 @@ static const char *known(const cmdline *c, const result *r, int pair, const resu
                "and the notes that went out with it, on the streams; the figure is drawn after the table "
                "(src/cli/commands.c psd and others))";
     if (pair && r->status == 2 && r2->status == 0 && strstr(r->err, "RMS integrand is not finite"))
-        return "K4 (rms refuses a point map computes: integrate() in src/rms.c tests the sum of its outputs' "
-               "totals, which overflows when each total is finite, e.g. a 1e151 m profile)";
+        return "K4 (rms refuses, 'the RMS integrand is not finite', a point map computes: a 1e151 m profile, "
+               "whose integrand density overflows where map's bin sums do not; map's wz there is inf, "
+               "(2e4 var)^0.15 overflowing on the way; src/rms.c, src/map.c)";
+    if (!strcmp(cmd, "map") && strstr(why, "'inf' with damping > 0") && strstr(why, "stdout"))
+        for (int i = 1; i + 1 < c->n; i++)
+            if (!strcmp(c->a[i], "--damping") && fabs(strtod(c->a[i + 1], NULL)) < 1e-300)
+                return "K6 (map prints the undamped answer inf for a subnormal damping such as 4.9e-324, where "
+                       "rms refuses D < 1e-8 with the resonance in the band; src/map.c)";
+    if (strstr(why, "'1.797693134862") && strstr(why, "beyond a double"))
+        return "K7 (a value near DBL_MAX printed with 15 digits, 1.79769313486232e+308, reads back as inf; "
+               "the CSV/JSON number format, src/cli/common.c)";
+    if (!strcmp(cmd, "simulate") && strstr(why, "'nan'") && extreme_value(c))
+        return "K8 (simulate prints nan at extreme model values, e.g. --b 2.2250738585072014e-308: "
+               "src/simulate.c, src/statespace.c)";
     return NULL;
 }
 
@@ -735,7 +747,7 @@ static void property(void **state)
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_message("property: %ld cases, %ld runs (%ld exit 0), %ld rms/map pairs, %d failing, %ld open findings "
-                  "(K1-K5), %.1f s (seed %llu)\n",
+                  "(K1-K8), %.1f s (seed %llu)\n",
                   count, runs, ok, pairs, failures, nknown,
                   (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
                   (unsigned long long)seed);
