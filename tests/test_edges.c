@@ -821,6 +821,32 @@ static void no_temporary_files(void **state)
     free(path);
 }
 
+/* csd and tfestimate on samples whose squares underflow (1e-160 m): the PSD
+ * is 0, so the coherence (0/0) and H are undefined: refused naming the column
+ * (they printed nan with exit 0: K1 of the property test). */
+static void xspec_underflow(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/skytrain-edges-tiny-XXXXXX.csv";
+    FILE *f = fdopen(mkstemps(path, 4), "w");
+    fputs("x_m,left_m,right_m\n", f);
+    for (int k = 0; k < 2048; k++) fprintf(f, "%g,%.6e,%.6e\n", 0.25 * k, 1e-160 * sin(0.3 * k), 1e-160 * cos(0.2 * k));
+    fclose(f);
+    char args[600], *out, *err;
+    snprintf(args, sizeof args, "csd %s --x left --y right", path);
+    assert_int_equal(tu_run(args, &out, &err), 2);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "the PSD of column 'left' is 0 at n = "));
+    free(out);
+    free(err);
+    snprintf(args, sizeof args, "tfestimate %s --input left --output right", path);
+    assert_int_equal(tu_run(args, &out, &err), 2);
+    assert_non_null(strstr(err, "coherence and transfer function are undefined"));
+    free(out);
+    free(err);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -840,6 +866,7 @@ int main(void)
         cmocka_unit_test(spectra_at_zero),
         cmocka_unit_test(rms_band_beyond_double),
         cmocka_unit_test(derive_extremes),
+        cmocka_unit_test(xspec_underflow),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
     };

@@ -51,6 +51,20 @@ static int xspec_read(const cli *c, const welch_opts *w, const char *path, const
         return cli_error(c, EXIT_RUNTIME, "out of memory");
     }
     sky_welch_coherence(s->pxx, s->pyy, s->pxy, s->nf, s->coh);
+    /* a PSD of exactly 0 leaves the coherence (0/0) and H undefined: say why
+     * rather than print nan (a column of zeros, or samples so small that
+     * their squares underflow, below about 1e-150) */
+    for (size_t k = 0; k < s->nf; k++)
+        if (!(s->pxx[k] > 0) || !(s->pyy[k] > 0)) {
+            const char *which = !(s->pxx[k] > 0) ? xname : yname;
+            int rc0 = cli_error(c, EXIT_USAGE,
+                                "%s: the PSD of column '%s' is 0 at %s %g %s: coherence and transfer function are "
+                                "undefined there (a column of zeros, or samples so small that their squares "
+                                "underflow a double, below about 1e-150: scale the column)",
+                                path, which, s->time ? "f =" : "n =", s->freq[k], s->time ? "Hz" : "cycles/m");
+            xspec_free(s);
+            return rc0;
+        }
     return 0;
 }
 
