@@ -977,6 +977,15 @@ int sky_welch_pair_result(const sky_welch_pair *w, double *pxx, double *pyy, dou
     rc = check_finite(pxx, nf, "PSD of x", err);
     if (!rc) rc = check_finite(pyy, nf, "PSD of y", err);
     if (!rc) rc = check_finite(ri, 2 * nf, "cross spectrum", err);
+    for (int q = 0; q < 2 && !rc; q++) {   /* no power at all: coherence and H are 0/0 */
+        const double *v = q ? pyy : pxx;
+        size_t k = 0;
+        while (k < nf && v[k] == 0) k++;
+        if (k == nf)
+            rc = sky_fail(err, SKY_EDOMAIN, "the PSD of %c is 0 at every frequency (a constant signal, or samples "
+                          "so small that their squares underflow, below about 1e-154): coherence and transfer "
+                          "function are undefined; rescale the data (e.g. m to mm)", q ? 'y' : 'x');
+    }
     sky_free(ri);
     return rc;
 }

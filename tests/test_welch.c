@@ -952,6 +952,21 @@ static void overflow_is_an_error(void **state)
         sky_welch_pair_destroy(pr);
         sky_welch_plan_destroy(p);
     }
+    /* samples whose squares underflow: Pyy is 0 everywhere, and the pair is
+     * refused (coherence and H would be 0/0); 2^-600 (exact) */
+    for (size_t i = 0; i < n; i++) y[i] = ldexp(x[i], -600);
+    cfg.average = SKY_AVG_MEAN;
+    {
+        sky_welch_plan *p;
+        sky_welch_pair *pr;
+        assert_int_equal(sky_welch_plan_create(&cfg, &p, NULL), SKY_OK);
+        assert_int_equal(sky_welch_pair_create(p, &pr, NULL), SKY_OK);
+        assert_int_equal(sky_welch_pair_push(pr, x, y, n, NULL), SKY_OK);
+        assert_int_equal(sky_welch_pair_result(pr, psd, pyy, pxy, &e), SKY_EDOMAIN);
+        assert_non_null(strstr(e.msg, "PSD of y is 0 at every frequency"));
+        sky_welch_pair_destroy(pr);
+        sky_welch_plan_destroy(p);
+    }
     /* a coherence whose |Pxy|² overflows although Pxx, Pyy and Pxy are
      * finite: formed scaled, exactly 1 and 0.25 here (powers of two) */
     double cx[2] = {0x1p700, 0x1p700}, cy[2] = {0x1p700, 0x1p702}, coh[2];
