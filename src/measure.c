@@ -125,12 +125,15 @@ static int check_request(const sky_measure_request *q, sky_error *err)
     return SKY_OK;
 }
 
-/* The rows of a block: 65536, fewer when the columns used would take more
- * than BLOCK_BYTES (a block of 10^5 columns of 65536 rows was 52 GB). */
-static size_t block_rows(size_t ncols)
+/* The rows of a block: 65536, or a segment's worth when that is more (so
+ * that a record shorter than a segment is seen whole before a plan is made,
+ * through a pipe too); fewer when the columns used would take more than
+ * BLOCK_BYTES (a block of 10^5 columns of 65536 rows was 52 GB).  Only the
+ * rows read touch the block's memory. */
+static size_t block_rows(size_t ncols, size_t nperseg)
 {
-    size_t r = BLOCK_BYTES / sizeof(double) / (ncols ? ncols : 1);
-    return r > BLOCK ? BLOCK : r ? r : 1;
+    size_t want = nperseg > BLOCK ? nperseg : BLOCK, r = BLOCK_BYTES / sizeof(double) / (ncols ? ncols : 1);
+    return want < r ? want : r ? r : 1;
 }
 
 /* The Welch plan, the estimators and the frequencies, once the first rows
@@ -193,7 +196,7 @@ int sky_measure_run(const char *path, const sky_measure_request *req, sky_measur
             if (pick[j] >= 0 && !used[pick[j]]) { used[pick[j]] = 1; nused++; }
         ndz |= sub[i] >= 0;
     }
-    block = block_rows(nused + ndz);
+    block = block_rows(nused + ndz, cfg.nperseg);
     buf = sky_malloc((nused + ndz) * block * sizeof *buf);
     for (size_t j = 0, k = 0; buf && j < nc; j++)
         if (used[j]) col[j] = buf + k++ * block;

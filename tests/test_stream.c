@@ -492,6 +492,14 @@ static void cli_costs_before_reading(void **state)
     assert_int_equal(access(out, F_OK), -1);
     assert_true(t < 2.0);               /* measured 0.05 s */
     if (!UNDER_ASAN) assert_true(rss < 64 * 1024);   /* measured 8 MB; the plan alone is 100 MB */
+    /* the same through a pipe, whose size is unknown: the first block (a segment's worth, within 64 MB)
+       holds the whole record, so no plan is made either */
+    char *argvp[] = {"skytrain", "psd", "/dev/stdin", "--nperseg", "4000000", "-o", out, NULL};
+    rc = run_from_pipe(argvp, 40000, &rss);
+    print_message("  the same through a pipe: exit %d, peak RSS %ld KiB\n", rc, rss);
+    assert_int_equal(rc, 2);
+    assert_int_equal(access(out, F_OK), -1);
+    if (!UNDER_ASAN) assert_true(rss < 64 * 1024);   /* measured 10 MB; it was 135 MB */
     /* 2 GB of NUL bytes (sparse) */
     snprintf(path, sizeof path, "%s/nul.csv", dir);
     int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0600);

@@ -17,13 +17,14 @@
  *
  * Costs before the first result: the header (linear in its columns); the
  * blocks of rows hold only the columns the series use, at most 64 MB
- * (65536 rows, fewer for many columns); the Welch plan and estimators
- * (memory about nperseg per series) are made only after the first block is
- * read, and not at all when the record cannot fill one segment: a regular
- * file whose size cannot hold nperseg samples (sky_profile_reader_bound) is
- * read on without them, for the errors in its rows, and then refused; so is
- * a record whose first block is all of it.  Through a pipe a longer record
- * makes them after its first block.
+ * (65536 rows or a segment's worth, fewer for many columns; only the rows
+ * read touch it); the Welch plan and estimators (memory about nperseg per
+ * series) are made only after the first block is read, and not at all when
+ * the record cannot fill one segment: a regular file whose size cannot hold
+ * nperseg samples (sky_profile_reader_bound) is read on without them, for
+ * the errors in its rows, and then refused; so is a record, from a pipe
+ * too, whose first block is all of it.  Only a pipe's record longer than
+ * the 64 MB block and shorter than a segment still makes them.
  */
 #ifndef SKYTRAIN_MEASURE_H
 #define SKYTRAIN_MEASURE_H
