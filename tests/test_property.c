@@ -172,7 +172,6 @@ static void welch_opts(cmdline *c, double p_bad)
 
 /* ---------------------------------------------------------- input files */
 static char workdir[4096];
-static double prof_amp;   /* the current profile's amplitude, in its unit */
 
 /* A random profile (docs/profiles.md): distance column in m, km or mm, then
  * left/right or a cross-level column in m or mm (sometimes a column more,
@@ -200,7 +199,6 @@ static void write_profile(const char *path, int *rows_out)
     char sep = semi ? ';' : tab ? '\t' : ',';
     const char *eol = crlf ? "\r\n" : "\n";
     double amp = chance(0.2) ? pow(10, -300 + 600 * unif()) : logu(1e-2, 1e2);
-    prof_amp = amp;
     double dx = chance(0.1) ? pow(10, -6 + 9 * unif()) : PICK(((double[]){0.25, 0.1, 0.5, 1, 0.05}));
     int rows = chance(0.05) ? (int)pick(20) : 200 + (int)pick(6000);
     double jitter = chance(0.2) ? 0.3 * unif() : 0;
@@ -653,10 +651,6 @@ static int extreme_value(const cmdline *c)
 static const char *known(const cmdline *c, const result *r, int pair, const result *r2)
 {
     const char *cmd = c->a[0];
-    if (!pair && (!strcmp(cmd, "csd") || !strcmp(cmd, "tfestimate")) && r->status == 0 && prof_amp < 1e-140 &&
-        strstr(why, "'nan'"))
-        return "K1 (csd/tfestimate: samples below ~1e-150 have a PSD that underflows to 0; the coherence "
-               "0/0 and H1 = Pxy/Pxx print nan; src/cli/xspec.c should refuse, naming the cause)";
     if (!strcmp(cmd, "map") && strstr(why, "'nan'") && extreme_value(c))
         return "K2 (map prints nan at extreme model values, e.g. --gravity 1.8e308 or --speeds 1e-300 with "
                "--inertia 1e300, where rms prints finite values; src/map.c)";
@@ -747,7 +741,7 @@ static void property(void **state)
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_message("property: %ld cases, %ld runs (%ld exit 0), %ld rms/map pairs, %d failing, %ld open findings "
-                  "(K1-K8), %.1f s (seed %llu)\n",
+                  "(K2-K8; K1 fixed), %.1f s (seed %llu)\n",
                   count, runs, ok, pairs, failures, nknown,
                   (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
                   (unsigned long long)seed);
