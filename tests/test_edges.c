@@ -847,6 +847,37 @@ static void xspec_underflow(void **state)
     unlink(path);
 }
 
+/* A figure that fails after its table was made leaves no table on standard
+ * output either (K5 of the property test): psd of a zero profile cannot be
+ * drawn on log axes; exit 2, one line, nothing on stdout.  A figure that
+ * works lets the table out whole. */
+static void figure_fails_no_table(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/skytrain-edges-zero-XXXXXX.csv", png[64];
+    FILE *f = fdopen(mkstemps(path, 4), "w");
+    fputs("x_m,crosslevel_m\n", f);
+    for (int k = 0; k < 300; k++) fprintf(f, "%g,0\n", 0.25 * k);
+    fclose(f);
+    snprintf(png, sizeof png, "%s.png", path);
+    char args[600], *out, *err;
+    snprintf(args, sizeof args, "psd %s --nperseg 64 --plot %s", path, png);
+    assert_int_equal(tu_run(args, &out, &err), 2);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "no finite point to draw"));
+    assert_null(strchr(err, '\n') == err + strlen(err) - 1 ? NULL : err);   /* one line */
+    assert_int_equal(access(png, F_OK), -1);
+    free(out);
+    free(err);
+    assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --speeds 10:30:10 --plot /tmp/skytrain-edges-ok.png",
+                            &out, NULL), 0);
+    assert_int_equal((int)strlen(out) > 0 && out[strlen(out) - 1] == '\n', 1);
+    assert_non_null(strstr(out, "speed_kmh,rms_acc"));
+    unlink("/tmp/skytrain-edges-ok.png");
+    free(out);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -867,6 +898,7 @@ int main(void)
         cmocka_unit_test(rms_band_beyond_double),
         cmocka_unit_test(derive_extremes),
         cmocka_unit_test(xspec_underflow),
+        cmocka_unit_test(figure_fails_no_table),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
     };

@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <stdio_ext.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 #include "cli.h"
@@ -83,10 +84,19 @@ static int run(int argc, char **argv);
  * written.  glibc: the pending bytes are held[0, __fpending). */
 static char held[1 << 18];
 
-static ssize_t stdout_write(void *cookie, const char *buf, size_t n)
+/* With a figure (--plot, or paper's), standard output is held too, in
+ * memory, and goes out only when the run succeeded: a figure that fails
+ * after the table was drawn must not leave the table on the streams (the
+ * -o file waits for the figures the same way).  Such tables are small (a
+ * map with --plot has at most 4e6 points); past HELD_OUT_MAX the write fails
+ * with ENOMEM, as a full disk would. */
+enum { HELD_OUT_MAX = 1 << 30 };
+static char *held_out;
+static size_t held_out_len, held_out_cap;
+static int holding_out;
+
+static ssize_t write_all(const char *buf, size_t n)
 {
-    (void)cookie;
-    fflush(stderr);
     size_t done = 0;
     while (done < n) {
         ssize_t w = write(1, buf + done, n - done);
@@ -97,15 +107,67 @@ static ssize_t stdout_write(void *cookie, const char *buf, size_t n)
     return (ssize_t)n;
 }
 
-static int hold_stderr(void)
+static ssize_t stdout_write(void *cookie, const char *buf, size_t n)
 {
-    if (isatty(2) || setvbuf(stderr, held, _IOFBF, sizeof held) != 0) return 0;
+    (void)cookie;
+    if (holding_out) {
+        if (held_out_len + n > held_out_cap) {
+            size_t cap = held_out_cap ? held_out_cap : 1 << 16;
+            while (cap < held_out_len + n) cap *= 2;
+            char *t = cap <= HELD_OUT_MAX ? realloc(held_out, cap) : NULL;
+            if (!t) { errno = ENOMEM; return -1; }
+            held_out = t;
+            held_out_cap = cap;
+        }
+        memcpy(held_out + held_out_len, buf, n);
+        held_out_len += n;
+        return (ssize_t)n;
+    }
+    fflush(stderr);
+    return write_all(buf, n);
+}
+
+/* Does the command line ask for a figure? */
+static int wants_figure(int argc, char **argv)
+{
+    if (argc > 1 && strcmp(argv[1], "paper") == 0) return 1;
+    for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--plot") == 0 || strncmp(argv[i], "--plot=", 7) == 0) return 1;
+    return 0;
+}
+
+/* At the end: the held table goes out after the held notes, on success only. */
+static int release_stdout(int rc)
+{
+    if (!holding_out) return rc;
+    fflush(stdout);
+    holding_out = 0;
+    if (rc == EXIT_OK && held_out_len) {
+        fflush(stderr);
+        if (write_all(held_out, held_out_len) < 0) {
+            fprintf(stderr, "skytrain: write error on standard output: %s\n", strerror(errno));
+            rc = EXIT_RUNTIME;
+        }
+    }
+    free(held_out);
+    return rc;
+}
+
+/* Hold standard error (unless a terminal) and, with a figure, standard
+ * output; returns whether standard error is held. */
+static int hold_stderr(int figure)
+{
+    holding_out = figure;
+    int err_held = !isatty(2) && setvbuf(stderr, held, _IOFBF, sizeof held) == 0;
+    if (!err_held && !figure) return 0;
     FILE *out = fopencookie(NULL, "w", (cookie_io_functions_t){.write = stdout_write});
     if (out) {
         setvbuf(out, NULL, _IOFBF, BUFSIZ);
         stdout = out;
+    } else {
+        holding_out = 0;
     }
-    return 1;
+    return err_held;
 }
 
 static int release_stderr(int holding, int rc)
@@ -129,9 +191,11 @@ int main(int argc, char **argv)
     for (size_t i = 0; argc > 1 && i < NCOMMANDS; i++)
         if (strcmp(argv[1], commands[i].name) == 0) cmd = commands[i].name;
     cli_signals_init(cmd);
-    int holding = hold_stderr();
+    int figure = wants_figure(argc, argv);
+    int holding = hold_stderr(figure);
     /* -o FILE goes into place last, only when the command ended well */
-    return release_stderr(holding, finish_stdout(cli_outputs_finish(run(argc, argv)), cmd));
+    int rc = finish_stdout(cli_outputs_finish(run(argc, argv)), cmd);
+    return release_stdout(release_stderr(holding, rc));
 }
 
 static int run(int argc, char **argv)
