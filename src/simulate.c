@@ -33,9 +33,27 @@ int sky_sim_eq10(const sky_params *p, double dt, size_t nsteps, double *X, doubl
     double A[16], C[4], x0[4], Phi[16];
     int rc = sky_ss_eq10(p, A, C, x0, err);
     if (rc) return rc;
+    /* b far from 1 m: a24 = 2 D omega0 / b dwarfs the other entries, and the
+     * exponential's scaling and squaring loses the track states (b = 1e-100:
+     * y(dt) came out 0, acc_cg NaN at b = 2.2e-308).  Then y, y' are taken
+     * in units of s = 2^e, e = round(log2 b) (exact): A~ = S^-1 A S scales
+     * a23, a24 by s, x~0 = S^-1 x0, C~ = C S, and X = S x~. */
+    int e = p->b >= 0x1p-20 && p->b <= 0x1p20 ? 0 : (int)lround(log2(p->b));
+    if (e) {
+        for (int j = 2; j < 4; j++) {
+            A[1 + 4 * j] = ldexp(A[1 + 4 * j], e);
+            C[j] = ldexp(C[j], e);
+        }
+        x0[2] = ldexp(x0[2], -e);
+    }
     rc = sky_discretize(4, 0, A, 4, NULL, 0, dt, Phi, NULL, NULL, err);
     if (rc) return rc;
-    return sky_sim_free(4, Phi, C, x0, nsteps, X, acc, err);
+    rc = sky_sim_free(4, Phi, C, x0, nsteps, X, acc, err);
+    for (size_t k = 0; e && X && !rc && k <= nsteps; k++) {
+        X[4 * k + 2] = ldexp(X[4 * k + 2], e);
+        X[4 * k + 3] = ldexp(X[4 * k + 3], e);
+    }
+    return rc;
 }
 
 double sky_max_abs(const double *y, size_t from, size_t n)

@@ -770,6 +770,44 @@ static void atomic_remove_all(void **state)
     assert_int_equal(rmdir(dir), 0);   /* empty */
 }
 
+/* Property test K8: eq. (10) at a tiny b.  a24 = 2 D omega0 / b dwarfed the
+ * other entries and the matrix exponential lost the track states (b = 1e-100:
+ * y(dt) = 0).  The track states obey y'' = -Omega^2 y exactly, so y(t) =
+ * y0 cos(Omega t): 1e-12 relative to y0 bounds the rounding of 300 steps of
+ * a rotation (about 300 ulps).  phi barely depends on b at such b (the
+ * kappa b beta'' forcing is kappa b Omega / (2 D omega0) = 4e-5 of 2 D omega0
+ * beta' at b = 2^-19, with beta = y/b the same for every b): within 1e-3 of
+ * its largest value at b = 2^-19, a run on the unscaled path. */
+static void eq10_tiny_b(void **state)
+{
+    (void)state;
+    const size_t n = 300;
+    const double dt = 1e-3;
+    double *X = malloc(4 * (n + 1) * sizeof *X), *R = malloc(4 * (n + 1) * sizeof *R);
+    double *acc = malloc((n + 1) * sizeof *acc);
+    sky_params p = sky_params_default();
+    p.b = 0x1p-19;
+    assert_int_equal(sky_sim_eq10(&p, dt, n, R, acc, NULL), SKY_OK);
+    double pmax = 0;
+    for (size_t k = 0; k <= n; k++) pmax = fmax(pmax, fabs(R[4 * k]));
+    assert_true(pmax > 0);
+    static const double bs[] = {1e-100, 2.2250738585072014e-308, 1e-200};
+    for (size_t i = 0; i < sizeof bs / sizeof *bs; i++) {
+        p.b = bs[i];
+        sky_derived d;
+        assert_int_equal(sky_derive(&p, &d, NULL), SKY_OK);
+        assert_int_equal(sky_sim_eq10(&p, dt, n, X, acc, NULL), SKY_OK);
+        for (size_t k = 0; k <= n; k++) {
+            assert_close(X[4 * k + 2], d.y0 * cos(d.Omega * (double)k * dt), 0, 1e-12 * d.y0);
+            assert_close(X[4 * k], R[4 * k], 0, 1e-3 * pmax);
+            assert_true(isfinite(acc[k]));
+        }
+    }
+    free(X);
+    free(R);
+    free(acc);
+}
+
 /* Issue 11: "a nearly full /tmp gives wrong RMS with exit 0" — rms --profile
  * wrote the Welch table to /tmp/skytrain-psd-XXXXXX unchecked and read a
  * truncated table back.  The bins now go to the spectrum as arrays, and the
@@ -901,6 +939,7 @@ int main(void)
         cmocka_unit_test(figure_fails_no_table),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
+        cmocka_unit_test(eq10_tiny_b),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
