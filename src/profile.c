@@ -1128,9 +1128,12 @@ int sky_profile_read_opts(const char *path, const sky_profile_options *opt, sky_
         if (n == cap) {   /* grow: a new block with every column copied over */
             /* the first block: 1024 rows, fewer for a wide file (at most LOOK_DOUBLES numbers) */
             size_t ncap = cap ? 2 * cap : nc < LOOK_DOUBLES / 1024 ? 1024 : LOOK_DOUBLES / nc < 16 ? 16 : LOOK_DOUBLES / nc;
-            if (ncap > SIZE_MAX / sizeof(double) / nc) goto nomem;
-            double *grown = sky_malloc(ncap * nc * sizeof *grown);
-            if (!grown) goto nomem;
+            double *grown = ncap > SIZE_MAX / sizeof(double) / nc ? NULL : sky_malloc(ncap * nc * sizeof *grown);
+            if (!grown) {   /* name the cause: the record is held whole */
+                rc = sky_fail(err, SKY_ENOMEM, "%s:%zu: out of memory holding the record whole: %zu rows of %zu "
+                              "columns (%.3g MB)", path, pr->r.lineno, ncap, nc, (double)ncap * (double)nc * 8e-6);
+                goto done;
+            }
             for (size_t c = 0; c < nc && n; c++) memcpy(grown + c * ncap, data + c * cap, n * sizeof *grown);
             sky_free(data);
             data = grown;
