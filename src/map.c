@@ -117,6 +117,8 @@ struct sky_map_plan {
     int threads;
     int integrate;               /* a spectrum part                      */
     double nlo, nhi;             /* the band actually integrated         */
+    double gunscale;             /* the weights are gain·G/gunscale (a power of two, 1 unless G is
+                                  * far from 1: a spectrum near a double's range ends) */
     size_t ndim, shape[NDIM], total;
     long long stride[NDIM];
     int param[NDIM];             /* dimension → parameter (P_SPEED for 0) */
@@ -405,7 +407,7 @@ static void base_eval(const grid_ctx *g, double n, double *wb, double *wd2, doub
 {
     const sky_track_input *in = &g->P->in;
     double f = g->v * n;
-    *wb = in->gain * sky_spectrum_eval(in->spectrum, n) * sky_geo_filter2(n, g->La, g->Lb);
+    *wb = in->gain * sky_spectrum_eval(in->spectrum, n) * sky_geo_filter2(n, g->La, g->Lb) / g->P->gunscale;
     *wd2 = sky_weighting_mag2(SKY_W_D, f);
     double by = sky_sperling_B(f, 1);
     *by2 = by * by;
@@ -690,6 +692,7 @@ static void omega0_range(const sky_map_plan *P, double *lo, double *hi)
 static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
 {
     size_t ns = P->shape[0];
+    P->gunscale = 1.0;
     P->sg = sky_calloc(ns, sizeof *P->sg);
     if (!P->sg) return sky_fail(err, SKY_ENOMEM, "out of memory for the plan");
     if (!P->integrate) return SKY_OK;
@@ -702,6 +705,20 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
     g->P = P;
     g->La = P->in.axle_spacing;
     g->Lb = P->in.bogie_spacing;
+    /* A spectrum far from 1 (a profile of 1e-150 m gives G ~ 1e-300, near
+     * the subnormals) would leave the grid's error estimates in the range
+     * where a double loses bits and the bisection never ends: the weights
+     * are taken over a power of two that brings their largest near 1, and
+     * the variances times it (exact; 1, so the same bits, unless G is
+     * beyond 2^±256). */
+    {
+        double gmax = 0;
+        for (int k = 0; k <= 64; k++) {
+            double n = P->nlo * pow(P->nhi / P->nlo, k / 64.0), gv = P->in.gain * sky_spectrum_eval(P->in.spectrum, n);
+            if (isfinite(gv) && gv > gmax) gmax = gv;
+        }
+        if (gmax > 0 && (gmax < 0x1p-256 || gmax > 0x1p256)) P->gunscale = ldexp(1.0, ilogb(gmax));
+    }
     g->nkink = sky_spectrum_kinks(P->in.spectrum, NULL, 0);
     if (g->nkink) {
         g->kink = sky_malloc(g->nkink * sizeof *g->kink);
@@ -955,7 +972,8 @@ size_t sky_map_plan_nodes(const sky_map_plan *P, size_t s, double *n, double *we
     if (!P || !P->integrate || s >= P->shape[0]) return 0;
     const speed_grid *g = &P->sg[s];
     if (n) memcpy(n, P->n + g->off, g->n * sizeof *n);
-    if (weight) memcpy(weight, P->wb + g->off, g->n * sizeof *weight);
+    if (weight)
+        for (size_t k = 0; k < g->n; k++) weight[k] = P->wb[g->off + k] * P->gunscale;
     if (wd2) memcpy(wd2, P->wd2 + g->off, g->n * sizeof *wd2);
     if (by2) memcpy(by2, P->by2 + g->off, g->n * sizeof *by2);
     return g->n;
@@ -1368,7 +1386,7 @@ static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)
             size_t n;
             channel_ptrs(P, c[0], &om, W, &n);
             kernel_direct(om, W, n, &k, var, P->nr, P->has_phi);
-            double s = 1.0 / (4 * p.a * p.a);
+            double s = P->gunscale / (4 * p.a * p.a);
             for (int j = 0; j < P->nch; j++) var[j] *= s;
         }
     }
@@ -1406,7 +1424,7 @@ static int point_general(const sky_map_plan *P, size_t f, sky_map_result *res, s
             if (naive_sum(&P->model, A, B, C, D, om, W, P->sg[c[0]].n, P->nch, var))
                 return sky_fail(err, SKY_ESINGULAR, "jωI − A is singular at a quadrature node");
         } else return m;
-        double s = 1.0 / (4 * p.a * p.a);
+        double s = P->gunscale / (4 * p.a * p.a);
         for (int j = 0; j < P->nch; j++) var[j] *= s;
     }
     if (P->in.periodic != SKY_PERIODIC_NONE) {
@@ -1457,7 +1475,7 @@ static void structured_point(const walk *w, class_state *cs, long long f)
     }
     double var[NCH] = {0}, amp = NAN;
     if (!cs->inf && P->integrate) {
-        double s = 1.0 / (4 * p.a * p.a), b = p.b, bl = b + p.lc;
+        double s = P->gunscale / (4 * p.a * p.a), b = p.b, bl = b + p.lc;
         double fb = b * b, fq = cs->k.c1sq * bl * bl;
         for (int j = 0; j < P->nr; j++) var[j] = s * (fb * cs->Ps[j] + fq * cs->Qs[j]);
         if (P->has_phi) {
