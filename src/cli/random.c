@@ -149,7 +149,13 @@ int cli_measure(const cli *c, const welch_opts *w, const char *path, sky_measure
      * sums: about 64 bytes a point per series, and one more set for the plan */
     char what[96];
     snprintf(what, sizeof what, "a Welch segment of %zu points", w->cfg.nperseg);
-    int rc = cli_check_memory(c, 64.0 * (double)w->cfg.nperseg * (kind == SKY_MEASURE_COLUMNS ? 3.0 : 2.0), what);
+    /* a regular file too small for one segment makes no plan (sky_measure_run
+     * says so after reading it): no memory to check for */
+    struct stat st;
+    int too_small = strcmp(path, "-") != 0 && stat(path, &st) == 0 && S_ISREG(st.st_mode) &&
+                    (double)w->cfg.nperseg > (double)st.st_size / 2 + 1;
+    int rc = too_small ? 0 : cli_check_memory(c, 64.0 * (double)w->cfg.nperseg *
+                                                     (kind == SKY_MEASURE_COLUMNS ? 3.0 : 2.0), what);
     if (rc) return rc;
     sky_measure_request q = sky_measure_default();
     q.kind = kind;
@@ -504,8 +510,10 @@ static size_t count_rows(const char *path)
     if (fstat(fileno(f), &st) || !S_ISREG(st.st_mode)) { fclose(f); return 0; }
     static char buf[1 << 16];
     size_t lines = 0, got;
-    while ((got = fread(buf, 1, sizeof buf, f)) > 0)
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0) {
+        if (memchr(buf, '\0', got)) { lines = 0; break; }   /* binary: the reader refuses it at once */
         for (const char *p = buf, *end = buf + got; (p = memchr(p, '\n', (size_t)(end - p))); p++) lines++;
+    }
     fclose(f);
     return lines > 0 ? lines - 1 : 0;
 }
