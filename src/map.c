@@ -751,6 +751,21 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
             else if (D < 1) Dlo = fmin(Dlo, D);
         }
     }
+    /* damping too light for the quadrature with a resonance in the band:
+     * refused as sky_rms_eval refuses it (not integrated, nor taken as the
+     * undamped inf, which a subnormal D would give) */
+    if (Dlo < SKY_RMS_MIN_DAMPING)
+        for (size_t s = 0; s < ns; s++) {
+            double v = P->values[0][s], lo = w0lo / (2 * PI * v), hi = w0hi / (2 * PI * v);
+            if (v > 0 && hi >= P->nlo * (1 - 1e-3) && lo <= P->nhi * (1 + 1e-3)) {
+                rc = sky_fail(err, SKY_EDOMAIN,
+                              "damping D = %g is too light for the RMS integral: the cabin resonance at %g m/s "
+                              "(n = %g to %g cycles/m) lies in the band and its width D n is below what the "
+                              "quadrature resolves; use D >= %g, or D = 0 (an infinite RMS)",
+                              Dlo, v, lo, hi, SKY_RMS_MIN_DAMPING);
+                goto out;
+            }
+        }
     size_t msz = P->model.n * P->model.n + 4 * P->model.n + 3;
     if (!P->builtin_model) {
         mb = sky_malloc(MAX_PROBES * msz * sizeof *mb);

@@ -916,6 +916,30 @@ static void figure_fails_no_table(void **state)
     unlink(path);
 }
 
+/* The same refusal in map as in rms for a damping too light to integrate
+ * (map printed the undamped inf for D = 4.9e-324: K6), and a number near
+ * DBL_MAX printed so that it reads back finite (1.79769313486232e+308, 15
+ * digits, read back as inf: K7). */
+static void map_light_damping_and_dbl_max(void **state)
+{
+    (void)state;
+    char *out, *err;
+    assert_int_equal(tu_run("map --spectrum ore-low-crosslevel --speeds 20:20:1 --damping 4.9e-324", &out, &err), 2);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "is too light for the RMS integral"));
+    free(out);
+    free(err);
+    assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --speeds 20:20:1 --damping 4.9e-324", NULL, &err), 2);
+    assert_non_null(strstr(err, "is too light for the RMS integral"));
+    free(err);
+    assert_int_equal(tu_run("params --json --inertia 1.7976931348623157e308", &out, NULL), 0);
+    double jb = tu_json_number(out, "J_B");
+    assert_true(isfinite(jb) && jb > 1.797e308);
+    free(out);
+    assert_int_equal(tu_run("params --inertia 1.7976931348623157e308 -o /dev/stdout", &out, NULL), 0);
+    free(out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -937,6 +961,7 @@ int main(void)
         cmocka_unit_test(derive_extremes),
         cmocka_unit_test(xspec_underflow),
         cmocka_unit_test(figure_fails_no_table),
+        cmocka_unit_test(map_light_damping_and_dbl_max),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),

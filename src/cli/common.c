@@ -490,16 +490,27 @@ int cli_plot(const cli *c, const char *path, const sky_plot_panel *panels, size_
     return 0;
 }
 
+/* v with `digits` significant digits, or with fewer kept digits cut
+ * towards zero where the rounding would carry it past DBL_MAX (1.797...e308
+ * printed with 12 digits reads back as inf). */
+static void finite_num(FILE *f, double v, int digits)
+{
+    char buf[64];
+    snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (!isfinite(strtod(buf, NULL))) snprintf(buf, sizeof buf, "%.*g", digits, nextafter(v, 0) * (1 - 1e-15));
+    fputs(buf, f);
+}
+
 void cli_csv_num(FILE *f, double v)
 {
     if (v == 0) v = 0.0;   /* no "-0" */
     if (isnan(v)) fputs("nan", f);
     else if (isinf(v)) fputs(v > 0 ? "inf" : "-inf", f);
-    else fprintf(f, "%.12g", v);
+    else finite_num(f, v, 12);
 }
 
 void cli_json_num(FILE *f, double v)
 {
     if (!isfinite(v)) fputs("null", f);
-    else fprintf(f, "%.15g", v == 0 ? 0.0 : v);
+    else finite_num(f, v == 0 ? 0.0 : v, 15);
 }
