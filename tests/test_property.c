@@ -330,6 +330,7 @@ static void run(const cmdline *c, const char *dir, result *r)
 /* ------------------------------------------------------------- checking */
 static int failures;
 static char why[2048];
+static char failed_text[1 << 16];   /* the output whose numbers failed */
 
 static int bad(const char *fmt, ...)
 {
@@ -456,13 +457,17 @@ static int check(const cmdline *c, const char *odir, const result *r)
     int nfiles = dir_entries(odir, list, sizeof list);
     if (r->status == 0) {
         if (only_notes(r->err, c->a[0])) return 1;
-        if (numbers_ok(r->out, c->undamped, "stdout")) return 1;
+        if (numbers_ok(r->out, c->undamped, "stdout")) {
+            snprintf(failed_text, sizeof failed_text, "%s", r->out);
+            return 1;
+        }
         if (c->has_o) {
             char path[4400];
             JOIN(path, "%s/out.csv", odir);
             char *body = tu_read_file(path, NULL);
             if (!body) return bad("exit 0 but no -o file (directory: %s)", list);
             int rc = numbers_ok(body, c->undamped, "the -o file");
+            if (rc) snprintf(failed_text, sizeof failed_text, "%s", body);
             free(body);
             if (rc) return 1;
         }
@@ -657,11 +662,6 @@ static const char *known(const cmdline *c, const result *r, int pair, const resu
     if (pair && r->status == 0 && r2->status == 1 && strstr(r2->err, "would need more than"))
         return "K3 (map's fixed quadrature grid refuses, exit 1, a point that rms integrates: a profile table "
                "at low speed; src/map.c)";
-    if (!pair && r->status != 0 && c->has_plot && !c->has_o && strstr(why, "not one 'skytrain: ' line") &&
-        strstr(r->err, "panel"))
-        return "K5 (a figure that fails after the table went to standard output: exit 1 or 2 with the table, "
-               "and the notes that went out with it, on the streams; the figure is drawn after the table "
-               "(src/cli/commands.c psd and others))";
     if (pair && r->status == 2 && r2->status == 0 && strstr(r->err, "RMS integrand is not finite"))
         return "K4 (rms refuses, 'the RMS integrand is not finite', a point map computes: a 1e151 m profile, "
                "whose integrand density overflows where map's bin sums do not; map's wz there is inf, "
@@ -674,6 +674,12 @@ static const char *known(const cmdline *c, const result *r, int pair, const resu
     if (strstr(why, "'1.797693134862") && strstr(why, "beyond a double"))
         return "K7 (a value near DBL_MAX printed with 15 digits, 1.79769313486232e+308, reads back as inf; "
                "the CSV/JSON number format, src/cli/common.c)";
+    if (!strcmp(cmd, "simulate") && strstr(why, "undocumented null") && r->status == 0 &&
+        (strstr(failed_text, "\"rms_acc\": null") || strstr(failed_text, "\"rms_phi\": null") ||
+         strstr(failed_text, "\"rms_y\": null")))
+        return "K9 (simulate --track --json on a profile of 1e233 m or more: rms_acc, rms_phi, rms_y are null, "
+               "their plain sums of squares overflow (src/cli/simtrack.c; rms_acc_wd, a_y95 from the comfort "
+               "accumulator are finite); the reader's note may say 'standard deviation is inf m' (src/profile.c))";
     if (!strcmp(cmd, "simulate") && strstr(why, "'nan'") && extreme_value(c))
         return "K8 (simulate prints nan at extreme model values, e.g. --b 2.2250738585072014e-308: "
                "src/simulate.c, src/statespace.c)";
@@ -741,7 +747,7 @@ static void property(void **state)
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_message("property: %ld cases, %ld runs (%ld exit 0), %ld rms/map pairs, %d failing, %ld open findings "
-                  "(K2-K8; K1 fixed), %.1f s (seed %llu)\n",
+                  "(K2-K4, K6-K9; K1, K5 fixed), %.1f s (seed %llu)\n",
                   count, runs, ok, pairs, failures, nknown,
                   (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
                   (unsigned long long)seed);
