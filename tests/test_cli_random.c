@@ -5,21 +5,7 @@
 
 
 
-static char dir[] = "/tmp/skytrain-rand-XXXXXX";
-
-static int setup(void **state)
-{
-    (void)state;
-    return mkdtemp(dir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd);
-}
+TU_SCRATCH_GROUP("rand")
 
 static void spectrum_commands(void **state)
 {

@@ -6,21 +6,7 @@
 #include <complex.h>
 #include <sys/stat.h>
 
-static char dir[] = "/tmp/skytrain-xspec-XXXXXX";
-
-static int setup(void **state)
-{
-    (void)state;
-    return mkdtemp(dir) ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd);
-}
+TU_SCRATCH_GROUP("xspec")
 
 static int exists(const char *path)
 {

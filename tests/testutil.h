@@ -109,6 +109,25 @@ __attribute__((unused)) static char *tu_read_file(const char *path, size_t *len)
     return b;
 }
 
+
+/* A scratch directory for a group of tests: TU_SCRATCH_GROUP("name") defines
+ * `dir` (/tmp/skytrain-name-XXXXXX, made by setup) and the group's setup and
+ * teardown (rm -rf). */
+#define TU_SCRATCH_GROUP(name)                                                   \
+    static char dir[] = "/tmp/skytrain-" name "-XXXXXX";                         \
+    static int setup(void **state)                                               \
+    {                                                                            \
+        (void)state;                                                             \
+        return mkdtemp(dir) ? 0 : -1;                                            \
+    }                                                                            \
+    static int teardown(void **state)                                            \
+    {                                                                            \
+        (void)state;                                                             \
+        char cmd_[128];                                                          \
+        snprintf(cmd_, sizeof cmd_, "rm -rf %s", dir);                           \
+        return system(cmd_);                                                     \
+    }
+
 #endif
 
 /* ---- reference data files (tests/data/NAME.txt): '#' comments, whitespace tokens */
