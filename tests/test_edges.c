@@ -940,6 +940,30 @@ static void map_light_damping_and_dbl_max(void **state)
     free(out);
 }
 
+/* simulate --track --json on a profile of 1e200 m: the RMS figures are 1e200
+ * times the plain profile's (the sums of squares overflowed to null: K9),
+ * to the rounding of the 10-digit profile file. */
+static void simtrack_huge_profile(void **state)
+{
+    (void)state;
+    char plain[] = "/tmp/skytrain-edges-sim-XXXXXX.csv", huge[96], args[800], *a, *b;
+    close(mkstemps(plain, 4));
+    snprintf(huge, sizeof huge, "%s.huge.csv", plain);
+    snprintf(args, sizeof args, "track --spectrum ore-low-crosslevel --length 2000 --dx 0.25 -o %s && awk -F, "
+             "'NR == 1 { print; next } { printf \"%%s,%%.10e\\n\", $1, $2 * 1e200 }' %s > %s", plain, plain, huge);
+    assert_int_equal(tu_run(args, NULL, NULL), 0);
+    snprintf(args, sizeof args, "simulate --track %s --speed 50 --json", plain);
+    assert_int_equal(tu_run(args, &a, NULL), 0);
+    snprintf(args, sizeof args, "simulate --track %s --speed 50 --json", huge);
+    assert_int_equal(tu_run(args, &b, NULL), 0);
+    const char *keys[] = {"rms_acc", "rms_phi", "rms_y", "rms_acc_wd"};
+    for (int i = 0; i < 4; i++) assert_close(tu_json_number(b, keys[i]), 1e200 * tu_json_number(a, keys[i]), 1e-9, 0);
+    free(a);
+    free(b);
+    unlink(plain);
+    unlink(huge);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -962,6 +986,7 @@ int main(void)
         cmocka_unit_test(xspec_underflow),
         cmocka_unit_test(figure_fails_no_table),
         cmocka_unit_test(map_light_damping_and_dbl_max),
+        cmocka_unit_test(simtrack_huge_profile),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),

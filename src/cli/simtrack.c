@@ -84,13 +84,16 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
     const double t_from = t[0] + 0.1 * (t[m - 1] - t[0]);
     size_t from = 0;
     while (from < m && t[from] < t_from) from++;
-    double s2[3] = {0, 0, 0};
-    for (size_t k = from; k < m; k++) {
-        s2[0] += r.acc[k] * r.acc[k];
-        s2[1] += r.phi[k] * r.phi[k];
-        s2[2] += r.yc[k] * r.yc[k];
+    /* RMS of each series over the settled part, the samples taken over a power
+     * of two near their largest so that the squares neither overflow nor
+     * underflow (the same bits as the plain sums where those would not) */
+    double cnt = (double)(m - from), rms[3];
+    const double *ser[3] = {r.acc, r.phi, r.yc};
+    for (int c2 = 0; c2 < 3; c2++) {
+        double mx = sky_max_abs(ser[c2], from, m), sc = mx > 0 && isfinite(mx) ? ldexp(1.0, -ilogb(mx)) : 1.0, sum = 0;
+        for (size_t k = from; k < m; k++) sum += (ser[c2][k] * sc) * (ser[c2][k] * sc);
+        rms[c2] = sqrt(sum / cnt) / sc;
     }
-    double cnt = (double)(m - from);
     /* EN 12299 lateral figures of the settled part: Wd-weighted RMS, the 5 s RMS
      * series, its 95th percentile a_Y95 and the lateral contribution 6 a_Y95 */
     sky_comfort_axis_result cr = {NAN, NAN, 0};
@@ -138,11 +141,11 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
         fputs(", \"steady_from\": ", o);
         cli_json_num(o, t[m - m / 10]);
         fputs(", \"rms_acc\": ", o);
-        cli_json_num(o, sqrt(s2[0] / cnt));
+        cli_json_num(o, rms[0]);
         fputs(", \"rms_phi\": ", o);
-        cli_json_num(o, sqrt(s2[1] / cnt));
+        cli_json_num(o, rms[1]);
         fputs(", \"rms_y\": ", o);
-        cli_json_num(o, sqrt(s2[2] / cnt));
+        cli_json_num(o, rms[2]);
         fputs(", \"rms_acc_wd\": ", o);
         cli_json_num(o, cr.rms);
         fputs(", \"a_y95\": ", o);
