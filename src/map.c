@@ -1319,7 +1319,7 @@ static void finish(const sky_map_plan *P, const double *var, int inf, double amp
         switch (P->ch[j]) {
         case CH_ACC: r->acc = sqrt(v); break;
         case CH_WD: r->acc_wd = sqrt(v); break;
-        case CH_WZ: r->wz = pow(2e4 * v, 0.15); break;
+        case CH_WZ: r->wz = sky_wz(v); break;
         case CH_W: r->acc_w = sqrt(v); break;
         case CH_YC: r->yc = sqrt(v); break;
         default: r->phi = sqrt(v); break;

@@ -281,13 +281,19 @@ static void add_line(const sky_derived *d, const sky_response r[3], sky_weightin
     for (int c = 0; c < NOUT; c++) var[c] += v[c];
 }
 
+double sky_wz(double integral)
+{
+    double t = 2e4 * integral;
+    return isfinite(t) || !isfinite(integral) ? pow(t, 0.15) : pow(2e4, 0.15) * pow(integral, 0.15);
+}
+
 static void finish(const double var[NOUT], sky_rms *out)
 {
     out->acc = sqrt(var[0]);
     out->phi = sqrt(var[1]);
     out->yc = sqrt(var[2]);
     out->acc_wd = sqrt(var[3]);
-    out->wz = pow(2e4 * var[4], 0.15);
+    out->wz = sky_wz(var[4]);
     out->acc_w = sqrt(var[5]);
 }
 
@@ -415,10 +421,12 @@ int sky_rms_discrete(const sky_params *p, const double *n, const double *G, size
 
 void sky_rms_combine(const sky_rms *a, const sky_rms *b, sky_rms *sum)
 {
+    /* Wz back to its integral: (Wz / 2·10⁴^0.15)^(1/0.15), no overflow of Wz^(1/0.15) */
+    const double w0 = pow(2e4, 0.15);
     double va[NOUT] = {a->acc * a->acc, a->phi * a->phi, a->yc * a->yc, a->acc_wd * a->acc_wd,
-                       pow(a->wz, 1 / 0.15) / 2e4, a->acc_w * a->acc_w};
+                       pow(a->wz / w0, 1 / 0.15), a->acc_w * a->acc_w};
     double vb[NOUT] = {b->acc * b->acc, b->phi * b->phi, b->yc * b->yc, b->acc_wd * b->acc_wd,
-                       pow(b->wz, 1 / 0.15) / 2e4, b->acc_w * b->acc_w};
+                       pow(b->wz / w0, 1 / 0.15), b->acc_w * b->acc_w};
     for (int c = 0; c < NOUT; c++) va[c] += vb[c];
     finish(va, sum);
 }

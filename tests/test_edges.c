@@ -964,6 +964,22 @@ static void simtrack_huge_profile(void **state)
     unlink(huge);
 }
 
+/* Sperling's Wz of an integral whose 2·10⁴ multiple overflows is finite:
+ * (2·10⁴ I)^0.15 = 2·10⁴^0.15 I^0.15 (map printed wz inf: K4), the same bits
+ * below; two such responses combine to a finite Wz. */
+static void wz_large(void **state)
+{
+    (void)state;
+    assert_true(sky_wz(1.0) == pow(2e4, 0.15));
+    double w = sky_wz(1e306);
+    assert_true(isfinite(w));
+    assert_close(w, pow(2e4, 0.15) * pow(1e306, 0.15), 4 * EPS, 0);
+    assert_true(isinf(sky_wz(INFINITY)));
+    sky_rms a = {1, 1, 1, 1, w, 1}, sum;
+    sky_rms_combine(&a, &a, &sum);
+    assert_close(sum.wz, sky_wz(2e306), 64 * EPS, 0);   /* pow's rounding, twice */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -987,6 +1003,7 @@ int main(void)
         cmocka_unit_test(figure_fails_no_table),
         cmocka_unit_test(map_light_damping_and_dbl_max),
         cmocka_unit_test(simtrack_huge_profile),
+        cmocka_unit_test(wz_large),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),

@@ -86,6 +86,10 @@ int sky_rms_discrete(const sky_params *p, const double *n, const double *G, size
                      double dn, double nmin, double nmax, double La, double Lb,
                      sky_weighting w, sky_rms *out, sky_error *err);
 
+/* Sperling's Wz from the integral I = ∫ B_y(f)² G_a(f) df [(m/s²)²]:
+ * (2·10⁴ I)^0.15, formed as 2·10⁴^0.15 · I^0.15 where 2·10⁴ I would
+ * overflow (the same bits elsewhere); +inf for I = +inf. */
+double sky_wz(double integral);
 /* The response to two independent excitations together: variances add (Wz
  * through its integral, Wz^(1/0.15)/2·10⁴).  sum may alias a or b. */
 void sky_rms_combine(const sky_rms *a, const sky_rms *b, sky_rms *sum);
