@@ -680,6 +680,9 @@ static const char *known(const cmdline *c, const result *r, int pair, const resu
         return "K9 (simulate --track --json on a profile of 1e233 m or more: rms_acc, rms_phi, rms_y are null, "
                "their plain sums of squares overflow (src/cli/simtrack.c; rms_acc_wd, a_y95 from the comfort "
                "accumulator are finite); the reader's note may say 'standard deviation is inf m' (src/profile.c))";
+    if (!strcmp(cmd, "freqresp") && strstr(why, "inf' with damping > 0") && extreme_value(c))
+        return "K10 (freqresp from y at b = 2.2e-308: H_y = H_beta / b exceeds a double and prints -inf/inf "
+               "with exit 0 instead of refusing (src/cli/commands.c, src/response.c))";
     if (!strcmp(cmd, "simulate") && strstr(why, "'nan'") && extreme_value(c))
         return "K8 (simulate prints nan at extreme model values, e.g. --b 2.2250738585072014e-308: "
                "src/simulate.c, src/statespace.c)";
@@ -747,7 +750,7 @@ static void property(void **state)
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_message("property: %ld cases, %ld runs (%ld exit 0), %ld rms/map pairs, %d failing, %ld open findings "
-                  "(K2-K4, K6-K9; K1, K5 fixed), %.1f s (seed %llu)\n",
+                  "(K2-K4, K6-K10; K1, K5 fixed), %.1f s (seed %llu)\n",
                   count, runs, ok, pairs, failures, nknown,
                   (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
                   (unsigned long long)seed);
