@@ -77,6 +77,14 @@ int sky_response_init(sky_response *r, const sky_derived *d, sky_input in, sky_o
         r->n0 /= b;
         r->n1 /= b;
         r->n2 /= b;
+        /* H_y = H_beta/b: with b near a double's lower end the response per
+         * metre of joint motion leaves the range (its peak ~ |H_beta|max/b) */
+        double peak = r->c1 > 0 ? (fabs(r->n0) + fabs(r->n1) * d->omega0 + fabs(r->n2) * r->w0sq) /
+                                      (r->c1 * d->omega0) : 0;   /* undamped: the documented inf */
+        if (!isfinite(r->n0) || !isfinite(r->n1) || !isfinite(r->n2) || !(peak * r->w0sq < DBL_MAX / 16))
+            return sky_fail(err, SKY_EDOMAIN,
+                            "input y with b = %g m: the response per metre of joint motion (H_beta/b) leaves the "
+                            "range of a double; use input beta", b);
     }
     return SKY_OK;
 }

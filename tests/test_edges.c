@@ -980,6 +980,23 @@ static void wz_large(void **state)
     assert_close(sum.wz, sky_wz(2e306), 64 * EPS, 0);   /* pow's rounding, twice */
 }
 
+/* A response per metre of joint motion beyond a double (input y at b =
+ * 2.2e-308: H_y = H_beta/b printed inf, K10) is refused; b = 1e-100 still
+ * works (its peak ~1e102 is a double). */
+static void response_y_tiny_b(void **state)
+{
+    (void)state;
+    char *out, *err;
+    assert_int_equal(tu_run("freqresp --b 2.2250738585072014e-308 --points 3", &out, &err), 2);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "input y with b = 2.22507e-308 m: the response per metre of joint motion"));
+    free(out);
+    free(err);
+    assert_int_equal(tu_run("freqresp --b 1e-100 --points 3", &out, NULL), 0);
+    for (int r = 0; r < 3; r++) assert_true(isfinite(tu_csv_field(out, r, 5)));
+    free(out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1004,6 +1021,7 @@ int main(void)
         cmocka_unit_test(map_light_damping_and_dbl_max),
         cmocka_unit_test(simtrack_huge_profile),
         cmocka_unit_test(wz_large),
+        cmocka_unit_test(response_y_tiny_b),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
