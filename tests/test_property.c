@@ -20,9 +20,12 @@
  *     tests/test_map.c allows (both quadratures aim at 1e-12 relative), and
  *     either both succeed or both fail.
  *
- * PROPERTY_COUNT (default 600 in `make test`, 25-30 s here; `make soak SOAK_COUNT=N` sets it)
- * is the number of random cases, PROPERTY_SEED the seed (default 20261219).
- * A failing case prints its command line and keeps its files. */
+ * PROPERTY_COUNT (default 600 in `make test`, 11-30 s here depending on the
+ * load; `make soak SOAK_COUNT=N` sets it) is the number of random cases,
+ * PROPERTY_SEED the seed (default 20261219).  A failing case prints its
+ * command line and keeps its files.  Open findings in other engineers' files
+ * (known(), docs/reliability.md K2-K11) are matched narrowly, printed on
+ * every run and not counted; a fixed one's matcher is removed. */
 #include "testutil.h"
 #include <ctype.h>
 #include <dirent.h>
@@ -172,6 +175,7 @@ static void welch_opts(cmdline *c, double p_bad)
 
 /* ---------------------------------------------------------- input files */
 static char workdir[4096];
+static double prof_len;   /* the current profile's length in m */
 
 /* A random profile (docs/profiles.md): distance column in m, km or mm, then
  * left/right or a cross-level column in m or mm (sometimes a column more,
@@ -202,6 +206,7 @@ static void write_profile(const char *path, int *rows_out)
     double dx = chance(0.1) ? pow(10, -6 + 9 * unif()) : PICK(((double[]){0.25, 0.1, 0.5, 1, 0.05}));
     int rows = chance(0.05) ? (int)pick(20) : 200 + (int)pick(6000);
     double jitter = chance(0.2) ? 0.3 * unif() : 0;
+    prof_len = rows * dx;
     int gaps = chance(0.2), damage = chance(0.1);
     if (chance(0.2)) fprintf(f, "# random profile, seed-driven%s", eol);
     fprintf(f, "%s", xname[xi]);
@@ -541,7 +546,7 @@ static void gen_command(cmdline *c, const char *odir)
         if (chance(0.3)) { static const char *const o[] = {"acc", "phi", "yc", "v"}; add(c, "--output"); add(c, "%s", PICK(o)); }
     } else if (!strcmp(cmd, "simulate")) {
         json_ok = 1;
-        if (chance(0.3)) {
+        if (chance(0.3) && prof_len < 2e4) {   /* 2500 rows at 666 m: 25 M samples, 3 GB of CSV in 80 s */
             add(c, "--track");
             add(c, "%s", prof_path);
         } else {
@@ -680,6 +685,9 @@ static const char *known(const cmdline *c, const result *r, int pair, const resu
         return "K9 (simulate --track --json on a profile of 1e233 m or more: rms_acc, rms_phi, rms_y are null, "
                "their plain sums of squares overflow (src/cli/simtrack.c; rms_acc_wd, a_y95 from the comfort "
                "accumulator are finite); the reader's note may say 'standard deviation is inf m' (src/profile.c))";
+    if (!strcmp(cmd, "map") && strstr(why, "inf' with damping > 0") && extreme_value(c))
+        return "K11 (map prints inf where the RMS exceeds a double, e.g. --a 2.2e-308 (beta = dz/(2a)), "
+               "while rms refuses the same point, exit 2; src/map.c)";
     if (!strcmp(cmd, "freqresp") && strstr(why, "inf' with damping > 0") && extreme_value(c))
         return "K10 (freqresp from y at b = 2.2e-308: H_y = H_beta / b exceeds a double and prints -inf/inf "
                "with exit 0 instead of refusing (src/cli/commands.c, src/response.c))";
@@ -750,7 +758,7 @@ static void property(void **state)
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_message("property: %ld cases, %ld runs (%ld exit 0), %ld rms/map pairs, %d failing, %ld open findings "
-                  "(K2-K4, K6-K10; K1, K5 fixed), %.1f s (seed %llu)\n",
+                  "(K2-K4, K6-K11; K1, K5 fixed), %.1f s (seed %llu)\n",
                   count, runs, ok, pairs, failures, nknown,
                   (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
                   (unsigned long long)seed);
