@@ -26,11 +26,11 @@ int sky_sim_free(size_t n, const double *Phi, const double *C, const double *x0,
     return SKY_OK;
 }
 
-int sky_sim_eq10(const sky_params *p, double dt, size_t nsteps, double *X, double *acc,
-                 sky_error *err)
+int sky_eq10_discrete(const sky_params *p, double dt, double Phi[16], double C[4], double x0[4], int *e,
+                      sky_error *err)
 {
     if (!(dt > 0) || !isfinite(dt)) return sky_fail(err, SKY_EINVAL, "time step dt must be > 0 s (got %g)", dt);
-    double A[16], C[4], x0[4], Phi[16];
+    double A[16];
     int rc = sky_ss_eq10(p, A, C, x0, err);
     if (rc) return rc;
     /* b far from 1 m: a24 = 2 D omega0 / b dwarfs the other entries, and the
@@ -38,15 +38,22 @@ int sky_sim_eq10(const sky_params *p, double dt, size_t nsteps, double *X, doubl
      * y(dt) came out 0, acc_cg NaN at b = 2.2e-308).  Then y, y' are taken
      * in units of s = 2^e, e = round(log2 b) (exact): A~ = S^-1 A S scales
      * a23, a24 by s, x~0 = S^-1 x0, C~ = C S, and X = S x~. */
-    int e = p->b >= 0x1p-20 && p->b <= 0x1p20 ? 0 : (int)lround(log2(p->b));
-    if (e) {
+    *e = p->b >= 0x1p-20 && p->b <= 0x1p20 ? 0 : (int)lround(log2(p->b));
+    if (*e) {
         for (int j = 2; j < 4; j++) {
-            A[1 + 4 * j] = ldexp(A[1 + 4 * j], e);
-            C[j] = ldexp(C[j], e);
+            A[1 + 4 * j] = ldexp(A[1 + 4 * j], *e);
+            C[j] = ldexp(C[j], *e);
         }
-        x0[2] = ldexp(x0[2], -e);
+        x0[2] = ldexp(x0[2], -*e);
     }
-    rc = sky_discretize(4, 0, A, 4, NULL, 0, dt, Phi, NULL, NULL, err);
+    return sky_discretize(4, 0, A, 4, NULL, 0, dt, Phi, NULL, NULL, err);
+}
+
+int sky_sim_eq10(const sky_params *p, double dt, size_t nsteps, double *X, double *acc,
+                 sky_error *err)
+{
+    double C[4], x0[4], Phi[16];
+    int e, rc = sky_eq10_discrete(p, dt, Phi, C, x0, &e, err);
     if (rc) return rc;
     rc = sky_sim_free(4, Phi, C, x0, nsteps, X, acc, err);
     for (size_t k = 0; e && X && !rc && k <= nsteps; k++) {

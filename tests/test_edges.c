@@ -997,6 +997,19 @@ static void response_y_tiny_b(void **state)
     free(out);
 }
 
+/* The simulate command at b = 2.2e-308 (acc_cg printed nan: K8): the track
+ * states in scaled units as sky_sim_eq10 takes them (sky_eq10_discrete);
+ * every number finite, and the default run unchanged. */
+static void simulate_tiny_b(void **state)
+{
+    (void)state;
+    char *out;
+    assert_int_equal(tu_run("simulate --b 2.2250738585072014e-308 --duration 0.01 --dt 0.001", &out, NULL), 0);
+    for (int r = 0; r <= 10; r++)
+        for (int k = 0; k < 6; k++) assert_true(isfinite(tu_csv_field(out, r, k)));
+    free(out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1022,6 +1035,7 @@ int main(void)
         cmocka_unit_test(simtrack_huge_profile),
         cmocka_unit_test(wz_large),
         cmocka_unit_test(response_y_tiny_b),
+        cmocka_unit_test(simulate_tiny_b),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),

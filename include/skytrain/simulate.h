@@ -19,6 +19,13 @@ int sky_sim_free(size_t n, const double *Phi, const double *C, const double *x0,
 /* Eq. (10) from x(0) = [0, 0, y0, 0] with step dt [s] for nsteps steps:
  * X is 4 × (nsteps+1) (may be NULL), acc[nsteps+1] the CG acceleration
  * [m/s²] (may be NULL).  SKY_EDOMAIN for b = 0, SKY_EINVAL for dt <= 0. */
+/* Eq. (10) discretised with step dt: Φ = expm(A dt), C and x0 as
+ * sky_ss_eq10 gives them, in scaled track units when b is far from 1 m: the
+ * states are [ϕ, ϕ', y/2^e, y'/2^e] (*e = 0 for 2^-20 <= b <= 2^20), so that
+ * a tiny or huge b does not drown the exponential (acc = C x is unscaled).
+ * sky_sim_eq10 is sky_sim_free on these, with y, y' scaled back. */
+int sky_eq10_discrete(const sky_params *p, double dt, double Phi[16], double C[4], double x0[4], int *e,
+                      sky_error *err);
 int sky_sim_eq10(const sky_params *p, double dt, size_t nsteps, double *X,
                  double *acc, sky_error *err);
 

@@ -455,10 +455,9 @@ int cmd_simulate(int argc, char **argv)
     size_t n = nsteps + 1;
     sky_error e;
     sky_derived d;
-    double A[16], C[4], x0[4], Phi[16];
-    if (sky_derive(&c.p, &d, &e) || sky_ss_eq10(&c.p, A, C, x0, &e) ||
-        sky_discretize(4, 0, A, 4, NULL, 0, dt, Phi, NULL, NULL, &e))
-        return cli_lib_error(&c, &e);
+    double C[4], x0[4], Phi[16];
+    int ys;   /* y, y' in units of 2^ys (sky_eq10_discrete) */
+    if (sky_derive(&c.p, &d, &e) || sky_eq10_discrete(&c.p, dt, Phi, C, x0, &ys, &e)) return cli_lib_error(&c, &e);
     /* stream in chunks: memory does not grow with the run; a figure keeps at most
      * ~2e5 points (every `every`-th sample) */
     enum { CHUNK = 65536 };
@@ -484,7 +483,8 @@ int cmd_simulate(int argc, char **argv)
             if (k >= from && a > steady) steady = a;
             if (tf && k % every == 0) { tf[nfig] = (double)k * dt; af[nfig++] = acc[j]; }
             if (!c.json) {
-                double row[6] = {(double)k * dt, X[4 * j], X[4 * j + 1], X[4 * j + 2], X[4 * j + 3], acc[j]};
+                double row[6] = {(double)k * dt, X[4 * j], X[4 * j + 1], ldexp(X[4 * j + 2], ys),
+                                 ldexp(X[4 * j + 3], ys), acc[j]};
                 for (int i = 0; i < 6; i++) { if (i) fputc(',', o); cli_csv_num(o, row[i]); }
                 fputc('\n', o);
             }
