@@ -955,6 +955,19 @@ int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *er
         size_t cheap = 1;
         for (size_t d = 1; d < P->ndim; d++) if (!P->cls[d]) cheap *= P->shape[d];
         path = cheap > 1 ? SKY_MAP_STRUCTURED : SKY_MAP_DIRECT;
+        /* the structured moments square ω0² and ω² as they are: near a
+         * double's range ends the direct path's careful kernel takes over */
+        if (path == SKY_MAP_STRUCTURED) {
+            double w0lo, w0hi, vlo = INFINITY, vhi = 0;
+            omega0_range(P, &w0lo, &w0hi);
+            for (size_t i = 0; i < P->shape[0]; i++) {
+                vlo = fmin(vlo, P->values[0][i]);
+                vhi = fmax(vhi, P->values[0][i]);
+            }
+            double xlo = pow(2 * PI * vlo * nlo, 2), xhi = pow(2 * PI * vhi * nhi, 2);
+            if (!(w0lo * w0lo > 1e-140 && w0hi * w0hi < 1e140 && (xlo == 0 || xlo > 1e-140) && xhi < 1e140))
+                path = SKY_MAP_DIRECT;
+        }
     }
     P->path = path;
     P->model = S->model ? *S->model : sky_map_model_cabin();
@@ -1385,6 +1398,34 @@ static void channel_ptrs(const sky_map_plan *P, size_t s, const double **om, con
     *n = g->npad;
 }
 
+/* The direct kernel for a point whose ω0² or ω² lies near a double's range
+ * ends (ω0² = 3e304 at g = 1.8e308, ω² below 1e-300 at a speed of 1e-300
+ * m/s), where the plain form's squares overflow or underflow to nan: each
+ * node's ratio with numerator and denominator over s = max(ω0², ω²), the
+ * same value exactly in real arithmetic.  Slower; only for such points. */
+static void careful_direct(const double *om, const double *const *W, size_t n, const coef *c, double *sum, int nr,
+                           int nphi)
+{
+    for (int j = 0; j < nr + nphi; j++) sum[j] = 0;
+    for (size_t k = 0; k < n; k++) {
+        double x = om[k] * om[k], sc = fmax(c->w0sq, x);
+        if (!(sc > 0)) sc = 1;
+        double xs = x / sc, ts = c->n0 / sc + c->n2 * xs, us = c->w0sq / sc - xs;
+        double dens = us * us + (c->c1sq / sc) * xs;
+        double r = (ts * ts + (c->n1sq / sc) * xs) / dens;
+        for (int j = 0; j < nr; j++) sum[j] += W[j][k] * r;
+        if (nphi) sum[nr] += W[nr][k] * (c->kbsq * xs + c->c1sq / sc) * xs / dens;
+    }
+}
+
+/* Does the plain direct kernel hold at this point: ω0² and the grid's ω² at
+ * both ends well inside a double's range for their squares? */
+static int plain_range(const coef *c, const double *om, size_t n)
+{
+    double lo = 1e-140, hi = 1e140, x0 = om[0] * om[0], x1 = om[n - 1] * om[n - 1];
+    return c->w0sq > lo && c->w0sq < hi && (x0 == 0 || (x0 > lo && x0 < hi)) && x1 < hi && (x1 == 0 || x1 > lo);
+}
+
 static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)
 {
     size_t c[NDIM];
@@ -1400,7 +1441,8 @@ static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)
             const double *om, *W[NCH];
             size_t n;
             channel_ptrs(P, c[0], &om, W, &n);
-            kernel_direct(om, W, n, &k, var, P->nr, P->has_phi);
+            if (n == 0 || plain_range(&k, om, n)) kernel_direct(om, W, n, &k, var, P->nr, P->has_phi);
+            else careful_direct(om, W, n, &k, var, P->nr, P->has_phi);
             double s = P->gunscale / (4 * p.a * p.a);
             for (int j = 0; j < P->nch; j++) var[j] *= s;
         }

@@ -1010,6 +1010,38 @@ static void simulate_tiny_b(void **state)
     free(out);
 }
 
+/* map at model values whose squares leave a double (K2: it printed nan
+ * where rms prints numbers): g = 1.8e308 (ω0² = 3e304), on the direct path
+ * and with a swept b (which would take the structured moments), and a speed
+ * of 1e-300 m/s with J_C = 1e300: map equals rms to 1e-9, as
+ * tests/test_map.c allows. */
+static void map_extreme_squares(void **state)
+{
+    (void)state;
+    const char *cases[][2] = {
+        {"rms --spectrum ore-low-crosslevel --speeds 20:20:1 --gravity 1.7976931348623157e308 --b 0.5",
+         "map --spectrum ore-low-crosslevel --speeds 20:20:1 --gravity 1.7976931348623157e308 --vary b=0.1:0.5:3"},
+        {"rms --spectrum ore-low-crosslevel --speeds 20:20:1 --gravity 1.7976931348623157e308",
+         "map --spectrum ore-low-crosslevel --speeds 20:20:1 --gravity 1.7976931348623157e308"},
+        {"rms --spectrum ore-low-crosslevel --speeds 1e-300:1e-300:1 --inertia 1e300",
+         "map --spectrum ore-low-crosslevel --speeds 1e-300:1e-300:1 --inertia 1e300"},
+    };
+    for (int i = 0; i < 3; i++) {
+        char *a, *b;
+        assert_int_equal(tu_run(cases[i][0], &a, NULL), 0);
+        assert_int_equal(tu_run(cases[i][1], &b, NULL), 0);
+        int row = i == 0 ? 2 : 0, off = i == 0 ? 1 : 0;   /* the swept map has a b column */
+        const int rcol[3] = {1, 4, 5}, mcol[3] = {1, 2, 3};   /* acc, acc_wd, wz */
+        for (int k = 0; k < 3; k++) {
+            double va = tu_csv_field(a, 0, rcol[k]), vb = tu_csv_field(b, row, mcol[k] + off);
+            assert_true(isfinite(vb));
+            assert_close(vb, va, 1e-9, 1e-300);
+        }
+        free(a);
+        free(b);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1036,6 +1068,7 @@ int main(void)
         cmocka_unit_test(wz_large),
         cmocka_unit_test(response_y_tiny_b),
         cmocka_unit_test(simulate_tiny_b),
+        cmocka_unit_test(map_extreme_squares),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
