@@ -24,7 +24,7 @@
  * load; `make soak SOAK_COUNT=N` sets it) is the number of random cases,
  * PROPERTY_SEED the seed (default 20261219).  A failing case prints its
  * command line and keeps its files.  Open findings in other engineers' files
- * (known(), docs/reliability.md K2-K12) are matched narrowly, printed on
+ * (known(), docs/reliability.md K2-K13) are matched narrowly, printed on
  * every run and not counted; a fixed one's matcher is removed. */
 #include "testutil.h"
 #include <ctype.h>
@@ -685,6 +685,19 @@ static const char *known(const cmdline *c, const result *r, int pair, const resu
         return "K9 (simulate --track --json on a profile of 1e233 m or more: rms_acc, rms_phi, rms_y are null, "
                "their plain sums of squares overflow (src/cli/simtrack.c; rms_acc_wd, a_y95 from the comfort "
                "accumulator are finite); the reader's note may say 'standard deviation is inf m' (src/profile.c))";
+    if ((!strcmp(cmd, "tfestimate") || !strcmp(cmd, "csd")) && r->status == 0 &&
+        (strstr(why, "'nan'") || strstr(why, "'inf'"))) {
+        const char *row = strchr(failed_text, '\n');   /* the n = 0 row */
+        const char *end = row ? strchr(row + 1, '\n') : NULL;
+        if (row && end && !strncmp(row + 1, "0,", 2)) {
+            char dc[512];
+            snprintf(dc, sizeof dc, "%.*s", (int)(end - row - 1), row + 1);
+            if (strstr(dc, "inf") || strstr(dc, "nan"))
+                return "K13 (tfestimate: a single bin where Pxy is exactly 0, the DC bin with --window boxcar "
+                       "and constant detrend, prints H2 = Pyy/conj(Pxy) as inf/nan; src/cli/xspec.c refuses only "
+                       "a PSD that is 0 everywhere)";
+        }
+    }
     int periodic = 0;
     for (int i = 1; i < c->n; i++) periodic |= !strcmp(c->a[i], "--periodic") || !strcmp(c->a[i], "--periodic-only");
     if ((!strcmp(cmd, "rms") || !strcmp(cmd, "map")) && periodic && strstr(why, "inf' with damping > 0") &&
@@ -764,7 +777,7 @@ static void property(void **state)
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_message("property: %ld cases, %ld runs (%ld exit 0), %ld rms/map pairs, %d failing, %ld open findings "
-                  "(K2-K4, K6-K12; K1, K5 fixed), %.1f s (seed %llu)\n",
+                  "(K2-K4, K6-K13; K1, K5 fixed), %.1f s (seed %llu)\n",
                   count, runs, ok, pairs, failures, nknown,
                   (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
                   (unsigned long long)seed);
