@@ -1631,6 +1631,32 @@ static void execute_structured(const sky_map_plan *P, size_t first, size_t count
     }
 }
 
+/* The only inf a map point may hold is an undamped resonance's (D = 0: of
+ * the spectrum part, or of the periodic line), as sky_rms_eval gives it; any
+ * other is a variance beyond a double, refused as sky_rms_eval refuses it. */
+static int check_block(const sky_map_plan *P, size_t first, size_t count, const sky_map_result *out, sky_error *err)
+{
+    for (size_t i = 0; i < count; i++) {
+        const sky_map_result *r = &out[i];
+        const double v[6] = {r->acc, r->acc_wd, r->wz, r->acc_w, r->phi, r->yc};
+        int inf = 0;
+        for (int j = 0; j < 6; j++) inf |= isinf(v[j]) != 0;
+        if (!inf) continue;
+        size_t c[NDIM];
+        decode(P, first + i, c);
+        sky_params p;
+        params_of(P, c, &p);
+        coef k;
+        class_coef(&p, &k);
+        if (p.damping > 0 || (P->builtin_model && !diverges(P, &p, k.omega0) && P->in.periodic == SKY_PERIODIC_NONE))
+            return sky_fail(err, SKY_ERANGE,
+                            "grid point %zu: the RMS response's variance leaves the range of a double (the RMS "
+                            "would exceed 1.3e154 in its unit): the excitation or the parameters are too large "
+                            "for it", first + i);
+    }
+    return SKY_OK;
+}
+
 int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_result *out, sky_error *err)
 {
     if (!P || (!out && count)) return sky_fail(err, SKY_EINVAL, "no plan or output block");
@@ -1641,12 +1667,12 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
     int nt = nthreads(P);
     if (P->path == SKY_MAP_STRUCTURED) {
         execute_structured(P, first, count, out);
-        return SKY_OK;
+        return check_block(P, first, count, out, err);
     }
     if (P->path == SKY_MAP_DIRECT) {
         OMP(omp parallel for num_threads(nt) schedule(dynamic, 16))
         for (size_t i = 0; i < count; i++) point_direct(P, first + i, &out[i]);
-        return SKY_OK;
+        return check_block(P, first, count, out, err);
     }
     int frc = SKY_OK;
     size_t fidx = SIZE_MAX;
@@ -1667,7 +1693,7 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
         }
     }
     if (frc) return sky_fail(err, frc, "grid point %zu: %s", fidx, ferr.msg);
-    return SKY_OK;
+    return check_block(P, first, count, out, err);
 }
 
 int sky_map_eval(const sky_map_spec *spec, sky_map_result *out, size_t capacity, size_t *npoints, sky_error *err)

@@ -393,6 +393,13 @@ int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, s
     }
     if (in->periodic != SKY_PERIODIC_NONE)
         add_line(&d, f.r, f.w, in->axle_spacing, in->bogie_spacing, p, var);
+    /* the only inf meant is an undamped resonance's (of the spectrum part,
+     * returned above, or of the periodic line at D = 0) */
+    for (int c = 0; c < NOUT && p->damping > 0; c++)
+        if (!isfinite(var[c]))
+            return sky_fail(err, SKY_ERANGE,
+                            "the RMS response's variance leaves the range of a double (the RMS would exceed "
+                            "1.3e154 in its unit): the excitation or the parameters are too large for it");
     finish(var, out);
     return SKY_OK;
 }

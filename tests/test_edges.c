@@ -1042,6 +1042,30 @@ static void map_extreme_squares(void **state)
     }
 }
 
+/* An RMS whose variance leaves a double (K11: a = 2.2e-308; K12: a periodic
+ * line of amplitude 1e300) is refused by rms and map alike, exit 2, one line,
+ * nothing on standard output; the undamped inf stays. */
+static void variance_beyond_double(void **state)
+{
+    (void)state;
+    const char *args[] = {"--periodic --amplitude 1e300", "--a 2.2250738585072014e-308"};
+    for (int i = 0; i < 2; i++)
+        for (int m = 0; m < 2; m++) {
+            char cmd[300], *out, *err;
+            snprintf(cmd, sizeof cmd, "%s --spectrum ore-low-crosslevel --speeds 20:20:1 %s", m ? "map" : "rms", args[i]);
+            assert_int_equal(tu_run(cmd, &out, &err), 2);
+            assert_string_equal(out, "");
+            assert_non_null(strstr(err, m ? "the RMS response's variance leaves" : "leaves the range of a double"));
+            assert_true(strchr(err, '\n') == err + strlen(err) - 1);
+            free(out);
+            free(err);
+        }
+    char *out;
+    assert_int_equal(tu_run("map --spectrum ore-low-crosslevel --speeds 20:20:1 --damping 0", &out, NULL), 0);
+    assert_true(isinf(tu_csv_field(out, 0, 1)));
+    free(out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1069,6 +1093,7 @@ int main(void)
         cmocka_unit_test(response_y_tiny_b),
         cmocka_unit_test(simulate_tiny_b),
         cmocka_unit_test(map_extreme_squares),
+        cmocka_unit_test(variance_beyond_double),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),

@@ -194,7 +194,9 @@ int main(int argc, char **argv)
     int figure = wants_figure(argc, argv);
     int holding = hold_stderr(figure);
     /* -o FILE goes into place last, only when the command ended well */
-    int rc = finish_stdout(cli_outputs_finish(run(argc, argv)), cmd);
+    int rc = cli_outputs_finish(run(argc, argv));
+    if (rc != EXIT_OK) __fpurge(stdout);   /* a failed run's unwritten output goes nowhere */
+    rc = finish_stdout(rc, cmd);
     return release_stdout(release_stderr(holding, rc));
 }
 
