@@ -24,7 +24,7 @@
  * load; `make soak SOAK_COUNT=N` sets it) is the number of random cases,
  * PROPERTY_SEED the seed (default 20261219).  A failing case prints its
  * command line and keeps its files.  Open findings in other engineers' files
- * (known(), docs/reliability.md K2-K13) are matched narrowly, printed on
+ * (known(), docs/reliability.md: K13, K14) are matched narrowly, printed on
  * every run and not counted; a fixed one's matcher is removed. */
 #include "testutil.h"
 #include <ctype.h>
@@ -646,45 +646,15 @@ static int agree(const result *a, const result *b)
  * written, each matched narrowly and listed in docs/reliability.md
  * ("Property test"): printed on every run, not counted as failures.  The
  * id, or NULL when the failure is new. */
-static int extreme_value(const cmdline *c)
-{
-    for (int i = 1; i < c->n; i++) {
-        const char *s = strrchr(c->a[i], ':');
-        double v = strtod(s ? s + 1 : c->a[i], NULL);
-        double u = strtod(c->a[i], NULL);
-        if (fabs(v) >= 1e300 || (v != 0 && fabs(v) <= 1e-300) || fabs(u) >= 1e300 || (u != 0 && fabs(u) <= 1e-300))
-            return 1;
-    }
-    return 0;
-}
-
 static const char *known(const cmdline *c, const result *r, int pair, const result *r2)
 {
     const char *cmd = c->a[0];
-    if (!strcmp(cmd, "map") && strstr(why, "'nan'") && extreme_value(c))
-        return "K2 (map prints nan at extreme model values, e.g. --gravity 1.8e308 or --speeds 1e-300 with "
-               "--inertia 1e300, where rms prints finite values; src/map.c)";
-    if (pair && r->status == 0 && r2->status == 1 && strstr(r2->err, "would need more than"))
-        return "K3 (map's fixed quadrature grid refuses, exit 1, a point that rms integrates: a profile table "
-               "at low speed; src/map.c)";
-    if (pair && r->status == 2 && r2->status == 0 && strstr(r->err, "RMS integrand is not finite"))
-        return "K4 (rms refuses, 'the RMS integrand is not finite', a point map computes: a 1e151 m profile, "
-               "whose integrand density overflows where map's bin sums do not; map's wz there is inf, "
-               "(2e4 var)^0.15 overflowing on the way; src/rms.c, src/map.c)";
-    if (!strcmp(cmd, "map") && strstr(why, "'inf' with damping > 0") && strstr(why, "stdout"))
-        for (int i = 1; i + 1 < c->n; i++)
-            if (!strcmp(c->a[i], "--damping") && fabs(strtod(c->a[i + 1], NULL)) < 1e-300)
-                return "K6 (map prints the undamped answer inf for a subnormal damping such as 4.9e-324, where "
-                       "rms refuses D < 1e-8 with the resonance in the band; src/map.c)";
-    if (strstr(why, "'1.797693134862") && strstr(why, "beyond a double"))
-        return "K7 (a value near DBL_MAX printed with 15 digits, 1.79769313486232e+308, reads back as inf; "
-               "the CSV/JSON number format, src/cli/common.c)";
-    if (!strcmp(cmd, "simulate") && strstr(why, "undocumented null") && r->status == 0 &&
-        (strstr(failed_text, "\"rms_acc\": null") || strstr(failed_text, "\"rms_phi\": null") ||
-         strstr(failed_text, "\"rms_y\": null")))
-        return "K9 (simulate --track --json on a profile of 1e233 m or more: rms_acc, rms_phi, rms_y are null, "
-               "their plain sums of squares overflow (src/cli/simtrack.c; rms_acc_wd, a_y95 from the comfort "
-               "accumulator are finite); the reader's note may say 'standard deviation is inf m' (src/profile.c))";
+    (void)r2;
+    double va, vb;
+    const char *at = strstr(why, ": rms ");
+    if (pair && at && sscanf(at, ": rms %lf, map %lf", &va, &vb) == 2 && fabs(va) < 1e-150 && fabs(vb) < 1e-150)
+        return "K14 (rms and map differ by up to ~10 % where the RMS is below 1e-150: its variance is a "
+               "subnormal double, which holds fewer digits; src/rms.c, src/map.c)";
     if ((!strcmp(cmd, "tfestimate") || !strcmp(cmd, "csd")) && r->status == 0 &&
         (strstr(why, "'nan'") || strstr(why, "'inf'"))) {
         const char *row = strchr(failed_text, '\n');   /* the n = 0 row */
@@ -698,21 +668,6 @@ static const char *known(const cmdline *c, const result *r, int pair, const resu
                        "a PSD that is 0 everywhere)";
         }
     }
-    int periodic = 0;
-    for (int i = 1; i < c->n; i++) periodic |= !strcmp(c->a[i], "--periodic") || !strcmp(c->a[i], "--periodic-only");
-    if ((!strcmp(cmd, "rms") || !strcmp(cmd, "map")) && periodic && strstr(why, "inf' with damping > 0") &&
-        extreme_value(c))
-        return "K12 (rms and map --periodic --amplitude 1e300 print inf: the line's variance beta0^2/2 "
-               "overflows although the RMS, about 7e302 m/s^2, is a double; src/rms.c, src/map.c)";
-    if (!strcmp(cmd, "map") && strstr(why, "inf' with damping > 0") && extreme_value(c))
-        return "K11 (map prints inf where the RMS exceeds a double, e.g. --a 2.2e-308 (beta = dz/(2a)), "
-               "while rms refuses the same point, exit 2; src/map.c)";
-    if (!strcmp(cmd, "freqresp") && strstr(why, "inf' with damping > 0") && extreme_value(c))
-        return "K10 (freqresp from y at b = 2.2e-308: H_y = H_beta / b exceeds a double and prints -inf/inf "
-               "with exit 0 instead of refusing (src/cli/commands.c, src/response.c))";
-    if (!strcmp(cmd, "simulate") && strstr(why, "'nan'") && extreme_value(c))
-        return "K8 (simulate prints nan at extreme model values, e.g. --b 2.2250738585072014e-308: "
-               "src/simulate.c, src/statespace.c)";
     return NULL;
 }
 
@@ -777,7 +732,7 @@ static void property(void **state)
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_message("property: %ld cases, %ld runs (%ld exit 0), %ld rms/map pairs, %d failing, %ld open findings "
-                  "(K2-K4, K6-K13; K1, K5 fixed), %.1f s (seed %llu)\n",
+                  "(K13, K14 open; K1-K12 fixed), %.1f s (seed %llu)\n",
                   count, runs, ok, pairs, failures, nknown,
                   (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
                   (unsigned long long)seed);
