@@ -903,7 +903,7 @@ static void figure_fails_no_table(void **state)
     assert_int_equal(tu_run(args, &out, &err), 2);
     assert_string_equal(out, "");
     assert_non_null(strstr(err, "no finite point to draw"));
-    assert_null(strchr(err, '\n') == err + strlen(err) - 1 ? NULL : err);   /* one line */
+    assert_true(strchr(err, '\n') == err + strlen(err) - 1);   /* one line */
     assert_int_equal(access(png, F_OK), -1);
     free(out);
     free(err);
