@@ -279,6 +279,20 @@ int sky_measure_run(const char *path, const sky_measure_request *req, sky_measur
         rc = sky_welch_pair_result(pair, m->psd[0], m->psd[1], m->csd, err);
     }
     for (size_t i = 0; !rc && i < nest; i++) rc = sky_welch_result(est[i], m->psd[i], err);
+    /* Data so small that their squares come near the subnormal doubles give a
+     * PSD of few digits, which no command may print or integrate (the limit
+     * of tables, SKY_TABLE_PSD_MIN; docs/reliability.md, K14). */
+    for (size_t i = 0; !rc && i < m->ns; i++) {
+        double peak = 0.0;
+        for (size_t k = 0; k < m->nf; k++)
+            if (m->psd[i][k] > peak) peak = m->psd[i][k];
+        if (peak > 0.0 && peak < SKY_TABLE_PSD_MIN)
+            rc = sky_fail(err, SKY_ERANGE,
+                          "%s: the PSD of %s peaks at %g %s²/%s, below %g where double precision underflows: "
+                          "scale the data (results scale with its amplitude)",
+                          path, m->name[i], peak, m->unit[i] && *m->unit[i] ? m->unit[i] : "unit",
+                          sky_profile_reader_axis(m->reader) == SKY_AXIS_TIME ? "Hz" : "(cycle/m)", SKY_TABLE_PSD_MIN);
+    }
 out:
     for (size_t i = 0; est && i < nest; i++) sky_welch_destroy(est[i]);
     sky_free(est);

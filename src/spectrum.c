@@ -380,6 +380,7 @@ typedef struct parser {
     size_t ne, cap;
     double *n, *S;       /* table rows as written */
     size_t *row_line;    /* the line of each row */
+    int arrays;          /* sky_spectrum_from_table: rows are array elements */
     size_t m, mcap;
     size_t table_line;   /* line of "table:", 0 if none */
     size_t lines;        /* lines read */
@@ -900,6 +901,28 @@ static int table_finish(parser *P, sky_spectrum *s, sky_table_rule rule, sky_qua
     s->family = F_TABLE;
     s->quantity = quantity;
     s->factor = gscale;
+    /* The smallest PSD a table may peak at: below it the products G·|H|²·Δn of
+     * the RMS integrals, and a profile's squared samples before them, come
+     * near or into the subnormal doubles (< 2.2e-308), which hold fewer
+     * digits, and rms and map could differ (docs/reliability.md, K14).  A
+     * table peaking at 1e-200 keeps every term that matters normal with 100
+     * decades to spare; the RMS scales with the square root of the PSD, so
+     * scaled data lose nothing. */
+    double peak = 0.0;
+    size_t at = 0;
+    for (size_t i = 0; i < P->m; i++)
+        if (P->S[i] * gscale > peak) {
+            peak = P->S[i] * gscale;
+            at = i;
+        }
+#define TINY_PSD "the PSD peaks at %g m²/(cycle/m)%s, below %g where double precision underflows; " \
+                 "scale the data (the RMS scales with the square root of the PSD)"
+    if (peak > 0.0 && peak < SKY_TABLE_PSD_MIN) {
+        if (P->arrays)   /* rows of arrays are bins, not lines: say where in n */
+            return sky_fail(P->err, SKY_ERANGE, "%s: " TINY_PSD, P->path, peak, " at its largest", SKY_TABLE_PSD_MIN);
+        return perr(P, P->row_line[at], SKY_ERANGE, TINY_PSD, peak, " here", SKY_TABLE_PSD_MIN);
+    }
+#undef TINY_PSD
     if (rule == SKY_TABLE_AUTO) rule = auto_rule(P->n, P->m);
     if (rule == SKY_TABLE_LOGLOG) {
         for (size_t i = 0; i < P->m; i++)
@@ -942,6 +965,7 @@ int sky_spectrum_from_table(const char *name, const double *n, const double *G, 
     parser P = {0};
     P.path = name;   /* messages "NAME:ROW: …", rows counted from 1 */
     P.err = err;
+    P.arrays = 1;
     sky_spectrum *s = sky_calloc(1, sizeof *s);
     int rc = s ? SKY_OK : sky_fail(err, SKY_ENOMEM, "out of memory for table '%s'", name);
     size_t k0 = count && n[0] == 0.0;   /* the DC bin of an estimate */

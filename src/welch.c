@@ -1008,7 +1008,7 @@ void sky_tfestimate(const double *pxx, const double *pyy, const double complex *
 {
     for (size_t k = 0; k < nf; k++) {
         if (h1) h1[k] = CMPLX(creal(pxy[k]) / pxx[k], cimag(pxy[k]) / pxx[k]);
-        if (h2) h2[k] = pyy[k] / conj(pxy[k]);
+        if (h2) h2[k] = creal(pxy[k]) == 0.0 && cimag(pxy[k]) == 0.0 ? CMPLX(NAN, NAN) : pyy[k] / conj(pxy[k]);
     }
 }
 

@@ -399,6 +399,51 @@ static void simulation_round_trip(void **state)
     free(out);
 }
 
+/* K13 of the property test: where Pxy is exactly 0, H2 = Pyy/conj(Pxy) is
+ * undefined.  Five disjoint boxcar segments, constant detrend, median: x is
+ * integer-valued in segments 1-2 and y in 3-4, so their DC terms are exactly
+ * 0 there (integers minus a mean S/256 are exact dyadic rationals, and so is
+ * their sum); Pxy at DC is the median of 0,0,0,0,p = 0 while Pxx and Pyy are
+ * not.  The DC row's h2 cells are empty (nothing else), every other cell is
+ * a finite number, and one warning names the bin. */
+static void h2_undefined(void **state)
+{
+    (void)state;
+    char path[512], args[1024], *out, *err;
+    snprintf(path, sizeof path, "%s/k13.csv", dir);
+    FILE *f = fopen(path, "w");
+    fprintf(f, "t_s,x,y\n");
+    for (int s = 0; s < 5; s++)
+        for (int i = 0; i < 256; i++) {
+            int k = s * 256 + i;
+            double x = s < 2 ? (double)((k * 7) % 13 - 6) : sin(0.37 * k) + 0.1 * cos(1.3 * k);
+            double y = s == 2 || s == 3 ? (double)((k * 5) % 11 - 5) : cos(0.23 * k) + 0.2 * sin(0.9 * k);
+            fprintf(f, "%.2f,%.17g,%.17g\n", 0.01 * k, x, y);
+        }
+    fclose(f);
+    snprintf(args, sizeof args, "tfestimate %s --input x --output y --nperseg 256 --noverlap 0 --window boxcar "
+             "--average median", path);
+    assert_int_equal(tu_run(args, &out, &err), 0);
+    assert_string_equal(err, "skytrain: tfestimate: warning: Pxy is exactly 0 at 1 frequency (the first at f = 0 Hz): "
+                             "H2 = Pyy/conj(Pxy) is undefined there and its cells h2_re, h2_im are left empty\n");
+    const char *row = strchr(out, '\n') + 1;
+    assert_true(strncmp(row, "0,", 2) == 0);
+    const char *end = strchr(row, '\n');
+    char dc[256];
+    snprintf(dc, sizeof dc, "%.*s", (int)(end - row), row);
+    /* f, h1_re, h1_im, h1_mag, h1_phase_deg, (h2_re), (h2_im), coherence */
+    int fields = 1, empty = 0;
+    const char *p = dc;
+    for (const char *q; (q = strchr(p, ',')); p = q + 1, fields++) empty += q == p;
+    assert_int_equal(fields, 8);
+    assert_int_equal(empty, 2);
+    assert_non_null(strstr(dc, ",,,"));
+    assert_null(strstr(out, "nan"));
+    assert_null(strstr(out, "inf"));
+    free(out);
+    free(err);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -407,6 +452,7 @@ int main(void)
         cmocka_unit_test(gap_restarts),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(simulation_round_trip),
+        cmocka_unit_test(h2_undefined),
     };
     return cmocka_run_group_tests_name("cli_xspec", tests, setup, teardown);
 }

@@ -865,24 +865,34 @@ static void no_temporary_files(void **state)
 static void xspec_underflow(void **state)
 {
     (void)state;
-    char path[] = "/tmp/skytrain-edges-tiny-XXXXXX.csv";
-    FILE *f = fdopen(mkstemps(path, 4), "w");
-    fputs("x_m,left_m,right_m\n", f);
-    for (int k = 0; k < 2048; k++) fprintf(f, "%g,%.6e,%.6e\n", 0.25 * k, 1e-160 * sin(0.3 * k), 1e-160 * cos(0.2 * k));
-    fclose(f);
-    char args[600], *out, *err;
-    snprintf(args, sizeof args, "csd %s --x left --y right", path);
-    assert_int_equal(tu_run(args, &out, &err), 2);
-    assert_string_equal(out, "");
-    assert_non_null(strstr(err, "the PSD of column 'left' is 0 at n = "));
-    free(out);
-    free(err);
-    snprintf(args, sizeof args, "tfestimate %s --input left --output right", path);
-    assert_int_equal(tu_run(args, &out, &err), 2);
-    assert_non_null(strstr(err, "coherence and transfer function are undefined"));
-    free(out);
-    free(err);
-    unlink(path);
+    /* 1e-160: squares in the subnormal doubles, refused by the measurement
+     * itself (K14); a constant column: a PSD of exactly 0, refused by csd and
+     * tfestimate */
+    for (int zero = 0; zero < 2; zero++) {
+        char path[] = "/tmp/skytrain-edges-tiny-XXXXXX.csv";
+        FILE *f = fdopen(mkstemps(path, 4), "w");
+        fputs("x_m,left_m,right_m\n", f);
+        for (int k = 0; k < 2048; k++)
+            fprintf(f, "%g,%.6e,%.6e\n", 0.25 * k, zero ? 0.0 : 1e-160 * sin(0.3 * k),
+                    (zero ? 1e-3 : 1e-160) * cos(0.2 * k));
+        fclose(f);
+        char args[600], *out, *err;
+        snprintf(args, sizeof args, "csd %s --x left --y right", path);
+        assert_int_equal(tu_run(args, &out, &err), 2);
+        assert_string_equal(out, "");
+        assert_non_null(strstr(err, zero ? "the PSD of x is 0 at every frequency"
+                                         : "the PSD of left peaks at "));
+        if (!zero) assert_non_null(strstr(err, "below 1e-200 where double precision underflows"));
+        free(out);
+        free(err);
+        snprintf(args, sizeof args, "tfestimate %s --input left --output right", path);
+        assert_int_equal(tu_run(args, &out, &err), 2);
+        assert_non_null(strstr(err, zero ? "coherence and transfer function are undefined"
+                                         : "below 1e-200 where double precision underflows"));
+        free(out);
+        free(err);
+        unlink(path);
+    }
 }
 
 /* A figure that fails after its table was made leaves no table on standard
@@ -1066,6 +1076,72 @@ static void variance_beyond_double(void **state)
     free(out);
 }
 
+/* K14 of the property test: data so small that a PSD peaks below
+ * SKY_TABLE_PSD_MIN (1e-200) lose digits in the subnormal doubles, where rms
+ * and map differed by 10 %.  Such a profile (psd, rms, map) and such a table
+ * (rms, map; FILE:LINE of the peak) are refused alike, one line, exit 2;
+ * just above the limit the results are right: the RMS of a table scaled by
+ * 1e-190 is the unscaled one times 1e-95 (the RMS scales with the square
+ * root of the PSD; 1e-12 relative, the quadrature's target), in rms and in
+ * map. */
+static void tiny_data_refused(void **state)
+{
+    (void)state;
+    char prof[] = "/tmp/skytrain-edges-k14-XXXXXX.csv", tab[] = "/tmp/skytrain-edges-k14t-XXXXXX.csv";
+    char big[] = "/tmp/skytrain-edges-k14b-XXXXXX.csv", small[] = "/tmp/skytrain-edges-k14s-XXXXXX.csv";
+    FILE *f = fdopen(mkstemps(prof, 4), "w");
+    fputs("x_m;crosslevel_mm\n", f);
+    for (int k = 0; k < 2048; k++) fprintf(f, "%g;%.6e\n", 0.1 * k, 3e-158 * sin(0.05 * k) + 1e-158 * cos(0.7 * k));
+    fclose(f);
+    f = fdopen(mkstemps(tab, 4), "w");
+    fputs("n_cpm,psd_m2cpm\n0.01,1e-250\n0.02,2e-250\n0.03,1e-250\n", f);
+    fclose(f);
+    FILE *fb = fdopen(mkstemps(big, 4), "w"), *fs = fdopen(mkstemps(small, 4), "w");
+    fputs("n_cpm,psd_m2cpm\n", fb);
+    fputs("n_cpm,psd_m2cpm\n", fs);
+    for (int k = 1; k <= 400; k++) {
+        double n = 0.005 * k, G = 1e-6 / (1.0 + (n / 0.05) * (n / 0.05));
+        fprintf(fb, "%.17g,%.17g\n", n, G);
+        fprintf(fs, "%.17g,%.17g\n", n, G * 1e-190);
+    }
+    fclose(fb);
+    fclose(fs);
+    const char *cmds[] = {"psd %s", "rms --profile %s --speeds 50:50:1", "map --profile %s --speeds 50:50:1",
+                          "rms --psd %s --speeds 50:50:1", "map --psd %s --speeds 50:50:1"};
+    for (int i = 0; i < 5; i++) {
+        char fmt[200], cmd[400], *out, *err;
+        snprintf(fmt, sizeof fmt, "%s", cmds[i]);
+        snprintf(cmd, sizeof cmd, fmt, i < 3 ? prof : tab);
+        assert_int_equal(tu_run(cmd, &out, &err), 2);
+        assert_string_equal(out, "");
+        assert_non_null(strstr(err, "below 1e-200 where double precision underflows"));
+        if (i >= 3) {
+            char where[200];
+            snprintf(where, sizeof where, "%s:3: the PSD peaks at 2e-250", tab);
+            assert_non_null(strstr(err, where));
+        }
+        assert_true(strchr(err, '\n') == err + strlen(err) - 1);
+        free(out);
+        free(err);
+    }
+    for (int m = 0; m < 2; m++) {
+        char cmd[400], *ob, *os;
+        snprintf(cmd, sizeof cmd, "%s --psd %s --speeds 50:50:1", m ? "map" : "rms", big);
+        assert_int_equal(tu_run(cmd, &ob, NULL), 0);
+        snprintf(cmd, sizeof cmd, "%s --psd %s --speeds 50:50:1", m ? "map" : "rms", small);
+        assert_int_equal(tu_run(cmd, &os, NULL), 0);
+        double vb = tu_csv_field(ob, 0, 1), vs = tu_csv_field(os, 0, 1);
+        assert_true(vb > 0 && isfinite(vb));
+        assert_true(fabs(vs / (vb * 1e-95) - 1.0) <= 1e-12);
+        free(ob);
+        free(os);
+    }
+    unlink(prof);
+    unlink(tab);
+    unlink(big);
+    unlink(small);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1094,6 +1170,7 @@ int main(void)
         cmocka_unit_test(simulate_tiny_b),
         cmocka_unit_test(map_extreme_squares),
         cmocka_unit_test(variance_beyond_double),
+        cmocka_unit_test(tiny_data_refused),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),

@@ -23,9 +23,10 @@
  * PROPERTY_COUNT (default 600 in `make test`, 11-30 s here depending on the
  * load; `make soak SOAK_COUNT=N` sets it) is the number of random cases,
  * PROPERTY_SEED the seed (default 20261219).  A failing case prints its
- * command line and keeps its files.  Open findings in other engineers' files
- * (known(), docs/reliability.md: K13, K14) are matched narrowly, printed on
- * every run and not counted; a fixed one's matcher is removed. */
+ * command line and keeps its files (PROPERTY_KEEP=1 keeps them after a clean
+ * run too: the last case's profile).  Open findings in other engineers' files
+ * (known(), docs/reliability.md) are matched narrowly, printed on every run
+ * and not counted; a fixed one's matcher is removed (none is open now). */
 #include "testutil.h"
 #include <ctype.h>
 #include <dirent.h>
@@ -648,26 +649,12 @@ static int agree(const result *a, const result *b)
  * id, or NULL when the failure is new. */
 static const char *known(const cmdline *c, const result *r, int pair, const result *r2)
 {
-    const char *cmd = c->a[0];
+    /* none open: K13 (H2 where Pxy = 0) and K14 (rms/map below 1e-150) were
+     * the last, fixed on 2026-12-19 */
+    (void)c;
+    (void)r;
+    (void)pair;
     (void)r2;
-    double va, vb;
-    const char *at = strstr(why, ": rms ");
-    if (pair && at && sscanf(at, ": rms %lf, map %lf", &va, &vb) == 2 && fabs(va) < 1e-150 && fabs(vb) < 1e-150)
-        return "K14 (rms and map differ by up to ~10 % where the RMS is below 1e-150: its variance is a "
-               "subnormal double, which holds fewer digits; src/rms.c, src/map.c)";
-    if ((!strcmp(cmd, "tfestimate") || !strcmp(cmd, "csd")) && r->status == 0 &&
-        (strstr(why, "'nan'") || strstr(why, "'inf'"))) {
-        const char *row = strchr(failed_text, '\n');   /* the n = 0 row */
-        const char *end = row ? strchr(row + 1, '\n') : NULL;
-        if (row && end && !strncmp(row + 1, "0,", 2)) {
-            char dc[512];
-            snprintf(dc, sizeof dc, "%.*s", (int)(end - row - 1), row + 1);
-            if (strstr(dc, "inf") || strstr(dc, "nan"))
-                return "K13 (tfestimate: a single bin where Pxy is exactly 0, the DC bin with --window boxcar "
-                       "and constant detrend, prints H2 = Pyy/conj(Pxy) as inf/nan; src/cli/xspec.c refuses only "
-                       "a PSD that is 0 everywhere)";
-        }
-    }
     return NULL;
 }
 
@@ -732,7 +719,7 @@ static void property(void **state)
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     print_message("property: %ld cases, %ld runs (%ld exit 0), %ld rms/map pairs, %d failing, %ld open findings "
-                  "(K13, K14 open; K1-K12 fixed), %.1f s (seed %llu)\n",
+                  "(K1-K14 fixed), %.1f s (seed %llu)\n",
                   count, runs, ok, pairs, failures, nknown,
                   (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec),
                   (unsigned long long)seed);
@@ -742,7 +729,7 @@ static void property(void **state)
         assert_true(ok >= runs / 10);
         assert_true(ok <= runs - runs / 10);
     }
-    if (failures == 0) {
+    if (failures == 0 && !getenv("PROPERTY_KEEP")) {
         unlink(prof_path);
         unlink(accel_path);
         rmdir(workdir);

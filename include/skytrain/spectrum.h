@@ -69,6 +69,9 @@ int sky_table_rule_parse(const char *s);
 /* sky_spectrum_load_csv with a rule (load_csv is SKY_TABLE_AUTO). */
 int sky_spectrum_load_table(const char *path, size_t column, sky_quantity quantity, sky_table_rule rule,
                             sky_spectrum **out, sky_error *err);
+/* Tables whose PSD peaks below this [m²/(cycle/m)] are refused (SKY_ERANGE):
+ * their integrals would reach the subnormal doubles and lose digits. */
+#define SKY_TABLE_PSD_MIN 1e-200
 /* A table from arrays n[count] [cycles/m], G[count] [m²/(cycle/m)], one-sided
  * (a first row at n = 0, an estimate's DC bin, is dropped): no file round
  * trip.  The arrays are copied.  Errors as for CSV tables, "NAME:ROW: what". */

@@ -108,8 +108,9 @@ void sky_welch_coherence(const double *pxx, const double *pyy, const double comp
 /* Transfer-function estimates from x (input) to y (output), as MATLAB's
  * tfestimate: H1 = Pxy/Pxx (unbiased by noise on y), H2 = Pyy/Pyx with
  * Pyx = conj(Pxy) (unbiased by noise on x); H2/H1 = 1/coherence.  Either
- * output may be NULL.  Bins with Pxx = 0 (H1) or Pxy = 0 (H2) give
- * non-finite values. */
+ * output may be NULL.  Bins with Pxx = 0 give a non-finite H1; where Pxy
+ * is exactly 0, H2 is undefined and set to NaN + NaN i (Pyy/0 is no
+ * estimate: tfestimate leaves those cells empty). */
 void sky_tfestimate(const double *pxx, const double *pyy, const double complex *pxy, size_t nf,
                     double complex *h1, double complex *h2);
 

@@ -280,13 +280,28 @@ int cmd_tfestimate(int argc, char **argv)
     FILE *o = sky_atomic_stream(f);
     fprintf(o, "%s,h1_re,h1_im,h1_mag,h1_phase_deg,h2_re,h2_im,coherence%s\n", s.time ? "f_hz" : "n_cpm",
             model ? ",model_re,model_im" : "");
+    /* H2 = Pyy/conj(Pxy) is undefined where Pxy is exactly 0 (a median over
+     * segments that cancel: the DC bin with --window boxcar, K13): those
+     * cells are left empty, with a warning; Pxx and Pyy are > 0 everywhere
+     * (xspec_read), so H1 and the coherence are defined at every bin. */
+    size_t undef = 0, first = 0;
+    for (size_t k = 0; k < nf; k++)
+        if (creal(s.pxy[k]) == 0.0 && cimag(s.pxy[k]) == 0.0 && !undef++) first = k;
     for (size_t k = 0; k < nf; k++) {
         double row[10] = {s.freq[k],      creal(h1[k]) + 0.0, cimag(h1[k]) + 0.0, cabs(h1[k]),
                           phase_deg(h1[k]), creal(h2[k]) + 0.0, cimag(h2[k]) + 0.0, s.coh[k],
                           creal(hm[k]) + 0.0, cimag(hm[k]) + 0.0};
-        for (int i = 0; i < (model ? 10 : 8); i++) { if (i) fputc(',', o); cli_csv_num(o, row[i]); }
+        int blank = isnan(creal(h2[k]));   /* sky_tfestimate: NaN exactly where Pxy = 0 */
+        for (int i = 0; i < (model ? 10 : 8); i++) {
+            if (i) fputc(',', o);
+            if (!(blank && (i == 5 || i == 6))) cli_csv_num(o, row[i]);
+        }
         fputc('\n', o);
     }
+    if (undef)
+        fprintf(stderr, "skytrain: tfestimate: warning: Pxy is exactly 0 at %zu frequenc%s (the first at %s = %g %s): "
+                "H2 = Pyy/conj(Pxy) is undefined there and its cells h2_re, h2_im are left empty\n",
+                undef, undef == 1 ? "y" : "ies", s.time ? "f" : "n", s.freq[first], s.time ? "Hz" : "cycles/m");
     if ((rc = cli_commit_output(&c, f))) goto out;
     if (c.plot) {
         size_t n = nf - 1;   /* without the DC bin (log axis) */
