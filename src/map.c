@@ -1711,3 +1711,106 @@ int sky_map_eval(const sky_map_spec *spec, sky_map_result *out, size_t capacity,
     sky_map_plan_destroy(P);
     return rc;
 }
+
+/* ------------------------------------------------------------------ outputs by name, best point */
+
+static const struct {
+    unsigned bit;
+    const char *name, *brief, *unit;
+} out_names[] = {
+    {SKY_MAP_ACC, "rms_acc", "acc", "m/s^2"},      {SKY_MAP_ACC_WD, "rms_acc_wd", "acc_wd", "m/s^2"},
+    {SKY_MAP_WZ, "wz", "wz", "-"},                  {SKY_MAP_ACC_W, "rms_acc_w", "acc_w", "m/s^2"},
+    {SKY_MAP_PHI, "rms_phi", "phi", "rad"},         {SKY_MAP_YC, "rms_y", "y", "m"},
+};
+enum { NOUT = sizeof out_names / sizeof out_names[0] };
+
+static int out_slot(unsigned bit)
+{
+    for (int i = 0; i < NOUT; i++)
+        if (out_names[i].bit == bit) return i;
+    return -1;
+}
+
+const char *sky_map_output_name(unsigned output)
+{
+    int i = out_slot(output);
+    return i < 0 ? NULL : out_names[i].name;
+}
+
+const char *sky_map_output_unit(unsigned output)
+{
+    int i = out_slot(output);
+    return i < 0 ? NULL : out_names[i].unit;
+}
+
+unsigned sky_map_output_parse(const char *name)
+{
+    for (int i = 0; name && i < NOUT; i++)
+        if (strcmp(name, out_names[i].name) == 0 || strcmp(name, out_names[i].brief) == 0) return out_names[i].bit;
+    return 0;
+}
+
+double sky_map_result_value(const sky_map_result *r, unsigned output)
+{
+    if (!r) return NAN;
+    switch (output) {
+    case SKY_MAP_ACC: return r->acc;
+    case SKY_MAP_ACC_WD: return r->acc_wd;
+    case SKY_MAP_WZ: return r->wz;
+    case SKY_MAP_ACC_W: return r->acc_w;
+    case SKY_MAP_PHI: return r->phi;
+    case SKY_MAP_YC: return r->yc;
+    default: return NAN;
+    }
+}
+
+void sky_map_best_init(const sky_map_plan *P, sky_map_best *best)
+{
+    if (!P || !best) return;
+    for (size_t s = 0; s < P->shape[0]; s++) {
+        best[s].index = SIZE_MAX;
+        best[s].figure = NAN;
+        best[s].edge = 0;
+        sky_map_result *r = &best[s].result;
+        r->acc = r->acc_wd = r->wz = r->acc_w = r->phi = r->yc = r->periodic = NAN;
+    }
+}
+
+int sky_map_best_update(const sky_map_plan *P, unsigned figure, const sky_map_limit *limits, size_t nlimits,
+                        size_t first, size_t count, const sky_map_result *res, sky_map_best *best, sky_error *err)
+{
+    if (!P || !best || (count && !res) || (nlimits && !limits))
+        return sky_fail(err, SKY_EINVAL, "no plan, results, limits or best");
+    if (out_slot(figure) < 0 || !(P->outputs & figure))
+        return sky_fail(err, SKY_EINVAL, "the figure 0x%x is not one output the plan computes", figure);
+    for (size_t l = 0; l < nlimits; l++) {
+        if (out_slot(limits[l].output) < 0 || !(P->outputs & limits[l].output))
+            return sky_fail(err, SKY_EINVAL, "limit %zu: 0x%x is not one output the plan computes", l,
+                            limits[l].output);
+        if (isnan(limits[l].max)) return sky_fail(err, SKY_EINVAL, "limit %zu (%s): the maximum is NaN", l,
+                                                  sky_map_output_name(limits[l].output));
+    }
+    if (first > P->total || count > P->total - first)
+        return sky_fail(err, SKY_ERANGE, "points %zu..%zu are past the end (%zu points)", first, first + count,
+                        P->total);
+    size_t per_speed = P->total / P->shape[0];
+    for (size_t k = 0; k < count; k++) {
+        double v = sky_map_result_value(&res[k], figure);
+        if (!isfinite(v)) continue;
+        int ok = 1;
+        for (size_t l = 0; ok && l < nlimits; l++) ok = sky_map_result_value(&res[k], limits[l].output) <= limits[l].max;
+        if (!ok) continue;
+        size_t idx = first + k;
+        sky_map_best *b = &best[idx / per_speed];
+        if (b->index != SIZE_MAX && !(v < b->figure || (v == b->figure && idx < b->index))) continue;
+        b->index = idx;
+        b->figure = v;
+        b->result = res[k];
+        size_t c[NDIM];
+        decode(P, idx, c);
+        b->edge = 0;
+        for (size_t d = 1; d < P->ndim; d++)
+            if (P->shape[d] > 1 && (c[d] == 0 || c[d] == P->shape[d] - 1)) b->edge |= 1u << (d - 1);
+    }
+    return SKY_OK;
+}

@@ -207,6 +207,50 @@ int sky_map_execute(const sky_map_plan *plan, size_t first, size_t count, sky_ma
 int sky_map_eval(const sky_map_spec *spec, sky_map_result *out, size_t capacity, size_t *npoints,
                  sky_error *err);
 
+/* ------------------------------------------------------------ outputs by name */
+
+/* The output's CSV column name (rms_acc rms_acc_wd wz rms_acc_w rms_phi
+ * rms_y, those of skytrain rms) and its unit ("m/s^2", "-", "rad", "m");
+ * NULL for anything but one SKY_MAP_* output bit. */
+const char *sky_map_output_name(unsigned output);
+const char *sky_map_output_unit(unsigned output);
+/* The output bit a name gives: the column name or its short form without
+ * "rms_" (acc acc_wd acc_w phi y); 0 for an unknown name. */
+unsigned sky_map_output_parse(const char *name);
+/* The value of one output in a result (NaN for anything but one bit). */
+double sky_map_result_value(const sky_map_result *r, unsigned output);
+
+/* ------------------------------------------------------------ the best point */
+
+/* An upper limit: a point is admissible when value(output) <= max. */
+typedef struct sky_map_limit {
+    unsigned output;          /* one SKY_MAP_* bit */
+    double max;               /* in the output's unit; not NaN */
+} sky_map_limit;
+
+/* The best admissible point at one speed. */
+typedef struct sky_map_best {
+    size_t index;             /* flat grid index; SIZE_MAX: no admissible point (yet) */
+    sky_map_result result;    /* its outputs */
+    double figure;            /* value(figure) there */
+    unsigned edge;            /* bit a−1 set when axis a (1..naxes) has two or more values
+                                 and the point lies on its first or last one: the
+                                 optimum may lie outside the grid */
+} sky_map_best;
+
+/* best[0..plan's nspeeds) with no point yet. */
+void sky_map_best_init(const sky_map_plan *plan, sky_map_best *best);
+/* Fold the results res[0..count) of grid points first … first+count−1 into
+ * best[] (one per speed, index = i_speed): per speed, among the points whose
+ * figure is finite and that meet every limit, the one of smallest figure;
+ * of equal ones the lowest index.  So the blocks may come in any order and
+ * any split: the result is the same.  Errors: SKY_EINVAL (NULL, a figure or
+ * limit output that is not one bit the plan computes, a NaN max),
+ * SKY_ERANGE (past the end). */
+int sky_map_best_update(const sky_map_plan *plan, unsigned figure, const sky_map_limit *limits, size_t nlimits,
+                        size_t first, size_t count, const sky_map_result *res, sky_map_best *best,
+                        sky_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -21,11 +21,25 @@ static const char map_help[] =
     "speed_kmh, each varied parameter (NAME with its unit), rms_acc (m/s^2), rms_acc_wd\n"
     "(m/s^2, Wd-weighted), wz (Sperling, -), with --weighting rms_acc_w (m/s^2), and with\n"
     "--periodic periodic_amp (m/s^2, the amplitude of the harmonic's CG acceleration).\n"
-    "An undamped point (damping 0) whose resonance lies in the band is inf.\n"
+    "--outputs chooses the columns after the parameters, among them rms_phi (rad, RMS\n"
+    "cabin angle) and rms_y (m, RMS CG displacement y_c): the swing that sets the\n"
+    "clearance in the guideway.  An undamped point (damping 0) whose resonance lies\n"
+    "in the band is inf.\n"
     "\n"
     "  --speeds F:T:S     speeds in km/h from F by S up to T (T included when on the step) (required)\n"
     "  --vary N=F:T:C     vary parameter N (mass inertia lc a b damping wavelength amplitude\n"
     "                     gravity) over C values from F to T, both ends; up to 4 times\n"
+    "  --outputs LIST     the output columns, in this order, from rms_acc rms_acc_wd wz\n"
+    "                     rms_acc_w (needs --weighting) rms_phi rms_y periodic_amp (needs\n"
+    "                     --periodic)  [rms_acc,rms_acc_wd,wz (+rms_acc_w, +periodic_amp)]\n"
+    "  --best             per speed, the grid point of least rms_acc_wd that meets the\n"
+    "                     limits: one line per speed with its parameters and outputs, on\n"
+    "                     standard output when -o FILE takes the map, else on standard\n"
+    "                     error; a warning when it lies on an end of a --vary range (the\n"
+    "                     optimum may lie outside the grid).  No admissible point at any\n"
+    "                     speed: status 1 (the map is still written)\n"
+    "  --limit N=MAX,...  with --best: admit only points with output N <= MAX (N as for\n"
+    "                     --outputs, or without rms_: phi=0.05 is rms_phi <= 0.05 rad)\n"
     "  --threads N        worker threads (results are the same for any N)  [all cores]\n"
     "  --format csv|npy   npy: a NumPy .npy array of float64, shape (points, columns),\n"
     "                     the columns of the CSV in order (docs/comfort-maps.md)  [csv]\n"
@@ -36,14 +50,209 @@ static const char map_help[] =
     "   --quantity and the Welch options exactly as for skytrain rms)\n"
     "\n"
     "Example:  skytrain map --speeds 10:100:10 --vary b=0.05:0.6:12 \\\n"
-    "              --spectrum ore-low-crosslevel --periodic --plot map.png -o map.csv\n\n";
+    "              --spectrum ore-low-crosslevel --periodic --plot map.png -o map.csv\n"
+    "          skytrain map --speeds 30:90:30 --vary b=0.1:0.6:6 --spectrum ore-low-crosslevel \\\n"
+    "              --outputs rms_acc_wd,rms_phi,rms_y --best --limit phi=0.02 -o map.csv\n\n";
 
-enum { OPT_VARY = OPT_FIRST_OWN + 120, OPT_THREADS, OPT_FORMAT, OPT_QUIET, OPT_MAPSPEEDS };
+enum { OPT_VARY = OPT_FIRST_OWN + 120, OPT_THREADS, OPT_FORMAT, OPT_QUIET, OPT_MAPSPEEDS, OPT_OUTPUTS, OPT_BEST,
+       OPT_LIMIT };
 
 static const char *param_unit_suffix(int i)
 {
     static const char *u[SKY_PARAM_COUNT] = {"_kg", "_kgm2", "_m", "_m", "_m", "_mps", "_m", "_m", "", "_mps2"};
     return (i >= 0 && i < SKY_PARAM_COUNT) ? u[i] : "";
+}
+
+/* Units of the parameters, as the column suffixes say them. */
+static const char *param_unit(int i)
+{
+    static const char *u[SKY_PARAM_COUNT] = {"kg", "kg m^2", "m", "m", "m", "m/s", "m", "m", "", "m/s^2"};
+    return (i >= 0 && i < SKY_PARAM_COUNT) ? u[i] : "";
+}
+
+/* The outputs of the engine by name, in their canonical order; periodic_amp
+ * (column id 0) is a column, not an output one may limit. */
+static const unsigned map_outputs[] = {SKY_MAP_ACC, SKY_MAP_ACC_WD, SKY_MAP_WZ, SKY_MAP_ACC_W, SKY_MAP_PHI, SKY_MAP_YC};
+enum { NMAPOUT = sizeof map_outputs / sizeof map_outputs[0], MAXCOL = NMAPOUT + 1 };
+
+static const char *col_name(unsigned col) { return col ? sky_map_output_name(col) : "periodic_amp"; }
+
+static double col_value(const sky_map_result *r, unsigned col)
+{
+    return col ? sky_map_result_value(r, col) : r->periodic;
+}
+
+/* "rms_acc rms_acc_wd ... [periodic_amp]" for the messages */
+static const char *output_list(int with_periodic)
+{
+    static char buf[160];
+    size_t n = 0;
+    for (size_t i = 0; i < NMAPOUT; i++)
+        n += (size_t)snprintf(buf + n, sizeof buf - n, "%s%s", i ? " " : "", sky_map_output_name(map_outputs[i]));
+    if (with_periodic) snprintf(buf + n, sizeof buf - n, " periodic_amp");
+    return buf;
+}
+
+/* One output name of --outputs or --limit: its column id, or an exit status
+ * (as a negative number) after the message. */
+static int output_name(const cli *c, const char *opt, const char *name, int allow_periodic, int weighting,
+                       int periodic, unsigned *col)
+{
+    if (allow_periodic && (strcmp(name, "periodic_amp") == 0 || strcmp(name, "periodic") == 0)) {
+        if (!periodic)
+            return cli_error(c, EXIT_USAGE, "%s: periodic_amp needs --periodic or --periodic-only", opt);
+        *col = 0;
+        return 0;
+    }
+    unsigned bit = sky_map_output_parse(name);
+    if (!bit)
+        return cli_error(c, EXIT_USAGE, "%s: unknown output '%s' (one of %s)", opt, name, output_list(allow_periodic));
+    if (bit == SKY_MAP_ACC_W && !weighting)
+        return cli_error(c, EXIT_USAGE, "%s: rms_acc_w needs --weighting W (the weighting it is weighted with)", opt);
+    *col = bit;
+    return 0;
+}
+
+/* --outputs LIST: the columns in the order given. */
+static int parse_outputs(const cli *c, const char *arg, int weighting, int periodic, unsigned *cols, size_t *ncols)
+{
+    char buf[256];
+    if (strlen(arg) >= sizeof buf) return cli_error(c, EXIT_USAGE, "--outputs: the list is too long");
+    strcpy(buf, arg);
+    *ncols = 0;
+    char *save = NULL;
+    for (char *q = buf;; q = NULL) {
+        char *t = strtok_r(q, ",", &save);
+        if (!t) break;
+        unsigned col;
+        int rc = output_name(c, "--outputs", t, 1, weighting, periodic, &col);
+        if (rc) return rc;
+        for (size_t j = 0; j < *ncols; j++)
+            if (cols[j] == col) return cli_error(c, EXIT_USAGE, "--outputs: %s is given twice", col_name(col));
+        cols[(*ncols)++] = col;
+    }
+    if (*ncols == 0)
+        return cli_error(c, EXIT_USAGE, "--outputs: '%s' names no output (one of %s)", arg, output_list(1));
+    return 0;
+}
+
+/* --limit NAME=MAX,... */
+static int parse_limits(const cli *c, const char *arg, int weighting, sky_map_limit *lim, size_t *nlim)
+{
+    char buf[256];
+    if (strlen(arg) >= sizeof buf) return cli_error(c, EXIT_USAGE, "--limit: the list is too long");
+    strcpy(buf, arg);
+    *nlim = 0;
+    char *save = NULL;
+    for (char *q = buf;; q = NULL) {
+        char *t = strtok_r(q, ",", &save);
+        if (!t) break;
+        char *eq = strchr(t, '=');
+        if (!eq)
+            return cli_error(c, EXIT_USAGE, "--limit: '%s' is not NAME=MAX (e.g. rms_phi=0.05, in rad)", t);
+        *eq = '\0';
+        unsigned bit;
+        int rc = output_name(c, "--limit", t, 0, weighting, 0, &bit);
+        if (rc) return rc;
+        sky_error e;
+        double max;
+        if (sky_parse_double(eq + 1, &max, &e))
+            return cli_error(c, EXIT_USAGE, "--limit %s=%s: %s", t, eq + 1, e.msg);
+        if (!(max >= 0))
+            return cli_error(c, EXIT_USAGE, "--limit %s=%s: MAX must be >= 0 (an RMS is never negative)", t, eq + 1);
+        for (size_t j = 0; j < *nlim; j++)
+            if (lim[j].output == bit)
+                return cli_error(c, EXIT_USAGE, "--limit: %s is limited twice", sky_map_output_name(bit));
+        lim[*nlim].output = bit;
+        lim[*nlim].max = max;
+        (*nlim)++;
+    }
+    if (*nlim == 0) return cli_error(c, EXIT_USAGE, "--limit: '%s' names no limit (NAME=MAX,...)", arg);
+    return 0;
+}
+
+/* "rms_phi <= 0.05 rad, rms_y <= 0.01 m" */
+static void print_limits(FILE *o, const sky_map_limit *lim, size_t nlim)
+{
+    for (size_t l = 0; l < nlim; l++) {
+        fprintf(o, "%s%s <= ", l ? ", " : "", sky_map_output_name(lim[l].output));
+        cli_csv_num(o, lim[l].max);
+        if (strcmp(sky_map_output_unit(lim[l].output), "-")) fprintf(o, " %s", sky_map_output_unit(lim[l].output));
+    }
+}
+
+/* The --best lines (one per speed) on o and the edge warnings on stderr;
+ * EXIT_RUNTIME when no speed has an admissible point. */
+static int report_best(const cli *c, FILE *o, const sky_map_spec *spec, const sky_range *sr,
+                       const sky_map_best *best, const unsigned *cols, size_t ncols, const sky_map_limit *lim,
+                       size_t nlim)
+{
+    size_t found = 0;
+    for (size_t s = 0; s < spec->nspeeds; s++) found += best[s].index != SIZE_MAX;
+    if (!found) {
+        fprintf(stderr, "skytrain: %s: no grid point meets the limits (", c->cmd);
+        print_limits(stderr, lim, nlim);
+        fprintf(stderr, ") at any speed; the map is written: relax --limit or widen the grid\n");
+        return EXIT_RUNTIME;
+    }
+    for (size_t s = 0; s < spec->nspeeds; s++) {
+        const sky_map_best *b = &best[s];
+        fputs("best at ", o);
+        cli_csv_num(o, sky_range_value(sr, s));
+        fputs(" km/h: ", o);
+        if (b->index == SIZE_MAX) {
+            fputs("no grid point meets the limits (", o);
+            print_limits(o, lim, nlim);
+            fputs(")\n", o);
+            continue;
+        }
+        size_t per = 1, coord[SKY_MAP_MAX_AXES];
+        for (size_t i = 0; i < spec->naxes; i++) per *= spec->axes[i].count;
+        size_t rest = b->index % per;
+        for (size_t i = spec->naxes; i-- > 0;) {
+            coord[i] = rest % spec->axes[i].count;
+            rest /= spec->axes[i].count;
+        }
+        for (size_t i = 0; i < spec->naxes; i++) {
+            int pi = spec->axes[i].param;
+            fprintf(o, "%s = ", sky_param_name(pi));
+            cli_csv_num(o, sky_map_axis_value(&spec->axes[i], coord[i]));
+            fprintf(o, "%s%s, ", *param_unit(pi) ? " " : "", param_unit(pi));
+        }
+        /* the figure first, then the other columns, then what only a limit asked for */
+        unsigned shown[MAXCOL + NMAPOUT];
+        size_t ns = 0;
+        shown[ns++] = SKY_MAP_ACC_WD;
+        for (size_t k = 0; k < ncols; k++) if (cols[k] != SKY_MAP_ACC_WD) shown[ns++] = cols[k];
+        for (size_t l = 0; l < nlim; l++) {
+            int have = 0;
+            for (size_t k = 0; k < ns; k++) have |= shown[k] == lim[l].output;
+            if (!have) shown[ns++] = lim[l].output;
+        }
+        for (size_t k = 0; k < ns; k++) {
+            fprintf(o, "%s%s = ", k ? ", " : "", col_name(shown[k]));
+            cli_csv_num(o, col_value(&b->result, shown[k]));
+            const char *u = shown[k] ? sky_map_output_unit(shown[k]) : "m/s^2";
+            if (strcmp(u, "-")) fprintf(o, " %s", u);
+        }
+        fputc('\n', o);
+        if (b->edge) {
+            fprintf(stderr, "skytrain: %s: warning: at ", c->cmd);
+            cli_csv_num(stderr, sky_range_value(sr, s));
+            fputs(" km/h the best point lies on the grid's edge (", stderr);
+            int first = 1;
+            for (size_t i = 0; i < spec->naxes; i++) {
+                if (!(b->edge & (1u << i))) continue;
+                int pi = spec->axes[i].param;
+                fprintf(stderr, "%s%s = ", first ? "" : "; ", sky_param_name(pi));
+                cli_csv_num(stderr, sky_map_axis_value(&spec->axes[i], coord[i]));
+                fprintf(stderr, "%s%s is an end of its --vary range", *param_unit(pi) ? " " : "", param_unit(pi));
+                first = 0;
+            }
+            fputs("): the optimum may lie outside it; widen the range\n", stderr);
+        }
+    }
+    return EXIT_OK;
 }
 
 /* The .npy header (format 1.0): magic, version, little-endian header length,
@@ -86,12 +295,14 @@ int cmd_map(int argc, char **argv)
         EXCITATION_OPTIONS, {"speeds", required_argument, NULL, OPT_MAPSPEEDS},
         {"vary", required_argument, NULL, OPT_VARY}, {"threads", required_argument, NULL, OPT_THREADS},
         {"format", required_argument, NULL, OPT_FORMAT}, {"quiet", no_argument, NULL, OPT_QUIET},
-        {"plot", required_argument, NULL, OPT_PLOT}, {0, 0, 0, 0}};
+        {"plot", required_argument, NULL, OPT_PLOT}, {"outputs", required_argument, NULL, OPT_OUTPUTS},
+        {"best", no_argument, NULL, OPT_BEST}, {"limit", required_argument, NULL, OPT_LIMIT}, {0, 0, 0, 0}};
     cli_init(&c, "map", map_help, own, opts);
     const char *speeds = NULL;
     const char *vary[SKY_MAP_MAX_AXES];
     size_t nvary = 0, threads = 0;
-    int npy = 0, quiet = 0, rc;
+    int npy = 0, quiet = 0, want_best = 0, rc;
+    const char *outputs_arg = NULL, *limit_arg = NULL;
     cli_excitation x;
     cli_excitation_init(&x);
     for (int opt; (opt = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1;) {
@@ -111,6 +322,9 @@ int cmd_map(int argc, char **argv)
             else return cli_error(&c, EXIT_USAGE, "--format must be csv or npy (got '%s')", optarg);
             continue;
         case OPT_QUIET: quiet = 1; continue;
+        case OPT_OUTPUTS: outputs_arg = optarg; continue;
+        case OPT_BEST: want_best = 1; continue;
+        case OPT_LIMIT: limit_arg = optarg; continue;
         case OPT_PLOT: c.plot = optarg; continue;
         }
         if ((rc = cli_excitation_option(&c, opt, optarg, &x)) >= 0) { if (rc) return rc; continue; }
@@ -119,6 +333,22 @@ int cmd_map(int argc, char **argv)
     if ((rc = cli_finish(&c, argc, argv))) return rc;
     if (!speeds) return cli_error(&c, EXIT_USAGE, "needs --speeds FROM:TO:STEP (km/h)");
     if (npy && !c.output) return cli_error(&c, EXIT_USAGE, "--format npy needs -o FILE (binary output)");
+    if (limit_arg && !want_best) return cli_error(&c, EXIT_USAGE, "--limit needs --best (it limits the best point)");
+    int periodic = x.periodic != SKY_PERIODIC_NONE;
+    unsigned cols[MAXCOL];
+    size_t ncols = 0;
+    if (outputs_arg) {
+        if ((rc = parse_outputs(&c, outputs_arg, x.weighting_given, periodic, cols, &ncols))) return rc;
+    } else {
+        cols[ncols++] = SKY_MAP_ACC;
+        cols[ncols++] = SKY_MAP_ACC_WD;
+        cols[ncols++] = SKY_MAP_WZ;
+        if (x.weighting_given) cols[ncols++] = SKY_MAP_ACC_W;
+        if (periodic) cols[ncols++] = 0;
+    }
+    sky_map_limit lim[NMAPOUT];
+    size_t nlim = 0;
+    if (limit_arg && (rc = parse_limits(&c, limit_arg, x.weighting_given, lim, &nlim))) return rc;
     sky_range sr;
     if ((rc = cli_speeds(&c, speeds, &sr))) return rc;
     sky_error e;
@@ -152,10 +382,17 @@ int cmd_map(int argc, char **argv)
     sky_map_plan *plan = NULL;
     sky_map_result *blk = NULL;
     double *keep = NULL;
+    sky_map_best *best = NULL;
     sky_atomic_file *f = NULL;
     if ((rc = cli_excitation_load(&c, &x, &s, &spec.input))) goto out;
     cli_check_coverage(&c, &x, &c.p, &sr);
-    spec.outputs = SKY_MAP_COMFORT | (x.weighting_given ? SKY_MAP_ACC_W : 0);
+    /* the columns, what the limits and the best point read, what the figure draws: only those */
+    spec.outputs = 0;
+    for (size_t k = 0; k < ncols; k++) spec.outputs |= cols[k];
+    for (size_t l = 0; l < nlim; l++) spec.outputs |= lim[l].output;
+    if (want_best) spec.outputs |= SKY_MAP_ACC_WD;
+    if (c.plot) spec.outputs |= SKY_MAP_ACC | SKY_MAP_ACC_WD;
+    if (!spec.outputs) spec.outputs = SKY_MAP_ACC;   /* periodic_amp alone: the cheapest integral beside it */
     if (sky_map_plan_create(&spec, &plan, &e)) { rc = cli_lib_error(&c, &e); goto out; }
     size_t total = sky_map_plan_size(plan), shape[1 + SKY_MAP_MAX_AXES];
     size_t ndim = sky_map_plan_shape(plan, shape);
@@ -170,8 +407,12 @@ int cmd_map(int argc, char **argv)
         rc = cli_error(&c, EXIT_USAGE, "--plot: %zu points are too many for a figure (at most 4e6)", total);
         goto out;
     }
-    int periodic = x.periodic != SKY_PERIODIC_NONE;
-    size_t ncol = 1 + nvary + 3 + (x.weighting_given ? 1 : 0) + (periodic ? 1 : 0);
+    size_t ncol = 1 + nvary + ncols;
+    if (want_best && !(best = malloc(sr.count * sizeof *best))) {
+        rc = cli_error(&c, EXIT_RUNTIME, "out of memory");
+        goto out;
+    }
+    sky_map_best_init(plan, best);
     enum { BLOCK = 16384 };
     blk = malloc(BLOCK * sizeof *blk);
     keep = c.plot ? malloc(2 * total * sizeof *keep) : NULL;  /* acc, then acc_wd */
@@ -184,9 +425,7 @@ int cmd_map(int argc, char **argv)
         fputs("speed_kmh", o);
         for (size_t i = 0; i < nvary; i++)
             fprintf(o, ",%s%s", sky_param_name(spec.axes[i].param), param_unit_suffix(spec.axes[i].param));
-        fputs(",rms_acc,rms_acc_wd,wz", o);
-        if (x.weighting_given) fputs(",rms_acc_w", o);
-        if (periodic) fputs(",periodic_amp", o);
+        for (size_t k = 0; k < ncols; k++) fprintf(o, ",%s", col_name(cols[k]));
         fputc('\n', o);
     }
     int bar = !quiet && isatty(2);
@@ -201,19 +440,19 @@ int cmd_map(int argc, char **argv)
             rc = cli_lib_error(&c, &e);
             goto out;
         }
+        if (best && sky_map_best_update(plan, SKY_MAP_ACC_WD, lim, nlim, first, cnt, blk, best, &e)) {
+            rc = cli_lib_error(&c, &e);
+            goto out;
+        }
         for (size_t k = 0; k < cnt; k++) {
             size_t coords[1 + SKY_MAP_MAX_AXES];
             sky_params p;
             sky_map_plan_point(plan, first + k, &p, coords, NULL);
-            double row[1 + SKY_MAP_MAX_AXES + 5];
+            double row[1 + SKY_MAP_MAX_AXES + MAXCOL];
             size_t j = 0;
             row[j++] = sky_range_value(&sr, coords[0]);  /* km/h, as given */
             for (size_t i = 0; i < nvary; i++) row[j++] = sky_map_axis_value(&spec.axes[i], coords[1 + i]);
-            row[j++] = blk[k].acc;
-            row[j++] = blk[k].acc_wd;
-            row[j++] = blk[k].wz;
-            if (x.weighting_given) row[j++] = blk[k].acc_w;
-            if (periodic) row[j++] = blk[k].periodic;
+            for (size_t q = 0; q < ncols; q++) row[j++] = col_value(&blk[k], cols[q]);
             if (keep) { keep[first + k] = blk[k].acc; keep[total + first + k] = blk[k].acc_wd; }
             if (npy) {
                 fwrite(row, sizeof row[0], j, o);
@@ -225,13 +464,34 @@ int cmd_map(int argc, char **argv)
         if (bar) progress(first + cnt, total, t0);
     }
     if (bar) fputc('\n', stderr);
-    rc = cli_commit_output(&c, f);
-    f = NULL;
+    /* no admissible point at any speed is status 1, yet the map is a result:
+     * it is closed now and moved into place after the figure, here, rather
+     * than by cli_outputs_finish (which drops the outputs of a failed run) */
+    int none = 0;
+    for (size_t s = 0; best && s < sr.count; s++) none += best[s].index == SIZE_MAX;
+    int keep_anyway = best && none == (int)sr.count;
+    if (keep_anyway) {
+        rc = sky_atomic_close(f, &e) ? cli_lib_error(&c, &e) : 0;
+        if (rc) f = NULL;   /* freed */
+    } else {
+        rc = cli_commit_output(&c, f);
+        f = NULL;
+    }
     if (!rc && c.plot) rc = fig_map(&c, c.plot, plan, &spec, &sr, swept, nsw, keep);
+    if (!rc && keep_anyway) {
+        rc = sky_atomic_commit(f, &e) ? cli_lib_error(&c, &e) : 0;
+        f = NULL;
+        if (!rc) fflush(stdout);   /* the map on standard output is out before the status-1 return */
+    }
+    /* the best lines: on standard output when -o FILE holds the map, else beside the warnings */
+    if (!rc && best)
+        rc = report_best(&c, c.output && strcmp(c.output, "-") ? stdout : stderr, &spec, &sr, best, cols, ncols,
+                         lim, nlim);
 out:
     sky_atomic_abort(f);
     free(blk);
     free(keep);
+    free(best);
     free(sp);
     sky_map_plan_destroy(plan);
     sky_spectrum_destroy(s);
