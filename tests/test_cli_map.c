@@ -118,6 +118,177 @@ static void bad_grids(void **state)
     tu_run_fails("map --speeds 10:20:10 --spectrum ore-low-crosslevel --format xml", 2, "--format");
 }
 
+/* --outputs: rms_phi and rms_y (and the others, in the order asked) equal
+ * skytrain rms's columns for the same parameters. */
+static void outputs_equal_rms(void **state)
+{
+    (void)state;
+    char *m = tu_run_ok("map --speeds 20:80:30 --vary b=0.1:0.6:3 --spectrum ore-low-crosslevel --periodic --quiet"
+                        " --outputs rms_phi,rms_y,rms_acc_wd,periodic_amp");
+    const char *hdr = "speed_kmh,b_m,rms_phi,rms_y,rms_acc_wd,periodic_amp\n";
+    assert_memory_equal(m, hdr, strlen(hdr));
+    assert_int_equal(rows(m), 9);
+    for (int r = 0; r < 9; r++) {
+        double v = tu_csv_field(m, r, 0), b = tu_csv_field(m, r, 1);
+        char args[256];
+        snprintf(args, sizeof args, "rms --spectrum ore-low-crosslevel --periodic --speeds %g:%g:1 --b %.17g", v, v, b);
+        char *ref = tu_run_ok(args);
+        /* rms: speed_kmh,rms_acc,rms_phi,rms_y,rms_acc_wd,wz; 12 digits each, engines to 1e-9 */
+        assert_close(tu_csv_field(m, r, 2), tu_csv_field(ref, 0, 2), 1e-9, 0);
+        assert_close(tu_csv_field(m, r, 3), tu_csv_field(ref, 0, 3), 1e-9, 0);
+        assert_close(tu_csv_field(m, r, 4), tu_csv_field(ref, 0, 4), 1e-9, 0);
+        free(ref);
+    }
+    /* the short names and the npy file take the same columns */
+    char *s = tu_run_ok("map --speeds 20:80:30 --vary b=0.1:0.6:3 --spectrum ore-low-crosslevel --periodic --quiet"
+                        " --outputs phi,y,acc_wd,periodic_amp");
+    assert_string_equal(s, m);
+    free(s);
+    free(m);
+}
+
+/* The --best lines of stdout: per speed, "best at V km/h: NAME = X UNIT, ...". */
+static int best_line(const char *text, double v, double *lc, double *mass, double *wd, double *phi, double *y)
+{
+    char head[64];
+    snprintf(head, sizeof head, "best at %g km/h: ", v);
+    const char *p = strstr(text, head);
+    if (!p) fail_msg("no '%s' in: %s", head, text);
+    return sscanf(p + strlen(head), "lc = %lf m, mass = %lf kg, rms_acc_wd = %lf m/s^2, rms_phi = %lf rad, rms_y = %lf m",
+                  lc, mass, wd, phi, y);
+}
+
+/* --best --limit against a brute force over skytrain rms at every grid point. */
+static void best_vs_brute_force(void **state)
+{
+    (void)state;
+    enum { NL = 11, NM = 5, NV = 3 };
+    const double Y = 0.0058;   /* m: cuts the unconstrained best at 30 km/h (checked below) */
+    double acc[NV][NL][NM], ys[NV][NL][NM], lcv[NL], mv[NM];
+    for (int i = 0; i < NL; i++) lcv[i] = 1 + i * (6.0 - 1) / (NL - 1);
+    for (int j = 0; j < NM; j++) mv[j] = 2000 + j * (6000.0 - 2000) / (NM - 1);
+    for (int i = 0; i < NL; i++)
+        for (int j = 0; j < NM; j++) {
+            char args[256];
+            snprintf(args, sizeof args, "rms --spectrum ore-low-crosslevel --speeds 30:90:30 --lc %.17g --mass %.17g",
+                     lcv[i], mv[j]);
+            char *ref = tu_run_ok(args);
+            for (int k = 0; k < NV; k++) {
+                acc[k][i][j] = tu_csv_field(ref, k, 4);
+                ys[k][i][j] = tu_csv_field(ref, k, 3);
+            }
+            free(ref);
+        }
+    char dir[] = "/tmp/skytrain-map-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char args[512], *out = NULL, *err = NULL;
+    snprintf(args, sizeof args,
+             "map --speeds 30:90:30 --vary lc=1:6:11 --vary mass=2000:6000:5 --spectrum ore-low-crosslevel"
+             " --outputs rms_acc_wd,rms_phi,rms_y --best --limit y=%g -o %s/m.csv", Y, dir);
+    assert_int_equal(tu_run(args, &out, &err), 0);
+    int moved = 0;
+    for (int k = 0; k < NV; k++) {
+        int bi = -1, bj = -1, fi = -1, fj = -1;
+        for (int i = 0; i < NL; i++)
+            for (int j = 0; j < NM; j++) {
+                /* an admissible value within 1e-7 of the limit would make the answer ambiguous */
+                assert_true(fabs(ys[k][i][j] / Y - 1) > 1e-7);
+                if (fi < 0 || acc[k][i][j] < acc[k][fi][fj]) { fi = i; fj = j; }
+                if (ys[k][i][j] <= Y && (bi < 0 || acc[k][i][j] < acc[k][bi][bj])) { bi = i; bj = j; }
+            }
+        assert_true(bi >= 0);
+        moved += bi != fi || bj != fj;
+        for (int i = 0; i < NL; i++)   /* no near tie for the best */
+            for (int j = 0; j < NM; j++)
+                if ((i != bi || j != bj) && ys[k][i][j] <= Y)
+                    assert_true(fabs(acc[k][i][j] / acc[k][bi][bj] - 1) > 1e-7);
+        double v = 30 + 30 * k, lc, mass, wd, phi, y;
+        assert_int_equal(best_line(out, v, &lc, &mass, &wd, &phi, &y), 5);
+        assert_close(lc, lcv[bi], 1e-12, 0);
+        assert_close(mass, mv[bj], 1e-12, 0);
+        assert_close(wd, acc[k][bi][bj], 1e-9, 0);   /* 12 digits printed, the engines agree to 1e-9 */
+        assert_close(y, ys[k][bi][bj], 1e-9, 0);
+        assert_true(y <= Y);
+        /* the edge warning names exactly the axes at an end */
+        char w[128];
+        snprintf(w, sizeof w, "warning: at %g km/h the best point lies on the grid's edge", v);
+        int edge_l = bi == 0 || bi == NL - 1, edge_m = bj == 0 || bj == NM - 1;
+        const char *at = strstr(err, w);
+        assert_true((at != NULL) == (edge_l || edge_m));
+        if (at) {
+            const char *eol = strchr(at, '\n');
+            snprintf(w, sizeof w, "lc = %g m is an end", lcv[bi]);
+            const char *f = strstr(at, w);
+            assert_true((f && f < eol) == edge_l);
+            snprintf(w, sizeof w, "mass = %g kg is an end", mv[bj]);
+            f = strstr(at, w);
+            assert_true((f && f < eol) == edge_m);
+        }
+    }
+    assert_true(moved > 0);   /* the limit mattered */
+    free(out);
+    free(err);
+    /* without -o the lines go to stderr and stdout is the map alone, the same bytes as without --best */
+    char *plain = tu_run_ok("map --speeds 30:90:30 --vary lc=1:6:11 --spectrum ore-low-crosslevel --quiet");
+    assert_int_equal(tu_run("map --speeds 30:90:30 --vary lc=1:6:11 --spectrum ore-low-crosslevel --quiet --best",
+                            &out, &err), 0);
+    assert_string_equal(out, plain);
+    assert_non_null(strstr(err, "best at 30 km/h: lc = "));
+    assert_non_null(strstr(err, "best at 90 km/h: lc = "));
+    assert_null(strstr(err, "warning"));   /* the least rms_acc_wd lies inside 1..6 m at every speed */
+    free(out);
+    free(err);
+    /* no admissible point at any speed: status 1, one line, the map written (file and stdout) */
+    snprintf(args, sizeof args, "map --speeds 30:90:30 --vary lc=1:6:11 --spectrum ore-low-crosslevel --quiet --best"
+             " --limit rms_phi=1e-6,y=1 -o %s/none.csv", dir);
+    assert_int_equal(tu_run(args, &out, &err), 1);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "no grid point meets the limits (rms_phi <= 1e-06 rad, rms_y <= 1 m) at any speed"));
+    assert_true(strchr(err, '\n') == err + strlen(err) - 1);
+    free(out);
+    free(err);
+    snprintf(args, sizeof args, "%s/none.csv", dir);
+    FILE *f = fopen(args, "r");
+    assert_non_null(f);
+    char buf[8192];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    assert_string_equal(buf, plain);
+    assert_int_equal(tu_run("map --speeds 30:90:30 --vary lc=1:6:11 --spectrum ore-low-crosslevel --quiet --best"
+                            " --limit phi=1e-6", &out, &err), 1);
+    assert_string_equal(out, plain);
+    assert_true(strchr(err, '\n') == err + strlen(err) - 1);
+    free(out);
+    free(err);
+    free(plain);
+    snprintf(args, sizeof args, "rm -rf %s", dir);
+    assert_int_equal(system(args), 0);
+}
+
+static void bad_outputs_and_limits(void **state)
+{
+    (void)state;
+    const char *m = "map --speeds 10:20:10 --vary b=0.1:0.5:3 --spectrum ore-low-crosslevel";
+    char a[512];
+#define FAILS(extra, needle) (snprintf(a, sizeof a, "%s %s", m, extra), tu_run_fails(a, 2, needle))
+    FAILS("--outputs rms_acc,swing", "unknown output 'swing' (one of rms_acc rms_acc_wd wz rms_acc_w rms_phi rms_y "
+                                     "periodic_amp)");
+    FAILS("--outputs ,", "names no output");
+    FAILS("--outputs rms_phi,phi", "rms_phi is given twice");
+    FAILS("--outputs rms_acc_w", "rms_acc_w needs --weighting");
+    FAILS("--outputs periodic_amp", "periodic_amp needs --periodic");
+    FAILS("--limit phi=0.05", "--limit needs --best");
+    FAILS("--best --limit phi", "'phi' is not NAME=MAX");
+    FAILS("--best --limit periodic_amp=1", "unknown output 'periodic_amp' (one of rms_acc rms_acc_wd wz rms_acc_w "
+                                           "rms_phi rms_y)");
+    FAILS("--best --limit phi=x", "--limit phi=x");
+    FAILS("--best --limit phi=-1", "MAX must be >= 0");
+    FAILS("--best --limit phi=1,rms_phi=2", "rms_phi is limited twice");
+    FAILS("--best --limit acc_w=1", "rms_acc_w needs --weighting");
+#undef FAILS
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -125,6 +296,9 @@ int main(void)
         cmocka_unit_test(threads_and_npy),
         cmocka_unit_test(progress_bar),
         cmocka_unit_test(bad_grids),
+        cmocka_unit_test(outputs_equal_rms),
+        cmocka_unit_test(best_vs_brute_force),
+        cmocka_unit_test(bad_outputs_and_limits),
     };
     return cmocka_run_group_tests_name("cli_map", tests, NULL, NULL);
 }

@@ -21,6 +21,8 @@
  * zgesv fallback, but the modal sum itself carries cond(V)·ε ≤ 1e5·ε. */
 #define RTOL_MODAL 1e-9
 
+enum { NDIM_T = 1 + SKY_MAP_MAX_AXES };
+
 static double rel(double a, double b)
 {
     if (a == b) return 0;
@@ -535,6 +537,149 @@ static void bad_ranges(void **state)
     sky_spectrum_destroy(s);
 }
 
+/* ---- the best point (sky_map_best_update) against a brute force over sky_rms_eval */
+
+/* Per speed, the admissible point of least acc_wd from sky_rms_eval's values
+ * ref[] (7 a point: acc acc_wd wz acc_w phi yc); SIZE_MAX when none.  Fails
+ * when the answer is ambiguous at the engines' 1e-9 agreement: a second
+ * admissible point within 1e-7 of the best, or a value within 1e-7 of a limit
+ * (then the map could rightly choose otherwise). */
+static void brute_best(const sky_map_plan *P, const double (*ref)[7], const sky_map_limit *lim, size_t nlim,
+                       size_t *idx)
+{
+    size_t shape[NDIM_T], nd = sky_map_plan_shape(P, shape), per = 1;
+    for (size_t d = 1; d < nd; d++) per *= shape[d];
+    for (size_t sp = 0; sp < shape[0]; sp++) {
+        idx[sp] = SIZE_MAX;
+        for (size_t i = sp * per; i < (sp + 1) * per; i++) {
+            int ok = 1;
+            for (size_t l = 0; l < nlim; l++) {
+                int c = lim[l].output == SKY_MAP_PHI ? 4 : lim[l].output == SKY_MAP_YC ? 5 : 2;
+                if (fabs(ref[i][c] / lim[l].max - 1) < 1e-7) fail_msg("point %zu is on limit %zu: ambiguous", i, l);
+                ok &= ref[i][c] <= lim[l].max;
+            }
+            if (ok && (idx[sp] == SIZE_MAX || ref[i][1] < ref[idx[sp]][1])) idx[sp] = i;
+        }
+        for (size_t i = sp * per; idx[sp] != SIZE_MAX && i < (sp + 1) * per; i++) {
+            int ok = 1;
+            for (size_t l = 0; l < nlim; l++)
+                ok &= ref[i][lim[l].output == SKY_MAP_PHI ? 4 : lim[l].output == SKY_MAP_YC ? 5 : 2] <= lim[l].max;
+            if (ok && i != idx[sp] && rel(ref[i][1], ref[idx[sp]][1]) < 1e-7)
+                fail_msg("points %zu and %zu tie at speed %zu: ambiguous", i, idx[sp], sp);
+        }
+    }
+}
+
+static void best_vs_brute_force(void **state)
+{
+    (void)state;
+    sky_spectrum *s = tu_spectrum("ore-low-crosslevel");
+    static const double speeds[] = {30 / 3.6, 60 / 3.6, 90 / 3.6};
+    sky_map_spec S;
+    spec_for(&S, s, speeds, 3);
+    add_axis(&S, "damping=0.02:0.5:7");
+    add_axis(&S, "lc=1:4.5:8");
+    add_axis(&S, "b=0.1:0.5:3");
+    add_axis(&S, "gravity=9.81:9.81:1");   /* one value: never an edge */
+    S.outputs = SKY_MAP_COMFORT | SKY_MAP_PHI | SKY_MAP_YC;
+    sky_map_plan *P;
+    sky_error e;
+    if (sky_map_plan_create(&S, &P, &e)) fail_msg("%s", e.msg);
+    size_t N = sky_map_plan_size(P);
+    assert_int_equal(N, 3 * 7 * 8 * 3);
+    sky_map_result *R = malloc(N * sizeof *R);
+    double(*ref)[7] = malloc(N * sizeof *ref);
+    size_t(*coord)[NDIM_T] = malloc(N * sizeof *coord);
+    assert_int_equal(sky_map_execute(P, 0, N, R, &e), SKY_OK);
+    for (size_t i = 0; i < N; i++) {
+        sky_params p;
+        assert_int_equal(sky_map_plan_point(P, i, &p, coord[i], &e), SKY_OK);
+        sky_rms r;
+        if (sky_rms_eval(&p, &S.input, &r, &e)) fail_msg("%s", e.msg);
+        double v[7] = {r.acc, r.acc_wd, r.wz, r.acc_w, r.phi, r.yc, 0};
+        memcpy(ref[i], v, sizeof v);
+    }
+    /* three cases: no limit; yc just below the unconstrained best's at the
+     * first speed (so the answer moves there); phi below the least phi of the
+     * speed where that is largest (no admissible point there, some elsewhere),
+     * with a loose yc limit beside it */
+    size_t free_best[3], want[3];
+    brute_best(P, (const double(*)[7])ref, NULL, 0, free_best);
+    double phimin[3] = {INFINITY, INFINITY, INFINITY};
+    for (size_t i = 0; i < N; i++) phimin[coord[i][0]] = fmin(phimin[coord[i][0]], ref[i][4]);
+    size_t worst = 0;
+    for (size_t k = 1; k < 3; k++) if (phimin[k] > phimin[worst]) worst = k;
+    sky_map_limit cases[3][2] = {{{0, 0}}, {{SKY_MAP_YC, 0.999 * ref[free_best[0]][5]}},
+                                 {{SKY_MAP_PHI, 0.999 * phimin[worst]}, {SKY_MAP_YC, 1}}};
+    const size_t ncase[3] = {0, 1, 2};
+    unsigned edges = 0, inner = 0;
+    for (int k = 0; k < 3; k++) {
+        brute_best(P, (const double(*)[7])ref, cases[k], ncase[k], want);
+        if (k == 1) assert_true(want[0] != free_best[0] && want[0] != SIZE_MAX);   /* the limit matters */
+        if (k == 2) {
+            assert_true(want[worst] == SIZE_MAX);
+            assert_true(want[(worst + 1) % 3] != SIZE_MAX || want[(worst + 2) % 3] != SIZE_MAX);
+        }
+        sky_map_best b[3], c[3];
+        sky_map_best_init(P, b);
+        assert_int_equal(sky_map_best_update(P, SKY_MAP_ACC_WD, cases[k], ncase[k], 0, N, R, b, &e), SKY_OK);
+        /* the same from blocks of 13 in reverse order */
+        sky_map_best_init(P, c);
+        for (size_t f = (N - 1) / 13 * 13;; f -= 13) {
+            size_t n = N - f < 13 ? N - f : 13;
+            assert_int_equal(sky_map_best_update(P, SKY_MAP_ACC_WD, cases[k], ncase[k], f, n, R + f, c, &e), SKY_OK);
+            if (f == 0) break;
+        }
+        for (size_t sp = 0; sp < 3; sp++) {
+            assert_int_equal(b[sp].index, want[sp]);
+            assert_int_equal(c[sp].index, want[sp]);
+            if (want[sp] == SIZE_MAX) continue;
+            size_t i = want[sp];
+            assert_true(c[sp].figure == b[sp].figure && c[sp].edge == b[sp].edge);
+            assert_true(b[sp].figure == R[i].acc_wd && b[sp].result.phi == R[i].phi && b[sp].result.yc == R[i].yc);
+            assert_close(b[sp].figure, ref[i][1], RTOL_RMS * ref[i][1], 0);
+            unsigned edge = 0;
+            const size_t count[4] = {7, 8, 3, 1};
+            for (int a = 0; a < 4; a++)
+                if (count[a] > 1 && (coord[i][1 + a] == 0 || coord[i][1 + a] == count[a] - 1)) edge |= 1u << a;
+            assert_int_equal(b[sp].edge, edge);
+            edges |= edge;
+            inner |= ~edge & 7u;
+        }
+    }
+    assert_true(edges && inner);   /* both kinds of coordinate were checked */
+    /* errors: an output the plan does not compute, one that is no output, a NaN limit, past the end */
+    sky_map_best b[3];
+    sky_map_best_init(P, b);
+    sky_map_limit w = {SKY_MAP_ACC_W, 1};
+    assert_int_equal(sky_map_best_update(P, SKY_MAP_ACC_WD, &w, 1, 0, N, R, b, &e), SKY_EINVAL);
+    assert_int_equal(sky_map_best_update(P, SKY_MAP_ACC_W, NULL, 0, 0, N, R, b, &e), SKY_EINVAL);
+    assert_int_equal(sky_map_best_update(P, SKY_MAP_PHI | SKY_MAP_YC, NULL, 0, 0, N, R, b, &e), SKY_EINVAL);
+    w = (sky_map_limit){SKY_MAP_PHI, NAN};
+    assert_int_equal(sky_map_best_update(P, SKY_MAP_ACC_WD, &w, 1, 0, N, R, b, &e), SKY_EINVAL);
+    assert_int_equal(sky_map_best_update(P, SKY_MAP_ACC_WD, NULL, 0, 1, N, R, b, &e), SKY_ERANGE);
+    for (size_t sp = 0; sp < 3; sp++) assert_true(b[sp].index == SIZE_MAX);   /* untouched */
+    /* outputs by name */
+    const unsigned bits[6] = {SKY_MAP_ACC, SKY_MAP_ACC_WD, SKY_MAP_WZ, SKY_MAP_ACC_W, SKY_MAP_PHI, SKY_MAP_YC};
+    const char *names[6] = {"rms_acc", "rms_acc_wd", "wz", "rms_acc_w", "rms_phi", "rms_y"};
+    const char *brief[6] = {"acc", "acc_wd", "wz", "acc_w", "phi", "y"};
+    const char *units[6] = {"m/s^2", "m/s^2", "-", "m/s^2", "rad", "m"};
+    for (int k = 0; k < 6; k++) {
+        assert_string_equal(sky_map_output_name(bits[k]), names[k]);
+        assert_string_equal(sky_map_output_unit(bits[k]), units[k]);
+        assert_int_equal(sky_map_output_parse(names[k]), bits[k]);
+        assert_int_equal(sky_map_output_parse(brief[k]), bits[k]);
+    }
+    assert_int_equal(sky_map_output_parse("yc"), 0);
+    assert_null(sky_map_output_name(SKY_MAP_COMFORT));
+    assert_true(sky_map_result_value(&R[5], SKY_MAP_PHI) == R[5].phi && isnan(sky_map_result_value(&R[5], 0)));
+    free(coord);
+    free(ref);
+    free(R);
+    sky_map_plan_destroy(P);
+    sky_spectrum_destroy(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -548,6 +693,7 @@ int main(void)
         cmocka_unit_test(streaming),
         cmocka_unit_test(index_order),
         cmocka_unit_test(bad_ranges),
+        cmocka_unit_test(best_vs_brute_force),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -236,6 +236,7 @@ static int report_best(const cli *c, FILE *o, const sky_map_spec *spec, const sk
             if (strcmp(u, "-")) fprintf(o, " %s", u);
         }
         fputc('\n', o);
+        fflush(o);   /* on standard output: its warning (held on stderr) follows it, not precedes it */
         if (b->edge) {
             fprintf(stderr, "skytrain: %s: warning: at ", c->cmd);
             cli_csv_num(stderr, sky_range_value(sr, s));
