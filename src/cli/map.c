@@ -12,6 +12,7 @@ static const char map_help[] =
     "Usage: skytrain map --speeds FROM:TO:STEP [--vary NAME=FROM:TO:COUNT]...\n"
     "                    (--spectrum NAME | --psd FILE | --profile FILE) [--periodic]\n"
     "                    [--threads N] [--format csv|npy] [-o FILE] [--plot FILE] [--quiet]\n"
+    "                    [--outputs LIST] [--best [--limit NAME=MAX,...]]\n"
     "                    [every option of skytrain rms] [model options]\n"
     "\n"
     "The comfort figures of skytrain rms over a whole grid of speeds and design\n"
@@ -51,8 +52,9 @@ static const char map_help[] =
     "\n"
     "Example:  skytrain map --speeds 10:100:10 --vary b=0.05:0.6:12 \\\n"
     "              --spectrum ore-low-crosslevel --periodic --plot map.png -o map.csv\n"
-    "          skytrain map --speeds 30:90:30 --vary b=0.1:0.6:6 --spectrum ore-low-crosslevel \\\n"
-    "              --outputs rms_acc_wd,rms_phi,rms_y --best --limit phi=0.02 -o map.csv\n\n";
+    "          skytrain map --speeds 30:90:30 --vary lc=1:6:11 --vary damping=0.05:0.3:6 \\\n"
+    "              --spectrum ore-low-crosslevel --outputs rms_acc_wd,rms_phi,rms_y \\\n"
+    "              --best --limit phi=0.0017,y=0.005 -o map.csv\n\n";
 
 enum { OPT_VARY = OPT_FIRST_OWN + 120, OPT_THREADS, OPT_FORMAT, OPT_QUIET, OPT_MAPSPEEDS, OPT_OUTPUTS, OPT_BEST,
        OPT_LIMIT };
