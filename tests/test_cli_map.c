@@ -261,6 +261,14 @@ static void best_vs_brute_force(void **state)
     assert_true(strchr(err, '\n') == err + strlen(err) - 1);
     free(out);
     free(err);
+    /* with a figure, standard output goes out only on success: the message says so */
+    snprintf(args, sizeof args, "map --speeds 30:90:30 --vary lc=1:6:11 --spectrum ore-low-crosslevel --quiet --best"
+             " --limit phi=1e-6 --plot %s/m.png", dir);
+    assert_int_equal(tu_run(args, &out, &err), 1);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "the map on standard output is not (give -o FILE)"));
+    free(out);
+    free(err);
     free(plain);
     snprintf(args, sizeof args, "rm -rf %s", dir);
     assert_int_equal(system(args), 0);

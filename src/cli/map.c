@@ -194,7 +194,12 @@ static int report_best(const cli *c, FILE *o, const sky_map_spec *spec, const sk
     if (!found) {
         fprintf(stderr, "skytrain: %s: no grid point meets the limits (", c->cmd);
         print_limits(stderr, lim, nlim);
-        fprintf(stderr, ") at any speed; the map is written: relax --limit or widen the grid\n");
+        /* with a figure, standard output is held and goes out only on success (main.c) */
+        if (c->plot && (!c->output || strcmp(c->output, "-") == 0))
+            fprintf(stderr, ") at any speed; the figure is written, the map on standard output is not (give -o FILE):"
+                            " relax --limit or widen the grid\n");
+        else
+            fprintf(stderr, ") at any speed; the map is written: relax --limit or widen the grid\n");
         return EXIT_RUNTIME;
     }
     for (size_t s = 0; s < spec->nspeeds; s++) {
