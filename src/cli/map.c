@@ -100,7 +100,7 @@ static const char *output_list(int with_periodic)
 static int output_name(const cli *c, const char *opt, const char *name, int allow_periodic, int weighting,
                        int periodic, unsigned *col)
 {
-    if (allow_periodic && (strcmp(name, "periodic_amp") == 0 || strcmp(name, "periodic") == 0)) {
+    if (allow_periodic && strcmp(name, "periodic_amp") == 0) {
         if (!periodic)
             return cli_error(c, EXIT_USAGE, "%s: periodic_amp needs --periodic or --periodic-only", opt);
         *col = 0;
@@ -475,9 +475,9 @@ int cmd_map(int argc, char **argv)
     /* no admissible point at any speed is status 1, yet the map is a result:
      * it is closed now and moved into place after the figure, here, rather
      * than by cli_outputs_finish (which drops the outputs of a failed run) */
-    int none = 0;
+    size_t none = 0;
     for (size_t s = 0; best && s < sr.count; s++) none += best[s].index == SIZE_MAX;
-    int keep_anyway = best && none == (int)sr.count;
+    int keep_anyway = best && none == sr.count;
     if (keep_anyway) {
         rc = sky_atomic_close(f, &e) ? cli_lib_error(&c, &e) : 0;
         if (rc) f = NULL;   /* freed */
