@@ -261,6 +261,19 @@ static void best_vs_brute_force(void **state)
     assert_true(strchr(err, '\n') == err + strlen(err) - 1);
     free(out);
     free(err);
+    /* a speed without an admissible point says so in its line; the others still answer: status 0 */
+    assert_int_equal(tu_run("map --speeds 30:90:30 --vary lc=1:6:4 --vary damping=0.05:0.3:3 --spectrum ore-low-crosslevel"
+                            " --quiet --outputs rms_phi,rms_y --best --limit phi=0.0017,y=0.005", &out, &err), 0);
+    assert_int_equal(rows(out), 36);
+    for (int r = 0; r < 36; r++) {   /* the map's own columns (equal to rms, above) agree: none at 30 km/h */
+        int ok = tu_csv_field(out, r, 3) <= 0.0017 && tu_csv_field(out, r, 4) <= 0.005;
+        if (r < 12) assert_false(ok);
+        if (r == 12 + 9) assert_true(ok);   /* 60 km/h, lc 6, damping 0.05: the answer there */
+    }
+    assert_non_null(strstr(err, "best at 30 km/h: no grid point meets the limits (rms_phi <= 0.0017 rad, rms_y <= 0.005 m)\n"));
+    assert_non_null(strstr(err, "best at 60 km/h: lc = 6 m, damping = 0.05, rms_acc_wd = "));
+    free(out);
+    free(err);
     /* with a figure, standard output goes out only on success: the message says so */
     snprintf(args, sizeof args, "map --speeds 30:90:30 --vary lc=1:6:11 --spectrum ore-low-crosslevel --quiet --best"
              " --limit phi=1e-6 --plot %s/m.png", dir);
