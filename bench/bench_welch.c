@@ -19,6 +19,7 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include <fftw3.h>
 #include "skytrain.h"
 #include "bench.h"
 #include "skytrain/welch.h"
@@ -222,6 +223,26 @@ static void bench_pair(const sky_welch_config *cfg, const double *x, size_t N, i
     free(y); free(pxx); free(pyy); free(coh); free(ri); free(pxy); free(h1); free(h2);
 }
 
+/* The transforms alone: one r2c plan of nperseg points (ESTIMATE, as the
+ * library plans, or MEASURE), executed on a cache-resident array; the
+ * median time per transform over reps runs of 2000 [s]. */
+static double fft_alone(size_t n, unsigned flags, int reps)
+{
+    double *in = fftw_malloc(n * sizeof *in), t[16];
+    fftw_complex *out = fftw_malloc((n / 2 + 1) * sizeof *out);
+    fftw_plan p = fftw_plan_dft_r2c_1d((int)n, in, out, flags);   /* MEASURE overwrites in: fill after */
+    for (size_t i = 0; i < n; i++) in[i] = rng_normal();
+    for (int k = 0; k < reps; k++) {
+        double t0 = bench_now();
+        for (int q = 0; q < 2000; q++) fftw_execute(p);
+        t[k] = (bench_now() - t0) / 2000;
+    }
+    fftw_destroy_plan(p);
+    fftw_free(in);
+    fftw_free(out);
+    return bench_median(t, reps);
+}
+
 int main(int argc, char **argv)
 {
     int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
@@ -355,6 +376,14 @@ int main(int argc, char **argv)
                t_py[3], t_py[3] / bench_median(c_est1, REPS));
     }
     printf("one call (threads), one call (1 thread) and chunked push agree bit for bit: %s\n", same ? "yes" : "NO");
+    /* what any code on these transforms can reach: the transforms and nothing else */
+    double f_est = fft_alone(cfg.nperseg, FFTW_ESTIMATE, REPS), f_meas = fft_alone(cfg.nperseg, FFTW_MEASURE, REPS);
+    printf("the transforms alone (%zu-point r2c, cache-resident): %.3g us (FFTW_ESTIMATE), %.3g us (FFTW_MEASURE);"
+           " %zu of them: %.4f s on one core, %.4f s on %ld\n", cfg.nperseg, 1e6 * f_est, 1e6 * f_meas, nseg,
+           (double)nseg * f_meas, (double)nseg * f_meas / (double)nthreads, nthreads);
+    if (have_py == 0)
+        printf("bound for Welch on these transforms: scipy time / (transforms alone, MEASURE, %ld core%s) = %.1fx\n",
+               nthreads, nthreads > 1 ? "s" : "", t_py[0] / ((double)nseg * f_meas / (double)nthreads));
     bench_pair(&cfg, x, N, REPS);
     free(x);
     free(psd);
