@@ -18,7 +18,11 @@ DEB_PKGS  := build-essential pkg-config libfftw3-dev liblapacke-dev libopenblas-
              clang libclang-rt-14-dev
 
 CSTD      := -std=c11
-WARN      := -Wall -Wextra -Werror
+# Warnings are fatal in the project's own builds (make test, make sanitize, the
+# fuzz targets, CI: they pass WERROR=-Werror), not in a user's `make` with other
+# flags or another compiler, where a new warning must not stop the build.
+WERROR    ?=
+WARN      := -Wall -Wextra $(WERROR)
 OPT       ?= -O2
 LIB_PC    := fftw3 lapacke openblas plplot inih
 PC_CFLAGS  = $(shell pkg-config --cflags $(LIB_PC) 2>/dev/null)
@@ -109,8 +113,10 @@ $(B)/tests/%: tests/%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(CMOCKA_CFLAGS) -Itests $(LDFLAGS_EXTRA) -o $@ $< $(STATIC) $(CMOCKA_LIBS) $(LDLIBS_ALL)
 
-test: all
-	@$(MAKE) --no-print-directory run-tests
+# make test builds with warnings fatal (not through `all`, which is a user's
+# build) and then runs the suite.
+test: check-deps
+	@$(MAKE) --no-print-directory WERROR=-Werror run-tests
 run-tests: build $(TEST_BIN)
 	@export SKYTRAIN_BIN=$(abspath $(PROGRAM)) SKYTRAIN_TOP=$(abspath .); \
 	 pass=0; fail=0; \
@@ -151,7 +157,7 @@ run-bench: build $(BENCH_BIN)
 sanitize: check-deps
 	@LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp):print_suppressions=0 \
 	 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	 $(MAKE) --no-print-directory B=build-san CFLAGS=-DSKY_FAULT_INJECTION \
+	 $(MAKE) --no-print-directory B=build-san CFLAGS=-DSKY_FAULT_INJECTION WERROR=-Werror \
 	  OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
 	  LDFLAGS_EXTRA="-fsanitize=address,undefined" SKIP_INSTALL_TEST=1 run-tests
 

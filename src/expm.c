@@ -114,8 +114,12 @@ static int check_finite(size_t rows, size_t cols, const double *A, size_t lda, c
     return SKY_OK;
 }
 
+/* Both pointers are set on every path (NULL on failure), so that no caller
+ * reads an unset one and the compiler can see it (gcc -O3 -Wmaybe-uninitialized). */
 static int expm_alloc(size_t n, double **work, lapack_int **ipiv, sky_error *err)
 {
+    *work = NULL;
+    *ipiv = NULL;
     if (n > 20000) return sky_fail(err, SKY_EINVAL, "matrix order %zu too large for expm", n);
     *work = sky_malloc(sizeof(double) * 8 * n * n);
     *ipiv = sky_malloc(sizeof(lapack_int) * n);

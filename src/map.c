@@ -1027,7 +1027,7 @@ int sky_map_plan_point(const sky_map_plan *P, size_t index, sky_params *p, size_
     if (!P || !p) return sky_fail(err, SKY_EINVAL, "no plan or output");
     if (index >= P->total)
         return sky_fail(err, SKY_ERANGE, "grid index %zu is past the end (%zu points)", index, P->total);
-    size_t c[NDIM];
+    size_t c[NDIM] = {0};   /* all set by decode; zeroed for gcc -O3's sake */
     decode(P, index, c);
     params_of(P, c, p);
     if (coords) memcpy(coords, c, P->ndim * sizeof *c);
@@ -1428,7 +1428,7 @@ static int plain_range(const coef *c, const double *om, size_t n)
 
 static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)
 {
-    size_t c[NDIM];
+    size_t c[NDIM] = {0};   /* all set by decode; zeroed for gcc -O3's sake */
     decode(P, f, c);
     sky_params p;
     params_of(P, c, &p);
@@ -1642,7 +1642,7 @@ static int check_block(const sky_map_plan *P, size_t first, size_t count, const 
         int inf = 0;
         for (int j = 0; j < 6; j++) inf |= isinf(v[j]) != 0;
         if (!inf) continue;
-        size_t c[NDIM];
+        size_t c[NDIM] = {0};   /* all set by decode; zeroed for gcc -O3's sake */
         decode(P, first + i, c);
         sky_params p;
         params_of(P, c, &p);

@@ -171,6 +171,7 @@ static void cabin_run(const cabin *cb, const double *beta, const double *d1, con
 /* The cross-level columns of a profile: L − R, or L alone (R = NULL). */
 static int crosslevel_columns(const sky_profile *prof, const double **L, const double **R, sky_error *err)
 {
+    *L = *R = NULL;   /* set on every path, as gcc -O3 -Wmaybe-uninitialized wants to see */
     int cl = sky_profile_column(prof, "crosslevel");
     int il = sky_profile_column(prof, "left"), ir = sky_profile_column(prof, "right");
     if (cl < 0 && (il < 0 || ir < 0))

@@ -1,40 +1,84 @@
 #!/bin/sh
-# make install into a scratch prefix, build a small program against the installed
-# library through pkg-config, run it, then make uninstall and check nothing is left.
+# The library as a user meets it:
+#  1. make install into a scratch prefix;
+#  2. the whole C program of README.md's "Using the library", taken from
+#     README.md itself, built and run with the README's own command lines (each
+#     indented "$ " line, run with sh; the indented lines after one are its
+#     output, compared byte for byte).  The section's first block stands for a
+#     system PREFIX (pkg-config and the loader search it: emulated here with
+#     PKG_CONFIG_PATH and LD_LIBRARY_PATH); the next ones, one after the other
+#     in one shell, for another PREFIX, run with neither set, only PREFIX;
+#  3. the same program linked statically through pkg-config --static;
+#  4. make uninstall, and nothing left;
+#  5. a user's build with other flags, make OPT=-O3 into a separate tree (no
+#     -Werror there: a new warning must not stop it), and no warning either.
 set -eu
 dir=${1:-build/install-test}
 rm -rf "$dir"
-mkdir -p "$dir"
-prefix=$(cd "$dir" && pwd)/prefix
+mkdir -p "$dir/readme"
+dir=$(cd "$dir" && pwd)
+prefix=$dir/prefix
 make --no-print-directory -s install PREFIX="$prefix" >/dev/null
+
+# --- 2. README.md's program and command lines
+awk -v d="$dir/readme" '
+  /^## / { insec = ($0 == "## Using the library"); next }
+  !insec { next }
+  /^```c$/ { inc = 1; ncode++; next }
+  inc && /^```$/ { inc = 0; next }
+  inc { print > (d "/prog.c"); next }
+  /^    \$ / { if (!inblk) { nb++; inblk = 1 }
+               nc++; cmd = substr($0, 7)
+               f = d "/block." (nb == 1 ? 1 : 2) ".sh"   # one script for the other PREFIX
+               printf "{ %s\n} > %s/out.%d 2>&1\n", cmd, d, nc >> f
+               printf "" > (d "/exp." nc); printf "%s\n", cmd > (d "/cmd." nc)
+               print nb > (d "/blk." nc); next }
+  /^    / && inblk { print substr($0, 5) >> (d "/exp." nc); next }
+  { inblk = 0 }
+  END { print ncode + 0, nb + 0, nc + 0 > (d "/counts") }' README.md
+read ncode nblocks ncmds < "$dir/readme/counts"
+if [ "$ncode" -ne 1 ] || [ "$nblocks" -lt 2 ] || [ "$ncmds" -lt 4 ]; then
+  echo "install test: README.md's 'Using the library' has $ncode C blocks, $nblocks command blocks, $ncmds commands"
+  exit 1
+fi
+# (a failing command shows in its output, compared below)
+(cd "$dir/readme" && PKG_CONFIG_PATH="$prefix/lib/pkgconfig" LD_LIBRARY_PATH="$prefix/lib" PREFIX= sh block.1.sh) || :
+(cd "$dir/readme" && rm -f prog && env -u PKG_CONFIG_PATH -u LD_LIBRARY_PATH PREFIX="$prefix" sh block.2.sh) || :
+k=1
+while [ "$k" -le "$ncmds" ]; do
+  if ! cmp -s "$dir/readme/out.$k" "$dir/readme/exp.$k"; then
+    echo "install test: README.md, \"Using the library\": \`$(cat "$dir/readme/cmd.$k")\` printed"
+    cat "$dir/readme/out.$k"
+    echo "--- but README.md says ---"
+    cat "$dir/readme/exp.$k"
+    exit 1
+  fi
+  k=$((k + 1))
+done
+out=$(cat "$dir/readme/out.$ncmds")
+[ -n "$out" ] || { echo "install test: README.md shows no output of \`$(cat "$dir/readme/cmd.$ncmds")\`"; exit 1; }
+
+# --- 3. static linking through pkg-config --static
 export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
-cat > "$dir/probe.c" <<'C'
-#include <skytrain.h>
-#include <stdio.h>
-int main(void)
-{
-    sky_params p = sky_params_default();
-    sky_derived d;
-    if (sky_derive(&p, &d, NULL) != SKY_OK) return 1;
-    printf("%s %.4f\n", sky_version(), d.omega0);
-    return 0;
-}
-C
-cc -std=c11 -Wall -Werror $(pkg-config --cflags skytrain) -o "$dir/probe" "$dir/probe.c" \
-   $(pkg-config --libs skytrain) -Wl,-rpath,"$prefix/lib"
-out=$("$dir/probe")
-case "$out" in
-  *" 1.8083") ;;
-  *) echo "install test: probe printed '$out'"; exit 1 ;;
-esac
-# static linking through pkg-config --static as well
-cc -std=c11 $(pkg-config --cflags skytrain) -o "$dir/probe-static" "$dir/probe.c" \
+cc -std=c11 -Wall -Wextra -Werror $(pkg-config --cflags skytrain) -o "$dir/prog-static" "$dir/readme/prog.c" \
    "$prefix/lib/libskytrain.a" $(pkg-config --libs --static skytrain | sed 's/-lskytrain//')
-[ "$("$dir/probe-static")" = "$out" ]
+[ "$(env -u LD_LIBRARY_PATH "$dir/prog-static")" = "$out" ]
 "$prefix/bin/skytrain" --version >/dev/null
 [ -f "$prefix/share/man/man1/skytrain.1" ]
 [ -d "$prefix/share/skytrain/spectra" ]
+
+# --- 4. uninstall
 make --no-print-directory -s uninstall PREFIX="$prefix" >/dev/null
 left=$(find "$prefix" -type f | wc -l)
 if [ "$left" -ne 0 ]; then echo "install test: uninstall left $left files"; find "$prefix" -type f; exit 1; fi
+
+# --- 5. a user's build with other flags: make OPT=-O3 (WERROR= undoes the
+# -Werror that make test hands down through MAKEFLAGS)
+if ! make --no-print-directory -s B="$dir/o3" OPT=-O3 WERROR= build >"$dir/o3.log" 2>&1; then
+  echo "install test: make OPT=-O3 failed:"; cat "$dir/o3.log"; exit 1
+fi
+if grep -q 'warning:' "$dir/o3.log"; then
+  echo "install test: make OPT=-O3 warns:"; grep -A3 'warning:' "$dir/o3.log"; exit 1
+fi
+[ "$("$dir/o3/bin/skytrain" --version)" = "$(build/bin/skytrain --version)" ]
 echo "install test: OK ($out)"
