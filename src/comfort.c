@@ -332,7 +332,7 @@ static double print_half_unit(const char *s)
 static const char *const AXCOL[3] = {"ax", "ay", "az"};
 
 /* A column comfort does not read: its name ends in '_' and a unit that is not
- * an acceleration's (e.g. phi_rad, y_m, beta_rad from simulate --track). */
+ * an acceleration's (e.g. phi_rad, y_joint_m, beta_rad from simulate --track). */
 static int skipped_column(const char *name)
 {
     static const char *const UNITS[] = {"m", "mm", "cm", "km", "s", "ms", "mps", "kmh", "rad", "mrad",

@@ -9,7 +9,7 @@ next "$ " line or the end of the block, are replaced by what it printed.
 """
 import os, shutil, subprocess, tempfile
 
-DOCS = ["README.md", "docs/paper-reproduction.md", "docs/comfort.md", "docs/comfort-maps.md", "docs/spectra.md"]
+DOCS = ["README.md", "docs/paper-reproduction.md", "docs/comfort.md", "docs/comfort-maps.md", "docs/spectra.md", "spectra/README.md"]
 
 def main():
     top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -1,4 +1,5 @@
-/* The examples in README.md, docs/paper-reproduction.md, comfort.md, comfort-maps.md and spectra.md run and print what the documents say.
+/* The examples in README.md, docs/paper-reproduction.md, comfort.md, comfort-maps.md, spectra.md and
+ * spectra/README.md run and print what the documents say.
  *
  * In every ``` block, a line "$ COMMAND" is run with sh in a scratch directory
  * (with build/bin on PATH and a copy of spectra/), the lines after it up to the
@@ -98,6 +99,7 @@ static void doc_examples(void **state)
     assert_true(check_file("docs/comfort.md") >= 5);
     assert_true(check_file("docs/comfort-maps.md") >= 1);
     assert_true(check_file("docs/spectra.md") >= 8);
+    assert_true(check_file("spectra/README.md") >= 4);
 }
 
 static int setup(void **state)

@@ -956,7 +956,7 @@ static void simtrack_huge_profile(void **state)
     assert_int_equal(tu_run(args, &a, NULL), 0);
     snprintf(args, sizeof args, "simulate --track %s --speed 50 --json", huge);
     assert_int_equal(tu_run(args, &b, NULL), 0);
-    const char *keys[] = {"rms_acc", "rms_phi", "rms_y", "rms_acc_wd"};
+    const char *keys[] = {"rms_acc", "rms_phi", "rms_y_cg", "rms_acc_wd"};
     for (int i = 0; i < 4; i++) assert_close(tu_json_number(b, keys[i]), 1e200 * tu_json_number(a, keys[i]), 1e-9, 0);
     free(a);
     free(b);

@@ -300,10 +300,10 @@ static void oracle(void **state)
         char args[1024], csv[512];
         snprintf(args, sizeof args, "simulate --track %s/tests/data/%s --speed %g --json", tu_top(), file, kmh);
         char *out = tu_run_ok(args);
-        double got[5] = {tu_json_number(out, "rms_acc"), tu_json_number(out, "rms_phi"), tu_json_number(out, "rms_y"),
+        double got[5] = {tu_json_number(out, "rms_acc"), tu_json_number(out, "rms_phi"), tu_json_number(out, "rms_y_cg"),
                          tu_json_number(out, "rms_acc_wd"), tu_json_number(out, "a_y95")};
         double want[5] = {acc, phi, yc, wd, a95};
-        const char *what[5] = {"rms_acc", "rms_phi", "rms_y", "rms_acc_wd", "a_y95"};
+        const char *what[5] = {"rms_acc", "rms_phi", "rms_y_cg", "rms_acc_wd", "a_y95"};
         for (int q = 0; q < 5; q++) {
             double rel = got[q] / want[q] - 1;
             print_message("%s %g km/h %-10s %.6g exact %.6g (%+.3f %%)\n", file, kmh, what[q], got[q], want[q], 100 * rel);
@@ -325,6 +325,9 @@ static void oracle(void **state)
         assert_int_equal(rows, (size_t)tu_json_number(out, "steps"));
         assert_close(r_csv, got[0], 1e-10, 0);
         assert_close(r_csv, acc, 0.01, 0);
+        /* rms_y_cg is the RMS of the CSV's y_cg_m (the CG's displacement, not
+         * y_joint_m, the joint's), to the same print rounding */
+        assert_close(csv_settled_rms(csv, 6, &rows), got[2], 1e-10, 0);
         free(out);
     }
     print_message("worst: RMS figures %.3f %%, a_y95 %.3f %%\n", 100 * worst_rms, 100 * worst_a95);
@@ -342,9 +345,9 @@ static void csv_for_comfort(void **state)
     free(tu_run_ok(args));
     size_t len;
     char *b = tu_read_file(csv, &len);
-    const char *hdr = "t_s,ay,phi_rad,phidot_radps,y_m,ydot_mps,yc_m,beta_rad\n";
+    const char *hdr = "t_s,ay,phi_rad,phidot_radps,y_joint_m,ydot_joint_mps,y_cg_m,beta_rad\n";
     assert_true(strncmp(b, hdr, strlen(hdr)) == 0);
-    /* y_m = b beta, y_c = b beta + l_c phi (b 0.6 m, l_c 2 m), to the 12-digit print */
+    /* y_joint_m = b beta, y_cg_m = b beta + l_c phi (b 0.6 m, l_c 2 m), to the 12-digit print */
     for (int row = 0; row < 2000; row += 500) {
         double phi = tu_csv_field(b, row, 2), y = tu_csv_field(b, row, 4), yc = tu_csv_field(b, row, 6),
                beta = tu_csv_field(b, row, 7);

@@ -118,7 +118,7 @@ static const char comfort_help[] =
     "t_s, then one or more of ax, ay, az; time in s, accelerations in m/s^2, a\n"
     "uniform time step ('#' lines and blank lines skipped); other columns whose names\n"
     "end in a unit that is not an acceleration's (_m, _mm, _s, _mps, _rad, _radps,\n"
-    "_deg, ..., e.g. the phi_rad, y_m of simulate --track) are skipped.  Irregular\n"
+    "_deg, ..., e.g. the phi_rad, y_cg_m of simulate --track) are skipped.  Irregular\n"
     "steps, gaps, NaN, non-numeric fields and files shorter than 5 s are errors naming\n"
     "the line.\n"
     "For every axis present:\n"

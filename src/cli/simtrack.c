@@ -144,7 +144,7 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
         cli_json_num(o, rms[0]);
         fputs(", \"rms_phi\": ", o);
         cli_json_num(o, rms[1]);
-        fputs(", \"rms_y\": ", o);
+        fputs(", \"rms_y_cg\": ", o);
         cli_json_num(o, rms[2]);
         fputs(", \"rms_acc_wd\": ", o);
         cli_json_num(o, cr.rms);
@@ -156,8 +156,9 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
         for (size_t k = 0; k < cr.nwin; k++) { if (k) fputs(", ", o); cli_json_num(o, series[k]); }
         fputs("]}\n", o);
     } else {
-        /* columns comfort reads (t_s, ay) and ones it skips (a unit suffix) */
-        fputs("t_s,ay,phi_rad,phidot_radps,y_m,ydot_mps,yc_m,beta_rad\n", o);
+        /* columns comfort reads (t_s, ay: the CG's acceleration) and ones it skips
+         * (a unit suffix); each displacement says whose it is, the joint's or the CG's */
+        fputs("t_s,ay,phi_rad,phidot_radps,y_joint_m,ydot_joint_mps,y_cg_m,beta_rad\n", o);
         const double b = c->p.b;
         for (size_t k = 0; k < m; k++) {
             double row[8] = {t[k], r.acc[k], r.phi[k], r.dphi[k], b * r.beta[k], b * r.dbeta[k], r.yc[k], r.beta[k]};
