@@ -115,7 +115,7 @@ int sky_sperling_wz_signal(const double *x, size_t n, double fs, int lateral, do
  * surrounding blanks and double quotes ignored), values in s and m/s²;
  * other columns whose names end in a unit suffix that is not an
  * acceleration's (_m, _mm, _cm, _km, _s, _ms, _mps, _kmh, _rad, _mrad,
- * _radps, _deg, _degps, _hz; e.g. simulate --track's phi_rad, y_m) are
+ * _radps, _deg, _degps, _hz; e.g. simulate --track's phi_rad, y_cg_m) are
  * skipped, unread;
  * blank lines and lines starting with '#' are skipped; LF or CRLF; an
  * optional UTF-8 byte-order mark.  Every error names FILE:LINE: a missing or

@@ -1,6 +1,6 @@
 /* skytrain — RMS cabin response to random track irregularities.
  *
- * The input chain (docs/spectra.md, MODEL.md): a cross-level spectrum
+ * The input chain (docs/spectra.md, docs/model.md): a cross-level spectrum
  * G_Δ(n) [m²/(cycle/m)] — or a vertical one on two independent support tracks,
  * G_Δ = 2 G_v — is turned into bogie roll β = Δz/(2a), averaged over the four
  * axle positions of the two bogies (the planar filter
