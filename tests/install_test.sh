@@ -77,8 +77,9 @@ if [ "$left" -ne 0 ]; then echo "install test: uninstall left $left files"; find
 if ! make --no-print-directory -s B="$dir/o3" OPT=-O3 WERROR= build >"$dir/o3.log" 2>&1; then
   echo "install test: make OPT=-O3 failed:"; cat "$dir/o3.log"; exit 1
 fi
-if grep -q 'warning:' "$dir/o3.log"; then
-  echo "install test: make OPT=-O3 warns:"; grep -A3 'warning:' "$dir/o3.log"; exit 1
+# the compiler's warnings (FILE.c:LINE:COL: warning: ...), not make's own
+if grep -Eq '\.[ch]:[0-9]+:[0-9]+: warning:' "$dir/o3.log"; then
+  echo "install test: make OPT=-O3 warns:"; grep -EA3 '\.[ch]:[0-9]+:[0-9]+: warning:' "$dir/o3.log"; exit 1
 fi
 [ "$("$dir/o3/bin/skytrain" --version)" = "$(build/bin/skytrain --version)" ]
 echo "install test: OK ($out)"
