@@ -68,6 +68,8 @@ help:
 	@echo "  make soak       the property test with SOAK_COUNT (20000) random cases, SOAK_SEED (1)"
 	@echo "  make install    PREFIX=$(PREFIX) DESTDIR=... ; make uninstall"
 	@echo "  make clean      remove build/, build-san/ and build-fuzz/"
+	@echo "  OPT=-O3 CC=clang CFLAGS=... change the build; WERROR=-Werror makes warnings fatal"
+	@echo "                  (make test and make sanitize set it; a plain make does not)"
 
 # ------------------------------------------------------------ dependencies
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)

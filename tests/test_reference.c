@@ -84,7 +84,8 @@ static char *collapse(const char *s, size_t len)
 static char *slurp_top(const char *rel)
 {
     char path[PATH_MAX];
-    snprintf(path, sizeof path, "%s/%s", tu_top(), rel);
+    if (rel[0] == '/') snprintf(path, sizeof path, "%s", rel);
+    else snprintf(path, sizeof path, "%s/%s", tu_top(), rel);
     char *b = tu_read_file(path, NULL);
     if (!b) fail_msg("cannot read %s", path);
     return b;
@@ -243,9 +244,7 @@ static void api_md_matches_headers(void **state)
 static void header_parser(void **state)
 {
     (void)state;
-    char rel[] = "build/test-reference-XXXXXX.h";
-    char path[PATH_MAX];
-    snprintf(path, sizeof path, "%s/%s", tu_top(), rel);
+    char path[] = "/tmp/skytrain-reference-XXXXXX.h";
     int fd = mkstemps(path, 2);
     assert_true(fd >= 0);
     const char *text = "/* c */\n#ifndef X\n#define sky_mac(a) (a)\n#ifdef __cplusplus\nextern \"C\" {\n#endif\n"
@@ -256,7 +255,7 @@ static void header_parser(void **state)
     assert_int_equal(write(fd, text, strlen(text)), (ssize_t)strlen(text));
     close(fd);
     strlist d = {0};
-    header_decls(path + strlen(tu_top()) + 1, &d);
+    header_decls(path, &d);
     unlink(path);
     assert_int_equal(d.n, 2);
     assert_string_equal(d.s[0], "int sky_one(int a, double b);");
