@@ -126,7 +126,7 @@ static int parse_outputs(const cli *c, const char *arg, int weighting, int perio
     for (char *q = buf;; q = NULL) {
         char *t = strtok_r(q, ",", &save);
         if (!t) break;
-        unsigned col;
+        unsigned col = 0;
         int rc = output_name(c, "--outputs", t, 1, weighting, periodic, &col);
         if (rc) return rc;
         for (size_t j = 0; j < *ncols; j++)
@@ -153,7 +153,7 @@ static int parse_limits(const cli *c, const char *arg, int weighting, sky_map_li
         if (!eq)
             return cli_error(c, EXIT_USAGE, "--limit: '%s' is not NAME=MAX (e.g. rms_phi=0.05, in rad)", t);
         *eq = '\0';
-        unsigned bit;
+        unsigned bit = 0;
         int rc = output_name(c, "--limit", t, 0, weighting, 0, &bit);
         if (rc) return rc;
         sky_error e;
