@@ -63,6 +63,7 @@ static int is_class_param(int i) { return i == P_MASS || i == P_INERTIA || i == 
 
 double sky_map_axis_value(const sky_map_axis *ax, size_t i)
 {
+    if (ax->is_list) return ax->list[i];
     return sky_linspace_at(ax->from, ax->to, ax->count, i);
 }
 
@@ -72,7 +73,7 @@ int sky_map_axis_parse(const char *text, sky_map_axis *ax, sky_error *err)
     const char *eq = strchr(text, '=');
     char name[64];
     if (!eq || (size_t)(eq - text) >= sizeof name || eq == text)
-        return sky_fail(err, SKY_EPARSE, "'%.80s': expected NAME=FROM:TO:COUNT", text);
+        return sky_fail(err, SKY_EPARSE, "'%.80s': expected NAME=FROM:TO:COUNT or NAME=V1,V2,...", text);
     memcpy(name, text, (size_t)(eq - text));
     name[eq - text] = '\0';
     int idx = sky_param_index(name);
@@ -80,24 +81,20 @@ int sky_map_axis_parse(const char *text, sky_map_axis *ax, sky_error *err)
         return sky_fail(err, SKY_EPARSE,
                         "'%.80s': unknown parameter '%s' (mass inertia lc a b wavelength amplitude damping gravity)",
                         text, name);
-    char buf[256];
-    if (strlen(eq + 1) >= sizeof buf) return sky_fail(err, SKY_EPARSE, "'%.80s': too long", text);
-    strcpy(buf, eq + 1);
-    char *c1 = strchr(buf, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
-    if (!c1 || !c2 || strchr(c2 + 1, ':'))
-        return sky_fail(err, SKY_EPARSE, "'%.80s': expected NAME=FROM:TO:COUNT", text);
-    *c1 = *c2 = '\0';
     sky_error e;
-    double from, to;
-    size_t count;
-    if (sky_parse_double(buf, &from, &e) || sky_parse_double(c1 + 1, &to, &e))
-        return sky_fail(err, SKY_EPARSE, "'%.80s': %s", text, e.msg);
-    if (sky_parse_count(c2 + 1, (size_t)1 << 40, &count, &e))
-        return sky_fail(err, SKY_EPARSE, "'%.80s': COUNT %s", text, e.msg);
+    sky_range r;
+    if (sky_parse_range_count(eq + 1, (size_t)1 << 40, &r, &e)) {
+        char pre[96];   /* the text is quoted once: "'lc=2:3:1': COUNT ..." */
+        int n = snprintf(pre, sizeof pre, "range '%.60s': ", eq + 1);
+        const char *m = n > 0 && strncmp(e.msg, pre, (size_t)n) == 0 ? e.msg + n : e.msg;
+        return sky_fail(err, e.code, "'%.80s': %s", text, m);
+    }
     ax->param = idx;
-    ax->from = from;
-    ax->to = to;
-    ax->count = count;
+    ax->from = r.from;
+    ax->to = r.to;
+    ax->count = r.count;
+    ax->is_list = r.kind == SKY_RANGE_LIST;
+    if (ax->is_list) memcpy(ax->list, r.list, r.count * sizeof *r.list);
     return SKY_OK;
 }
 
@@ -241,6 +238,9 @@ static int check_axis_value(const sky_map_spec *S, size_t a, size_t i, double v,
     sky_error e;
     if (sky_params_validate(&p, &e) == SKY_OK) return SKY_OK;
     const sky_map_axis *ax = &S->axes[a];
+    if (ax->is_list)
+        return sky_fail(err, SKY_EPARAM, "axis %zu (%s, a list of %zu values), value %zu (%g): %s", a + 1,
+                        pname(ax->param), ax->count, i + 1, v, e.msg);
     return sky_fail(err, SKY_EPARAM, "axis %zu (%s=%g:%g:%zu), value %zu of %zu: %s", a + 1, pname(ax->param),
                     ax->from, ax->to, ax->count, i + 1, ax->count, e.msg);
 }
@@ -274,6 +274,9 @@ static int validate(const sky_map_spec *S, sky_error *err)
         if (ax->count == 0)
             return sky_fail(err, SKY_EINVAL, "axis %zu (%s=%g:%g:%zu): count must be >= 1", a + 1, nm, ax->from,
                             ax->to, ax->count);
+        if (ax->is_list && ax->count > SKY_LIST_MAX)
+            return sky_fail(err, SKY_EINVAL, "axis %zu (%s): a list of %zu values; at most %d", a + 1, nm, ax->count,
+                            SKY_LIST_MAX);
         if (!isfinite(ax->from) || !isfinite(ax->to))
             return sky_fail(err, SKY_EPARAM, "axis %zu (%s=%g:%g:%zu): %s must be finite (got %g)", a + 1, nm,
                             ax->from, ax->to, ax->count, nm, isfinite(ax->from) ? ax->to : ax->from);
@@ -602,12 +605,12 @@ noconv:
     sky_free(q);
     sky_free(err_p);
     if (g->have_seg && g->sth < 1e-4)   /* the likely cause, named */
-        return sky_fail(err, SKY_ENOCONV,
+        return sky_fail(err, SKY_EQUAD,
                         "quadrature grid at %g m/s would need more than %d panels for rtol %g: the lightest "
                         "damping in the grid, D = %g, makes the cabin resonance too narrow for the map's fixed "
                         "grid (skytrain rms integrates adaptively down to D = %g)",
                         g->v, MAX_PANELS, rtol, g->sth, SKY_RMS_MIN_DAMPING);
-    return sky_fail(err, SKY_ENOCONV,
+    return sky_fail(err, SKY_EQUAD,
                     "quadrature grid at %g m/s would need more than %d panels for rtol %g", g->v, MAX_PANELS, rtol);
 }
 

@@ -108,13 +108,43 @@ int sky_parse_list(const char *s, double *vals, size_t max, size_t *count, sky_e
     return SKY_OK;
 }
 
+/* The list form of a value set: at most SKY_LIST_MAX values, strictly increasing. */
+static int parse_value_list(const char *s, const char *form, sky_range *r, sky_error *err)
+{
+    size_t n = 0;
+    sky_error e;
+    int rc = sky_parse_list(s, r->list, SKY_LIST_MAX, &n, &e);
+    if (rc == SKY_ERANGE)
+        return sky_fail(err, rc, "list '%.60s' has more than %d values: give a range %s", s, SKY_LIST_MAX, form);
+    if (rc)
+        return sky_fail(err, rc, "%s (give a value, a list V1,V2,... or a range %s)", e.msg, form);
+    for (size_t k = 1; k < n; k++)
+        if (!(r->list[k] > r->list[k - 1]))
+            return sky_fail(err, SKY_EPARSE, "list '%.60s' must increase: item %zu (%g) is not above item %zu (%g)",
+                            s, k + 1, r->list[k], k, r->list[k - 1]);
+    r->kind = SKY_RANGE_LIST;
+    r->count = n;
+    r->from = r->list[0];
+    r->to = r->list[n - 1];
+    r->step = 0;
+    return SKY_OK;
+}
+
+/* FROM:TO[:THIRD] split at the colons; 0, or -1 when the colons are not one or two. */
+static int split_range(const char *s, const char **c1, const char **c2)
+{
+    *c1 = strchr(s, ':');
+    *c2 = *c1 ? strchr(*c1 + 1, ':') : NULL;
+    return (!*c1 || (*c2 && strchr(*c2 + 1, ':'))) ? -1 : 0;
+}
+
 int sky_parse_range(const char *s, sky_range *r, sky_error *err)
 {
     if (!s) return sky_fail(err, SKY_EPARSE, "missing range");
-    const char *c1 = strchr(s, ':');
-    const char *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
-    if (!c1 || (c2 && strchr(c2 + 1, ':')))
-        return sky_fail(err, SKY_EPARSE, "range '%.60s' must be FROM:TO:STEP", s);
+    if (!strchr(s, ':')) return parse_value_list(s, "FROM:TO:STEP", r, err);
+    const char *c1, *c2;
+    if (split_range(s, &c1, &c2))
+        return sky_fail(err, SKY_EPARSE, "range '%.60s' must be FROM:TO:STEP (or a list V1,V2,...)", s);
     double from, to, step = 0.0;
     if (parse_one(s, (size_t)(c1 - s), &from) ||
         parse_one(c1 + 1, c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1), &to) ||
@@ -123,13 +153,15 @@ int sky_parse_range(const char *s, sky_range *r, sky_error *err)
     if (to < from) return sky_fail(err, SKY_ERANGE, "range '%.60s' ends (%g) before it starts (%g)", s, to, from);
     if (!c2) {
         if (to != from)
-            return sky_fail(err, SKY_EPARSE, "range '%.60s' needs a STEP (FROM:TO:STEP)", s);
+            return sky_fail(err, SKY_EPARSE, "range '%.60s' needs a STEP (FROM:TO:STEP), or list the values (%g,%g)",
+                            s, from, to);
         step = 1.0;
     }
     if (!(step > 0)) return sky_fail(err, SKY_ERANGE, "range '%.60s' needs STEP > 0 (got %g)", s, step);
     double q = (to - from) / step;
     if (!(q < 1e12)) return sky_fail(err, SKY_ERANGE, "range '%.60s' has too many points (%.3g)", s, q + 1);
     double k = floor(q + 1e-9);
+    r->kind = SKY_RANGE_STEP;
     r->from = from;
     r->to = to;
     r->step = step;
@@ -138,8 +170,35 @@ int sky_parse_range(const char *s, sky_range *r, sky_error *err)
     return SKY_OK;
 }
 
+int sky_parse_range_count(const char *s, size_t max, sky_range *r, sky_error *err)
+{
+    if (!s) return sky_fail(err, SKY_EPARSE, "missing range");
+    if (!strchr(s, ':')) return parse_value_list(s, "FROM:TO:COUNT", r, err);
+    const char *c1, *c2;
+    if (split_range(s, &c1, &c2) || !c2)
+        return sky_fail(err, SKY_EPARSE, "range '%.60s' must be FROM:TO:COUNT (or a list V1,V2,...)", s);
+    double from, to;
+    if (parse_one(s, (size_t)(c1 - s), &from) || parse_one(c1 + 1, (size_t)(c2 - c1 - 1), &to))
+        return sky_fail(err, SKY_EPARSE, "range '%.60s' must be FROM:TO:COUNT with finite numbers", s);
+    size_t count;
+    sky_error e;
+    int rc = sky_parse_count(c2 + 1, max, &count, &e);
+    if (rc) return sky_fail(err, rc, "range '%.60s': COUNT %s", s, e.msg);
+    if (count == 1 && from != to)
+        return sky_fail(err, SKY_EPARSE, "range '%.60s': COUNT 1 gives only FROM = %g, not TO = %g: give COUNT >= "
+                        "2 (%g:%g:2 gives both ends), or the one value alone", s, from, to, from, to);
+    r->kind = SKY_RANGE_COUNT;
+    r->from = from;
+    r->to = to;
+    r->step = 0;
+    r->count = count;
+    return SKY_OK;
+}
+
 double sky_range_value(const sky_range *r, size_t k)
 {
+    if (r->kind == SKY_RANGE_LIST) return r->list[k];
+    if (r->kind == SKY_RANGE_COUNT) return sky_linspace_at(r->from, r->to, r->count, k);
     if (k + 1 == r->count) return r->to;
     return r->from + (double)k * r->step;
 }

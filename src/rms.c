@@ -12,8 +12,8 @@ int sky_quantity_gain(sky_quantity q, double *gain, sky_error *err)
     case SKY_Q_CROSSLEVEL: *gain = 1.0; return SKY_OK;
     default:
         return sky_fail(err, SKY_EINVAL,
-                        "a %s spectrum does not roll the bogie: use a vertical or cross-level spectrum",
-                        sky_quantity_name(q));
+                        "%s %s spectrum does not roll the bogie: use a vertical or cross-level spectrum",
+                        strchr("aeiou", sky_quantity_name(q)[0]) ? "an" : "a", sky_quantity_name(q));
     }
 }
 
@@ -216,7 +216,7 @@ static int integrate(const integrand *f, const double *brk, size_t nbrk, double 
         }
         if (done || np == 0) break;
         if (np == max_panels) {
-            rc = sky_fail(err, SKY_ENOCONV,
+            rc = sky_fail(err, SKY_EQUAD,
                           "quadrature did not reach %.0e relative in %zu panels over n = %g to %g cycles/m "
                           "(wavelengths %g to %g m); a narrower band may converge",
                           rtol, max_panels, brk[0], brk[nbrk - 1], 1 / brk[nbrk - 1], 1 / brk[0]);

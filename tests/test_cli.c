@@ -197,7 +197,8 @@ static void simulate_outputs(void **state)
     assert_true(tu_json_number(out, "steps") == 400000);
     free(out);
     out = tu_run_ok("simulate --duration 0.01 --dt 0.001");
-    assert_memory_equal(out, "t,phi,phidot,y,ydot,acc_cg\n0,0,0,0.003,0,", 40);
+    const char *head = "t_s,phi_rad,phidot_radps,y_m,ydot_mps,ay\n0,0,0,0.003,0,";
+    assert_memory_equal(out, head, strlen(head));
     int rows = 0;
     for (char *q = out; *q; q++) rows += *q == '\n';
     assert_int_equal(rows, 12);

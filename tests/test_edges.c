@@ -691,7 +691,7 @@ static void rms_band_beyond_double(void **state)
     assert_non_null(strstr(e.msg, "narrow the band"));
     in.nmin = 1e5;
     in.nmax = 1e50;
-    assert_int_equal(sky_rms_eval(&p, &in, &r, &e), SKY_ENOCONV);
+    assert_int_equal(sky_rms_eval(&p, &in, &r, &e), SKY_EQUAD);
     assert_non_null(strstr(e.msg, "a narrower band may converge"));
     char *out, *err;
     assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --band 1e-80:80 --speeds 50:50:1", &out, &err), 2);

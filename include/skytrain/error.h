@@ -13,7 +13,9 @@
 extern "C" {
 #endif
 
-/* The one list of error codes: X(name, value, description).  Expanded into
+/* The one list of error codes: X(name, value, description).  One code per
+ * cause: SKY_ENOCONV is an eigenvalue (QR) iteration, SKY_EQUAD a quadrature
+ * (the RMS integral over the spectrum, the comfort map's grid).  Expanded into
  * the enum, sky_strerror() and SKY_ERR_COUNT so the three cannot drift. */
 #define SKY_ERROR_LIST(X)                                                     \
     X(SKY_OK,        0, "success")                                            \
@@ -27,7 +29,8 @@ extern "C" {
     X(SKY_EPARSE,    8, "malformed input text")                               \
     X(SKY_EIO,       9, "input/output failure")                               \
     X(SKY_EPLOT,    10, "plotting failed")                                    \
-    X(SKY_ERANGE,   11, "value out of range")
+    X(SKY_ERANGE,   11, "value out of range")                                 \
+    X(SKY_EQUAD,    12, "numerical integration did not reach its tolerance")
 
 typedef enum sky_status {
 #define SKY_X_ENUM(name, value, text) name = value,

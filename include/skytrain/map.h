@@ -67,6 +67,7 @@
 
 #include <stddef.h>
 #include "params.h"
+#include "parse.h"
 #include "rms.h"
 
 #ifdef __cplusplus
@@ -83,11 +84,16 @@ typedef struct sky_map_axis {
     int param;
     double from, to;
     size_t count;             /* >= 1 */
+    int is_list;              /* 0: count values evenly from `from` to `to`;
+                               * 1: the values list[0..count) (count <=
+                               * SKY_LIST_MAX; from, to: the first and last) */
+    double list[SKY_LIST_MAX];
 } sky_map_axis;
 
-/* "NAME=FROM:TO:COUNT" (NAME as sky_param_index accepts it, numbers as
- * sky_parse_double, COUNT a positive integer).  SKY_EPARSE quoting the text;
- * the values themselves are checked by sky_map_plan_create. */
+/* "NAME=FROM:TO:COUNT" or "NAME=V1,V2,..." (NAME as sky_param_index accepts
+ * it, the values as sky_parse_range_count: COUNT a positive integer, 1 only
+ * when FROM == TO; a list strictly increasing).  SKY_EPARSE or SKY_ERANGE
+ * quoting the text; the values themselves are checked by sky_map_plan_create. */
 int sky_map_axis_parse(const char *text, sky_map_axis *axis, sky_error *err);
 /* The i-th value (i < count), exactly as sky_linspace gives it. */
 double sky_map_axis_value(const sky_map_axis *axis, size_t i);
@@ -169,7 +175,7 @@ typedef struct sky_map_plan sky_map_plan;
  * track input as sky_rms_eval, PHI/YC on a general path, a model with
  * n = 0 or > SKY_MAP_MAX_STATES), SKY_EPARAM (a grid value is not
  * physical: the message names it), SKY_EDOMAIN (derived quantities
- * overflow), SKY_ERANGE (more than 2^62 points), SKY_ENOCONV (the
+ * overflow), SKY_ERANGE (more than 2^62 points), SKY_EQUAD (the
  * quadrature grid would need more than 10^5 panels per speed), SKY_ENOMEM. */
 int sky_map_plan_create(const sky_map_spec *spec, sky_map_plan **out, sky_error *err);
 void sky_map_plan_destroy(sky_map_plan *plan);          /* NULL is a no-op */

@@ -75,7 +75,7 @@ typedef struct sky_rms {
  * resonance peak is integrated with a rounding-smooth denominator.  Errors:
  * SKY_EPARAM, SKY_EINVAL (band not inside the spectrum's domain, inverted,
  * or <= 0; negative spacing), SKY_EDOMAIN (0 < D < SKY_RMS_MIN_DAMPING with
- * the resonance in the band, within 1e-3 relative), SKY_ENOCONV (tolerance
+ * the resonance in the band, within 1e-3 relative), SKY_EQUAD (tolerance
  * not reached), SKY_ENOMEM. */
 int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, sky_error *err);
 

@@ -78,8 +78,9 @@ int cli_status_for(int code);
  * available") a run that needs more memory than the machine has free, where
  * malloc would succeed (overcommit) and the kernel kill the process later. */
 int cli_check_memory(const cli *c, double bytes, const char *what);
-/* Signal handling for the whole program (main calls it first): SIGPIPE becomes
- * "skytrain: CMD: write error on standard output: Broken pipe" and status 1;
+/* Signal handling for the whole program (main calls it first): SIGPIPE (a
+ * reader downstream went away) is a normal end, as for the standard tools:
+ * the temporary files removed, no message, the program ended by SIGPIPE;
  * SIGXFSZ is ignored (a write past `ulimit -f` fails with EFBIG: status 1 and
  * "writing 'FILE' failed: File too large"); every other signal that would end
  * the program (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1/2, SIGALRM, SIGXCPU,

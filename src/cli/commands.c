@@ -373,8 +373,9 @@ static const char simulate_help[] =
     "\n"
     "Time simulation of eq. (10) from y(0) = y0 = A b/a, by exact discretisation\n"
     "x[k+1] = expm(A dt) x[k] (the matrix exponential by scaling and squaring with\n"
-    "a Pade approximant; no Euler or Runge-Kutta error).  CSV columns: t (s), phi\n"
-    "(rad), phidot (rad/s), y (m), ydot (m/s), acc_cg (m/s^2).\n"
+    "a Pade approximant; no Euler or Runge-Kutta error).  CSV columns: t_s, phi_rad,\n"
+    "phidot_radps, y_m (the joint, b beta), ydot_mps, ay (m/s^2, the lateral CG\n"
+    "acceleration acc_cg); `skytrain comfort` reads it (t_s, ay), as --track's.\n"
     "\n"
     "  --duration S       simulated time, s                      [10]\n"
     "  --dt S             output/time step, s                    [0.001]\n"
@@ -470,7 +471,7 @@ int cmd_simulate(int argc, char **argv)
     if (!X || !acc || (c.plot && (!tf || !af))) { rc = cli_error(&c, EXIT_RUNTIME, "out of memory"); goto out; }
     if ((rc = cli_open_output(&c, &f))) goto out;
     FILE *o = sky_atomic_stream(f);
-    if (!c.json) fputs("t,phi,phidot,y,ydot,acc_cg\n", o);
+    if (!c.json) fputs("t_s,phi_rad,phidot_radps,y_m,ydot_mps,ay\n", o);
     double steady = 0, peak = 0, x[4];
     memcpy(x, x0, sizeof x);
     for (size_t k0 = 0; k0 < n; k0 += CHUNK) {

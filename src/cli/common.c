@@ -97,6 +97,51 @@ int cli_lib_error(const cli *c, const sky_error *e)
     return cli_error(c, cli_status_for(e->code), "%s", e->msg[0] ? e->msg : sky_strerror(e->code));
 }
 
+/* The option by its long name in c's table, or NULL. */
+static const struct option *long_option(const cli *c, const char *name, size_t len)
+{
+    for (const struct option *o = c->opts; o->name; o++)
+        if (strlen(o->name) == len && strncmp(o->name, name, len) == 0) return o;
+    return NULL;
+}
+
+/* getopt_long said '?': name the token the user typed.  An unknown short
+ * option (optopt, a character) sits in a cluster such as "-mass": getopt has
+ * moved past the cluster when the character was its last (argv[optind - 1]),
+ * not otherwise (argv[optind]).  A cluster that is a long option's name with
+ * one dash gets the two-dash spelling as the remedy; "--flag=VALUE" for an
+ * option without a value says so. */
+static int unknown_option(const cli *c, char **argv)
+{
+    int argc = 0;
+    while (argv[argc]) argc++;
+    const char *tok = optind > 0 && optind - 1 < argc ? argv[optind - 1] : "?";
+    if (optopt > 0 && optopt < 128) {
+        const char *cur = optind < argc ? argv[optind] : NULL;
+        size_t tl = strlen(tok);
+        int prev_ends = tok[0] == '-' && tok[1] != '-' && tl >= 2 && tok[tl - 1] == optopt;
+        int in_cur = cur && cur[0] == '-' && cur[1] != '-' && strchr(cur + 1, optopt);
+        if (in_cur && !prev_ends) tok = cur;
+        if (tok[0] == '-' && tok[1] != '-' && strlen(tok) > 2) {
+            size_t nl = strcspn(tok + 1, "=");
+            if (long_option(c, tok + 1, nl))
+                return cli_error(c, EXIT_USAGE, "unknown option '-%c' in '%s': a long option takes two dashes, "
+                                 "--%s (see skytrain %s --help)", optopt, tok, tok + 1, c->cmd);
+            return cli_error(c, EXIT_USAGE, "unknown option '-%c' in '%s' (see skytrain %s --help)", optopt, tok,
+                             c->cmd);
+        }
+        return cli_error(c, EXIT_USAGE, "unknown option '-%c' (see skytrain %s --help)", optopt, c->cmd);
+    }
+    const char *eq = strchr(tok, '=');
+    if (strncmp(tok, "--", 2) == 0 && eq) {
+        const struct option *o = long_option(c, tok + 2, (size_t)(eq - tok - 2));
+        if (o && o->has_arg == no_argument)
+            return cli_error(c, EXIT_USAGE, "option '--%s' takes no value (got '%s'; see skytrain %s --help)",
+                             o->name, tok, c->cmd);
+    }
+    return cli_error(c, EXIT_USAGE, "unknown option '%s' (see skytrain %s --help)", tok, c->cmd);
+}
+
 int cli_common(cli *c, int opt, const char *arg, char **argv)
 {
     if (opt >= OPT_PARAM0 && opt < OPT_PARAM0 + SKY_PARAM_COUNT) {
@@ -114,8 +159,7 @@ int cli_common(cli *c, int opt, const char *arg, char **argv)
         return cli_error(c, EXIT_USAGE, "option '%s' needs a value (see skytrain %s --help)",
                          argv[optind - 1], c->cmd);
     default:
-        return cli_error(c, EXIT_USAGE, "unknown option '%s' (see skytrain %s --help)",
-                         argv[optind - 1], c->cmd);
+        return unknown_option(c, argv);
     }
 }
 
@@ -130,41 +174,16 @@ static void on_signal(int sig)
     raise(sig);
 }
 
-/* SIGPIPE (the reader of a pipe went away, e.g. `skytrain track … | head`) is a
- * write failure, not a reason to die by a signal: remove the temporary files,
- * say which output failed and exit with status 1 at once (instead of computing
- * on into a dead pipe).  The line is formatted in advance; write and _exit are
- * async-signal-safe. */
-static char pipe_msg[4400];
-static volatile sig_atomic_t pipe_len;
-
+/* SIGPIPE: the reader of a pipe went away (`skytrain spectrum show X | head
+ * -1`, or the reader of a FIFO given as -o).  That is a normal end, as it is
+ * for cat or seq: no message; the temporary files are removed and the program
+ * ends by SIGPIPE itself, at once (instead of computing on into a dead pipe),
+ * so that a shell's pipefail sees it as it sees the standard tools'. */
 static void on_sigpipe(int sig)
 {
-    (void)sig;
     sky_atomic_remove_all();
-    if (pipe_len > 0) {
-        ssize_t w = write(STDERR_FILENO, pipe_msg, (size_t)pipe_len);
-        (void)w;
-    }
-    _exit(EXIT_RUNTIME);
-}
-
-/* Which output a broken pipe would belong to (NULL: standard output). */
-static void set_pipe_target(const char *cmd, const char *path)
-{
-    int n;
-    if (path)
-        n = snprintf(pipe_msg, sizeof pipe_msg, "skytrain: %s%swriting '%s' failed: %s\n", cmd ? cmd : "",
-                     cmd ? ": " : "", path, strerror(EPIPE));
-    else
-        n = snprintf(pipe_msg, sizeof pipe_msg, "skytrain: %s%swrite error on standard output: %s\n",
-                     cmd ? cmd : "", cmd ? ": " : "", strerror(EPIPE));
-    if (n < 0) n = 0;
-    if ((size_t)n >= sizeof pipe_msg) {   /* a very long path: keep the line ending */
-        n = (int)sizeof pipe_msg - 1;
-        pipe_msg[n - 1] = '\n';
-    }
-    pipe_len = n;
+    signal(sig, SIG_DFL);
+    raise(sig);   /* delivered when the handler returns (SIGPIPE is blocked in it) */
 }
 
 /* Every signal whose default action ends the process, but SIGPIPE (its own
@@ -184,7 +203,7 @@ static const int fatal_signals[] = {
 
 void cli_signals_init(const char *cmd)
 {
-    set_pipe_target(cmd, NULL);
+    (void)cmd;
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sigemptyset(&sa.sa_mask);
@@ -335,6 +354,25 @@ static int check_repeats(const cli *c, int argc, char **argv)
     return rc;
 }
 
+/* Does line `line` (from 1) of file path hold text?  (The unit a config
+ * file wrote a value in; sky_parse_speed accepts "m/s" only as the suffix.) */
+static int config_line_has(const char *path, int line, const char *text)
+{
+    FILE *f = path && line > 0 ? fopen(path, "r") : NULL;
+    if (!f) return 0;
+    char buf[4096];
+    int n = 0, hit = 0;
+    while (fgets(buf, sizeof buf, f)) {
+        if (!strchr(buf, '\n') && !feof(f)) continue;   /* the rest of a long line */
+        if (++n < line) continue;
+        buf[strcspn(buf, ";#")] = '\0';                 /* not in a comment */
+        hit = strstr(buf, text) != NULL;
+        break;
+    }
+    fclose(f);
+    return hit;
+}
+
 int cli_finish(cli *c, int argc, char **argv)
 {
     int prc;
@@ -370,6 +408,15 @@ int cli_finish(cli *c, int argc, char **argv)
             *sky_param_field(&one, i) = *sky_param_field(&c->p, i);
             sky_error e1;
             if (sky_params_validate(&one, &e1)) bad = i;
+        }
+        if (bad == sky_param_index("speed")) {
+            /* the speed in the unit it was typed in (km/h unless it ends in m/s),
+             * not the m/s the model keeps */
+            int mps = c->param_arg[bad] ? strstr(c->param_arg[bad], "m/s") != NULL
+                                        : config_line_has(c->config, config_line[bad], "m/s");
+            const char *unit = mps ? "m/s" : "km/h";
+            double v = c->p.speed * (mps ? 1.0 : 3.6);
+            snprintf(e.msg, sizeof e.msg, "the speed must be >= 0 %s (got %.6g %s)", unit, v, unit);
         }
         if (bad >= 0 && c->param_arg[bad])
             return cli_error(c, EXIT_USAGE, "--%s %s: %s", sky_param_name(bad), c->param_arg[bad], e.msg);
@@ -436,9 +483,6 @@ int cli_open_output(const cli *c, sky_atomic_file **f)
 {
     sky_error e;
     if (sky_atomic_open(c->output ? c->output : "-", f, &e)) return cli_lib_error(c, &e);
-    const char *t = sky_atomic_temp_path(*f);
-    /* a broken pipe names the output: standard output, or a FIFO written in place */
-    set_pipe_target(c->cmd, t && c->output && strcmp(t, c->output) == 0 ? c->output : NULL);
     return 0;
 }
 
