@@ -130,6 +130,15 @@ static int parse_value_list(const char *s, const char *form, sky_range *r, sky_e
     return SKY_OK;
 }
 
+/* One field of a range, named in the error: "range '1e400:2:1': FROM '1e400'
+ * is not a finite number". */
+static int range_field(const char *s, const char *f, size_t len, const char *what, double *out, sky_error *err)
+{
+    if (parse_one(f, len, out) == 0) return SKY_OK;
+    return sky_fail(err, SKY_EPARSE, "range '%.60s': %s '%.*s' is not a finite number", s, what,
+                    (int)(len > 40 ? 40 : len), f);
+}
+
 /* FROM:TO[:THIRD] split at the colons; 0, or -1 when the colons are not one or two. */
 static int split_range(const char *s, const char **c1, const char **c2)
 {
@@ -146,10 +155,11 @@ int sky_parse_range(const char *s, sky_range *r, sky_error *err)
     if (split_range(s, &c1, &c2))
         return sky_fail(err, SKY_EPARSE, "range '%.60s' must be FROM:TO:STEP (or a list V1,V2,...)", s);
     double from, to, step = 0.0;
-    if (parse_one(s, (size_t)(c1 - s), &from) ||
-        parse_one(c1 + 1, c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1), &to) ||
-        (c2 && parse_one(c2 + 1, strlen(c2 + 1), &step)))
-        return sky_fail(err, SKY_EPARSE, "range '%.60s' must be FROM:TO:STEP with finite numbers", s);
+    int rc;
+    if ((rc = range_field(s, s, (size_t)(c1 - s), "FROM", &from, err)) ||
+        (rc = range_field(s, c1 + 1, c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1), "TO", &to, err)) ||
+        (c2 && (rc = range_field(s, c2 + 1, strlen(c2 + 1), "STEP", &step, err))))
+        return rc;
     if (to < from) return sky_fail(err, SKY_ERANGE, "range '%.60s' ends (%g) before it starts (%g)", s, to, from);
     if (!c2) {
         if (to != from)
@@ -178,11 +188,13 @@ int sky_parse_range_count(const char *s, size_t max, sky_range *r, sky_error *er
     if (split_range(s, &c1, &c2) || !c2)
         return sky_fail(err, SKY_EPARSE, "range '%.60s' must be FROM:TO:COUNT (or a list V1,V2,...)", s);
     double from, to;
-    if (parse_one(s, (size_t)(c1 - s), &from) || parse_one(c1 + 1, (size_t)(c2 - c1 - 1), &to))
-        return sky_fail(err, SKY_EPARSE, "range '%.60s' must be FROM:TO:COUNT with finite numbers", s);
+    int rc;
+    if ((rc = range_field(s, s, (size_t)(c1 - s), "FROM", &from, err)) ||
+        (rc = range_field(s, c1 + 1, (size_t)(c2 - c1 - 1), "TO", &to, err)))
+        return rc;
     size_t count;
     sky_error e;
-    int rc = sky_parse_count(c2 + 1, max, &count, &e);
+    rc = sky_parse_count(c2 + 1, max, &count, &e);
     if (rc) return sky_fail(err, rc, "range '%.60s': COUNT %s", s, e.msg);
     if (count == 1 && from != to)
         return sky_fail(err, SKY_EPARSE, "range '%.60s': COUNT 1 gives only FROM = %g, not TO = %g: give COUNT >= "

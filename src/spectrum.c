@@ -21,6 +21,7 @@
 #include <string.h>
 #include <strings.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include "internal.h"
 #include "skytrain/spectrum.h"
 
@@ -1107,6 +1108,55 @@ int sky_spectrum_load_table(const char *path, size_t column, sky_quantity quanti
 }
 
 /* ----------------------------------------------------------- find / list */
+#ifndef SKYTRAIN_DATADIR
+#define SKYTRAIN_DATADIR "/usr/local/share/skytrain"
+#endif
+
+const char *sky_spectrum_datadir(void) { return SKYTRAIN_DATADIR "/spectra"; }
+
+/* dir into path's text at *used (NUL-terminated) and its list, once. */
+static void add_dir(sky_spectrum_path *path, size_t *used, const char *fmt, const char *a, const char *b)
+{
+    if (path->count == SKY_SPECTRUM_PATH_MAX) return;
+    char *at = path->text + *used;
+    size_t room = sizeof path->text - *used;
+    int n = snprintf(at, room, fmt, a, b);
+    if (n < 0 || (size_t)n >= room) return;   /* does not fit: left out rather than cut */
+    for (size_t i = 0; i < path->count; i++)
+        if (strcmp(path->dir[i], at) == 0) return;
+    path->dir[path->count++] = at;
+    *used += (size_t)n + 1;
+}
+
+void sky_spectrum_search_path(sky_spectrum_path *path)
+{
+    size_t used = 0;
+    path->count = 0;
+    const char *env = getenv("SKYTRAIN_SPECTRA");
+    if (env && *env) add_dir(path, &used, "%s%s", env, "");
+    add_dir(path, &used, "%s%s", "./spectra", "");
+    char exe[4096];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len > 0) {
+        exe[len] = '\0';
+        /* DIR, then its parent: /x/build/bin/skytrain -> /x/build/bin, /x/build */
+        char *s1 = strrchr(exe, '/');
+        if (s1) *s1 = '\0';
+        char *s2 = s1 ? strrchr(exe, '/') : NULL;
+        if (s2) {
+            *s2 = '\0';
+            char *s3 = strrchr(exe, '/');
+            if (s3) {   /* the grandparent: the source tree of build/bin */
+                *s3 = '\0';
+                add_dir(path, &used, "%s%s", *exe ? exe : "", "/spectra");
+                *s3 = '/';
+            }
+            add_dir(path, &used, "%s%s", exe, "/share/skytrain/spectra");
+        }
+    }
+    add_dir(path, &used, "%s%s", sky_spectrum_datadir(), "");
+}
+
 int sky_spectrum_find(const char *name, const char *const *dirs, size_t ndirs,
                       sky_spectrum **out, sky_error *err)
 {
@@ -1130,7 +1180,7 @@ int sky_spectrum_find(const char *name, const char *const *dirs, size_t ndirs,
         if (found) return rc;
     }
     /* not found: name every directory searched */
-    char list[400];
+    char list[480];
     size_t k = 0;
     list[0] = '\0';
     for (size_t i = 0; i < ndirs && k < sizeof list; i++) {

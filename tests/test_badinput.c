@@ -5,7 +5,8 @@
  * missing units, an inverted band, a zero step, grids that overflow size_t)
  * and the outputs that fail (a missing or read-only directory, a full disk, a
  * pipe that closes).  For each: the exit status (2 bad input, 1 a failure
- * while computing or writing, never a signal), the exact one-line message,
+ * while computing or writing, never a signal but the SIGPIPE of a reader that
+ * went away, which ends the program quietly), the exact one-line message,
  * and that nothing is left in the output directory, neither the output nor
  * its hidden temporary ".NAME.XXXXXX".  Inputs that are accepted (CRLF, a BOM,
  * wide files, long comment lines) must give the same output as the plain
@@ -601,15 +602,33 @@ static const bcase cases[] = {
     {"speeds-reversed", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 20:10:1 -o @OUTFILE@", 2,
      "skytrain: rms: --speeds: range '20:10:1' ends (10) before it starts (20)", 0, 0, 0},
     {"speeds-no-step", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 10:20 -o @OUTFILE@", 2,
-     "skytrain: rms: --speeds: range '10:20' needs a STEP (FROM:TO:STEP)", 0, 0, 0},
+     "skytrain: rms: --speeds: range '10:20' needs a STEP (FROM:TO:STEP), or list the values (10,20)", 0, 0, 0},
     {"speeds-1e400", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 1e400:2:1 -o @OUTFILE@", 2,
-     "skytrain: rms: --speeds: range '1e400:2:1' must be FROM:TO:STEP with finite numbers", 0, 0, 0},
+     "skytrain: rms: --speeds: range '1e400:2:1': FROM '1e400' is not a finite number", 0, 0, 0},
     {"speeds-nan", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds -nan:2:1 -o @OUTFILE@", 2,
-     "skytrain: rms: --speeds: range '-nan:2:1' must be FROM:TO:STEP with finite numbers", 0, 0, 0},
+     "skytrain: rms: --speeds: range '-nan:2:1': FROM '-nan' is not a finite number", 0, 0, 0},
     {"speeds-negative", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds -10:10:5 -o @OUTFILE@", 2,
      "skytrain: rms: --speeds must be >= 0 km/h (got -10)", 0, 0, 0},
     {"speeds-too-many", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 0:1e300:1e-300 -o @OUTFILE@", 2,
      "skytrain: rms: --speeds: range '0:1e300:1e-300' has too many points (inf)", 0, 0, 0},
+    {"speeds-list-decreasing", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds 50,10 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds: list '50,10' must increase: item 2 (10) is not above item 1 (50)", 0, 0, 0},
+    {"speeds-list-item", NULL, NULL, NULL, "map --spectrum ore-low-crosslevel --speeds 10,x,30 -o @OUTFILE@", 2,
+     "skytrain: map: --speeds: item 2 of list '10,x,30' ('x') is not a finite number (give a value, a list "
+     "V1,V2,... or a range FROM:TO:STEP)", 0, 0, 0},
+    {"speeds-list-negative", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --speeds -5,10 -o @OUTFILE@", 2,
+     "skytrain: rms: --speeds must be >= 0 km/h (got -5)", 0, 0, 0},
+    {"spectrum-alignment", NULL, NULL, NULL, "rms --spectrum ore-low-alignment -o @OUTFILE@", 2,
+     "skytrain: rms: an alignment spectrum does not roll the bogie: use a vertical or cross-level spectrum", 0, 0, 0},
+    {"option-one-dash", NULL, NULL, NULL, "params -mass 8000 -o @OUTFILE@", 2,
+     "skytrain: params: unknown option '-m' in '-mass': a long option takes two dashes, --mass (see skytrain params "
+     "--help)", 0, 0, 0},
+    {"flag-with-value", NULL, NULL, NULL, "params --json=1 -o @OUTFILE@", 2,
+     "skytrain: params: option '--json' takes no value (got '--json=1'; see skytrain params --help)", 0, 0, 0},
+    {"speed-negative", NULL, NULL, NULL, "params --speed -50 -o @OUTFILE@", 2,
+     "skytrain: params: --speed -50: the speed must be >= 0 km/h (got -50 km/h)", 0, 0, 0},
+    {"speed-negative-mps", NULL, NULL, NULL, "params --speed -5m/s -o @OUTFILE@", 2,
+     "skytrain: params: --speed -5m/s: the speed must be >= 0 m/s (got -5 m/s)", 0, 0, 0},
     {"band-inverted", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --band 40:2 -o @OUTFILE@", 2,
      "skytrain: rms: --band needs 0 < LMIN < LMAX (wavelengths in m; got 40:2)", 0, 0, 0},
     {"band-1e400", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --band 1e400:2 -o @OUTFILE@", 2,
@@ -629,7 +648,19 @@ static const bcase cases[] = {
      "skytrain: map: --vary: 'b=0.1:0.5:0': COUNT '0' must be between 1 and 1099511627776", 0, 0, 0},
     {"vary-1e400", NULL, NULL, NULL,
      "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=1e400:0.5:3 -o @OUTFILE@", 2,
-     "skytrain: map: --vary: 'b=1e400:0.5:3': '1e400' is not a finite number", 0, 0, 0},
+     "skytrain: map: --vary: 'b=1e400:0.5:3': FROM '1e400' is not a finite number", 0, 0, 0},
+    {"vary-count-one", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary lc=2:3:1 -o @OUTFILE@", 2,
+     "skytrain: map: --vary: 'lc=2:3:1': COUNT 1 gives only FROM = 2, not TO = 3: give COUNT >= 2 (2:3:2 gives both "
+     "ends), or the one value alone", 0, 0, 0},
+    {"vary-list-decreasing", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.5,0.1 -o @OUTFILE@", 2,
+     "skytrain: map: --vary: 'b=0.5,0.1': list '0.5,0.1' must increase: item 2 (0.1) is not above item 1 (0.5)", 0,
+     0, 0},
+    {"vary-list-unphysical", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=-0.1,0.2 -o @OUTFILE@", 2,
+     "skytrain: map: axis 1 (b, a list of 2 values), value 1 (-0.1): b (roll-centre-to-joint distance b) must be >= "
+     "0 m (got -0.1)", 0, 0, 0},
     {"vary-speed", NULL, NULL, NULL,
      "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary speed=1:2:3 -o @OUTFILE@", 2,
      "skytrain: map: --vary speed=1:2:3: the speeds are --speeds FROM:TO:STEP, not a --vary axis", 0, 0, 0},
@@ -924,36 +955,45 @@ static int run_pipe_closing(char *const argv[], const char *fifo, size_t keep, c
     return st;
 }
 
+/* A reader downstream that goes away is a normal end (issue 12: `spectrum
+ * show X | head -1` said "write error on standard output: Broken pipe"): no
+ * message, the program ended by SIGPIPE as cat or seq would be, at once, and
+ * nothing left behind. */
+static void expect_quiet_sigpipe(const char *what, int st, const char *err)
+{
+    if (!WIFSIGNALED(st) || WTERMSIG(st) != SIGPIPE)
+        fail_msg("%s: expected the end by SIGPIPE, got %s %d; stderr '%s'", what,
+                 WIFSIGNALED(st) ? "signal" : "exit status", WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st), err);
+    if (*err) fail_msg("%s: expected no message, stderr '%s'", what, err);
+}
+
 static void pipe_closes(void **state)
 {
     (void)state;
     char *bin = strdup(tu_bin()), *err;
+    /* the issue's case: the first line of a long table */
+    char *show[] = {bin, "spectrum", "show", "ore-low-crosslevel", "--points", "100000", NULL};
+    int st = run_pipe_closing(show, NULL, 10, &err);
+    expect_quiet_sigpipe("spectrum show | head -1", st, err);
+    free(err);
     /* stdout into `head -c 100` */
     char *track[] = {bin, "track", "--spectrum", "ore-low-vertical", "--length", "100000", "--dx", "0.1", NULL};
-    int st = run_pipe_closing(track, NULL, 100, &err);
-    if (WIFSIGNALED(st)) fail_msg("track | head: killed by signal %d", WTERMSIG(st));
-    assert_int_equal(WEXITSTATUS(st), 1);
-    expect_line("track | head", err, "skytrain: track: write error on standard output: Broken pipe");
+    st = run_pipe_closing(track, NULL, 100, &err);
+    expect_quiet_sigpipe("track | head", st, err);
     free(err);
     /* a long simulation stops at once instead of computing into the dead pipe */
     char *sim[] = {bin, "simulate", "--duration", "1000", "--dt", "0.001", NULL};
     time_t t0 = time(NULL);
     st = run_pipe_closing(sim, NULL, 100, &err);
-    if (WIFSIGNALED(st)) fail_msg("simulate | head: killed by signal %d", WTERMSIG(st));
-    assert_int_equal(WEXITSTATUS(st), 1);
-    expect_line("simulate | head", err, "skytrain: simulate: write error on standard output: Broken pipe");
+    expect_quiet_sigpipe("simulate | head", st, err);
     assert_true(time(NULL) - t0 < 20);
     free(err);
-    /* -o FIFO, written in place: named in the message, nothing else left */
+    /* -o FIFO, written in place: the same, and nothing else left */
     char fifo[512];
     snprintf(fifo, sizeof fifo, "%s/fifo", g_out);
     char *tf[] = {bin, "track", "--spectrum", "ore-low-vertical", "--length", "100000", "--dx", "0.1", "-o", fifo, NULL};
     st = run_pipe_closing(tf, fifo, 100, &err);
-    if (WIFSIGNALED(st)) fail_msg("track -o FIFO: killed by signal %d", WTERMSIG(st));
-    assert_int_equal(WEXITSTATUS(st), 1);
-    char want[700];
-    snprintf(want, sizeof want, "skytrain: track: writing '%s' failed: Broken pipe", fifo);
-    expect_line("track -o FIFO", err, want);
+    expect_quiet_sigpipe("track -o FIFO", st, err);
     free(err);
     char *left = dir_entries(g_out);
     assert_string_equal(left, "");

@@ -93,6 +93,32 @@ size_t sky_spectrum_kinks(const sky_spectrum *s, double *out, size_t cap);
 int sky_spectrum_find(const char *name, const char *const *dirs, size_t ndirs,
                       sky_spectrum **out, sky_error *err);
 
+/* The spectra installed with the library: PREFIX/share/skytrain/spectra of
+ * the PREFIX it was built for (make install copies spectra/ there). */
+const char *sky_spectrum_datadir(void);
+
+/* Where skytrain looks for a spectrum by name (NAME.spec), in this order,
+ * first match winning (a name with '/' or ending in .spec is a path and
+ * not searched):
+ *   1. $SKYTRAIN_SPECTRA, when set and not empty;
+ *   2. spectra/ in the current directory;
+ *   3. the source tree beside the running program: DIR/../../spectra for
+ *      the program DIR/skytrain (build/bin/skytrain of a build tree);
+ *   4. an installed tree beside the running program, moved or not:
+ *      DIR/../share/skytrain/spectra;
+ *   5. sky_spectrum_datadir().
+ * 3 and 4 come from /proc/self/exe, absolute, without "..".  A directory
+ * that appears twice is kept once (an installed program's 4 is 5).  The
+ * strings live in *path; give dir and count to sky_spectrum_find, whose
+ * error lists them all. */
+#define SKY_SPECTRUM_PATH_MAX 5
+typedef struct sky_spectrum_path {
+    size_t count;
+    const char *dir[SKY_SPECTRUM_PATH_MAX];
+    char text[4 * 4096];      /* storage of the directories 1, 3, 4 */
+} sky_spectrum_path;
+void sky_spectrum_search_path(sky_spectrum_path *path);
+
 /* Names (without .spec) of the spectra in dir, sorted; the caller frees each
  * string and the array with free(). */
 int sky_spectrum_list(const char *dir, char ***names, size_t *count, sky_error *err);

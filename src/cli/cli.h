@@ -222,7 +222,6 @@ int cli_excitation_load(const cli *c, cli_excitation *x, sky_spectrum **s, sky_t
 /* --speeds FROM:TO:STEP in km/h; 0 or an exit status. */
 int cli_speeds(const cli *c, const char *arg, sky_range *sr);
 int welch_option(const cli *c, int opt, const char *arg, welch_opts *w);
-size_t cli_spectra_dirs(const char **dirs);
 /* FILE:COLUMN: when arg is not an existing file and has a ':' with text on
  * both sides, the file into path and *column at the text after the last ':'
  * (returns 1); else arg itself into path and *column NULL (returns 0). */

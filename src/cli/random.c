@@ -14,29 +14,6 @@
 
 /* ------------------------------------------------------------ shared pieces */
 
-/* ./spectra, $SKYTRAIN_SPECTRA, then the installed copy: beside the program
- * (BIN/../share/skytrain/spectra, so an installed tree can be moved) and the
- * PREFIX it was built for. */
-size_t cli_spectra_dirs(const char **dirs)
-{
-    static char beside[4096];
-    size_t n = 0;
-    dirs[n++] = "spectra";
-    const char *env = getenv("SKYTRAIN_SPECTRA");
-    if (env && *env) dirs[n++] = env;
-    ssize_t len = readlink("/proc/self/exe", beside, sizeof beside - 40);
-    if (len > 0) {
-        beside[len] = '\0';
-        char *slash = strrchr(beside, '/');
-        if (slash) {
-            strcpy(slash, "/../share/skytrain/spectra");
-            dirs[n++] = beside;
-        }
-    }
-    dirs[n++] = SKYTRAIN_DATADIR "/spectra";
-    return n;
-}
-
 /* A spectrum by name (searched in the spectra directories), by path (.spec), or
  * a tabulated PSD as CSV (.csv) holding the given quantity. */
 int cli_find_spectrum(const cli *c, const char *name, int quantity, int rule, sky_spectrum **s)
@@ -50,9 +27,12 @@ int cli_find_spectrum(const cli *c, const char *name, int quantity, int rule, sk
     } else if (strchr(name, '/') || (len > 5 && strcmp(name + len - 5, ".spec") == 0)) {
         rc = sky_spectrum_load(name, s, &e);
     } else {
-        const char *dirs[4];
-        size_t nd = cli_spectra_dirs(dirs);
-        rc = sky_spectrum_find(name, dirs, nd, s, &e);
+        sky_spectrum_path sp;
+        sky_spectrum_search_path(&sp);
+        rc = sky_spectrum_find(name, sp.dir, sp.count, s, &e);
+        if (rc == SKY_EIO && !*s)   /* not found (a file found but broken is SKY_EPARSE) */
+            return cli_error(c, EXIT_USAGE, "%s; `skytrain spectrum list` names the spectra found, SKYTRAIN_SPECTRA=DIR "
+                             "adds a directory, and NAME may be the path of a .spec file", e.msg);
     }
     if (rc) return cli_input_error(c, &e);
     return 0;
@@ -184,9 +164,11 @@ static const char spectrum_help[] =
     "Usage: skytrain spectrum list\n"
     "       skytrain spectrum show NAME [--nmin N] [--nmax N] [--points K] [--plot FILE]\n"
     "\n"
-    "The standard track-irregularity spectra (docs/spectra.md).  They are looked up in\n"
-    "./spectra, then $SKYTRAIN_SPECTRA, then the installed share/skytrain/spectra; NAME may\n"
-    "also be the path of a .spec file.\n"
+    "The standard track-irregularity spectra (docs/spectra.md).  NAME is looked up as\n"
+    "NAME.spec in $SKYTRAIN_SPECTRA, then ./spectra, then beside the program: the source\n"
+    "tree's spectra/ (BIN/../../spectra, for build/bin/skytrain) and the installed\n"
+    "BIN/../share/skytrain/spectra, then " SKYTRAIN_DATADIR "/spectra; the first\n"
+    "found wins.  NAME may also be the path of a .spec file.\n"
     "\n"
     "list: name, quantity, band (wavelengths, m) and source of every spectrum found.\n"
     "show: CSV n_cpm (cycles/m), psd (one-sided, m^2/(cycle/m)), log-spaced.\n"
@@ -199,8 +181,10 @@ static const char spectrum_help[] =
 
 static int spectrum_list(cli *c)
 {
-    const char *dirs[4];
-    size_t nd = cli_spectra_dirs(dirs);
+    sky_spectrum_path sp;
+    sky_spectrum_search_path(&sp);
+    const char *const *dirs = sp.dir;
+    size_t nd = sp.count;
     char **all = NULL;
     size_t nall = 0;
     for (size_t i = 0; i < nd; i++) {
@@ -218,7 +202,11 @@ static int spectrum_list(cli *c)
     }
     if (nall == 0) {
         free(all);
-        return cli_error(c, EXIT_USAGE, "no spectra found in ./spectra, $SKYTRAIN_SPECTRA or the installed share/skytrain/spectra");
+        char list[4 * 4096 + 64] = "";
+        for (size_t i = 0, k = 0; i < nd && k < sizeof list; i++)
+            k += (size_t)snprintf(list + k, sizeof list - k, "%s%s", i ? ", " : "", dirs[i]);
+        return cli_error(c, EXIT_USAGE, "no spectra found (looked for *.spec in: %s); set SKYTRAIN_SPECTRA to a "
+                         "directory of .spec files", list);
     }
     sky_atomic_file *f;
     int rc = cli_open_output(c, &f);
