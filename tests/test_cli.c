@@ -312,6 +312,169 @@ static void paper_csv(void **state)
     assert_int_equal(system("rm -rf /tmp/skytrain-paper-csv"), 0);
 }
 
+/* Issue 12: --speeds took only FROM:TO:STEP, --vary only NAME=FROM:TO:COUNT.
+ * A single value and a list give the same rows as a range through those
+ * speeds (every speed is evaluated on its own, so the digits agree). */
+static void speed_and_vary_lists(void **state)
+{
+    (void)state;
+    char *range = tu_run_ok("rms --spectrum ore-low-crosslevel --speeds 10:80:10");
+    char *one = tu_run_ok("rms --spectrum ore-low-crosslevel --speeds 50");
+    char *list = tu_run_ok("rms --spectrum ore-low-crosslevel --speeds 10,50,80");
+    /* rows 1, 5, 8 of the range are 10, 50 and 80 km/h */
+    const char *rows[8];
+    char *p = strchr(range, '\n') + 1;
+    for (int i = 0; i < 8; i++) { rows[i] = p; p = strchr(p, '\n') + 1; }
+    char want[4096];
+    int hl = (int)(strchr(range, '\n') + 1 - range);
+    snprintf(want, sizeof want, "%.*s%.*s", hl, range, (int)(rows[5] - rows[4]), rows[4]);
+    assert_string_equal(one, want);
+    snprintf(want, sizeof want, "%.*s%.*s%.*s%.*s", hl, range, (int)(rows[1] - rows[0]), rows[0],
+             (int)(rows[5] - rows[4]), rows[4], (int)(p - rows[7]), rows[7]);
+    assert_string_equal(list, want);
+    free(range);
+    free(one);
+    free(list);
+    /* map: a list of speeds and of lc equals the evenly spaced grid with the same values */
+    char *grid = tu_run_ok("map --spectrum ore-low-crosslevel --speeds 50:60:10 --vary lc=2:3:3 --quiet");
+    char *lists = tu_run_ok("map --spectrum ore-low-crosslevel --speeds 50,60 --vary lc=2,2.5,3 --quiet");
+    assert_string_equal(lists, grid);
+    assert_non_null(strstr(lists, "\n60,2.5,"));
+    /* one value of a design parameter is a grid of one: the grid's row */
+    char *single = tu_run_ok("map --spectrum ore-low-crosslevel --speeds 50 --vary lc=2.5 --quiet");
+    const char *row = strstr(grid, "\n50,2.5,") + 1;
+    snprintf(want, sizeof want, "%.*s%.*s", (int)(strchr(grid, '\n') + 1 - grid), grid,
+             (int)(strchr(row, '\n') + 1 - row), row);
+    assert_string_equal(single, want);
+    free(single);
+    free(grid);
+    free(lists);
+    /* 2:3:1 would be lc = 2 alone: refused, saying so */
+    tu_run_fails("map --spectrum ore-low-crosslevel --speeds 50 --vary lc=2:3:1", 2,
+                 "COUNT 1 gives only FROM = 2, not TO = 3");
+}
+
+/* Issue 12: from any directory but the source tree's top, every spectrum
+ * example failed ("spectrum 'ore-low-crosslevel' not found").  Run the built
+ * program from a scratch directory, without SKYTRAIN_SPECTRA: it finds the
+ * source tree's spectra/ beside build/bin; a name it cannot find lists every
+ * place it looked. */
+static void spectra_found_anywhere(void **state)
+{
+    (void)state;
+    char *bin = realpath(tu_bin(), NULL), *top = realpath(tu_top(), NULL), *cwd = getcwd(NULL, 0);
+    assert_non_null(bin);
+    assert_non_null(top);
+    char *here = tu_run_ok("spectrum show ore-low-crosslevel --points 5");
+    char *saved_bin = getenv("SKYTRAIN_BIN") ? strdup(getenv("SKYTRAIN_BIN")) : NULL;
+    char *saved_spectra = getenv("SKYTRAIN_SPECTRA") ? strdup(getenv("SKYTRAIN_SPECTRA")) : NULL;
+    setenv("SKYTRAIN_BIN", bin, 1);
+    unsetenv("SKYTRAIN_SPECTRA");
+    char dir[] = "/tmp/skytrain-cwd-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    assert_int_equal(chdir(dir), 0);
+    char *out, *err;
+    int st = tu_run("spectrum show ore-low-crosslevel --points 5", &out, &err);
+    int st_rms = tu_run("rms --spectrum ore-low-crosslevel --speeds 50", NULL, NULL);
+    char *err2;
+    int st_missing = tu_run("spectrum show no-such-spectrum", NULL, &err2);
+    setenv("SKYTRAIN_SPECTRA", "/nonexistent/spectra", 1);
+    char *err3;
+    int st_env = tu_run("spectrum show no-such-spectrum", NULL, &err3);
+    assert_int_equal(chdir(cwd), 0);
+    rmdir(dir);
+    if (saved_bin) setenv("SKYTRAIN_BIN", saved_bin, 1); else unsetenv("SKYTRAIN_BIN");
+    if (saved_spectra) setenv("SKYTRAIN_SPECTRA", saved_spectra, 1); else unsetenv("SKYTRAIN_SPECTRA");
+    if (st != 0) fail_msg("spectrum show from %s: exit %d: %s", dir, st, err);
+    assert_string_equal(out, here);
+    assert_int_equal(st_rms, 0);
+    /* the places, in order: ./spectra, the source tree beside build/bin, the
+     * installed layout beside it, the compiled-in PREFIX */
+    char want[8192], bindir[4096];
+    snprintf(bindir, sizeof bindir, "%s", bin);
+    *strrchr(bindir, '/') = '\0';          /* TOP/build/bin */
+    *strrchr(bindir, '/') = '\0';          /* TOP/build     */
+    snprintf(want, sizeof want,
+             "skytrain: spectrum: spectrum 'no-such-spectrum' not found (looked for no-such-spectrum.spec in: "
+             "./spectra, %s/spectra, %s/share/skytrain/spectra, %s/spectra); ", top, bindir, SKYTRAIN_DATADIR);
+    assert_int_equal(st_missing, 2);
+    if (strncmp(err2, want, strlen(want)) != 0) fail_msg("stderr\n  %s\nwanted it to begin\n  %s", err2, want);
+    assert_int_equal(st_env, 2);
+    assert_non_null(strstr(err3, "in: /nonexistent/spectra, ./spectra, "));
+    free(out); free(err); free(err2); free(err3); free(here);
+    free(saved_bin); free(saved_spectra); free(bin); free(top); free(cwd);
+}
+
+/* Issue 12: `params -mass 8000` said "unknown option 'params'". */
+static void wrong_token_named(void **state)
+{
+    (void)state;
+    tu_run_fails("params -mass 8000", 2, "unknown option '-m' in '-mass': a long option takes two dashes, --mass");
+    tu_run_fails("params --b 0.1 -lc 3", 2, "unknown option '-l' in '-lc'");
+    tu_run_fails("params -z", 2, "unknown option '-z' (see");
+    tu_run_fails("params -xyz", 2, "unknown option '-x' in '-xyz' (see");
+    tu_run_fails("rms -speeds 50", 2, "unknown option '-s' in '-speeds': a long option takes two dashes, --speeds");
+    tu_run_fails("comfort -fs 200 x.csv", 2, "unknown option '-f' in '-fs'");
+    tu_run_fails("params --json=yes", 2, "option '--json' takes no value (got '--json=yes'");
+    tu_run_fails("params --bogus", 2, "unknown option '--bogus'");
+}
+
+/* Issue 12: comfort refused simulate's CSV ("the first column must be t_s"):
+ * the program's own time series are valid inputs of comfort. */
+static void comfort_reads_simulate(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/skytrain-sim-XXXXXX.csv", ypath[] = "/tmp/skytrain-simy-XXXXXX.csv";
+    int fd = mkstemps(path, 4);
+    assert_true(fd >= 0);
+    close(fd);
+    char args[600];
+    snprintf(args, sizeof args, "simulate --duration 20 -o %s", path);
+    free(tu_run_ok(args));
+    snprintf(args, sizeof args, "comfort %s --json", path);
+    char *rep = tu_run_ok(args);
+    assert_non_null(strstr(rep, "\"weighting_y\": \"wd\""));
+    assert_non_null(strstr(rep, "\"rms_w_x\": null"));
+    /* it is the ay column that comfort read: the same figures from t_s and ay alone */
+    char *csv = tu_read_file(path, NULL);
+    fd = mkstemps(ypath, 4);
+    FILE *f = fdopen(fd, "w");
+    fputs("t_s,ay\n", f);
+    for (char *line = strchr(csv, '\n') + 1; *line;) {
+        char *nl = strchr(line, '\n');
+        char *last = nl;
+        while (last[-1] != ',') last--;
+        fprintf(f, "%.*s,%.*s\n", (int)strcspn(line, ","), line, (int)(nl - last), last);
+        line = nl + 1;
+    }
+    fclose(f);
+    snprintf(args, sizeof args, "comfort %s --json", ypath);
+    char *rep_y = tu_run_ok(args);
+    double a = tu_json_number(rep, "rms_w_y"), b = tu_json_number(rep_y, "rms_w_y");
+    assert_true(a > 0 && a == b);
+    assert_true(tu_json_number(rep, "a95_y") == tu_json_number(rep_y, "a95_y"));
+    free(rep);
+    free(rep_y);
+    free(csv);
+    unlink(ypath);
+    /* simulate --track writes t_s, ay first as well; at 36 km/h over 0.25 m
+     * it samples at exactly 200 Hz, the Wd filter's least rate, which comfort
+     * read back from the printed times as 199.99999999999997 Hz and refused */
+    char track[] = "/tmp/skytrain-trk-XXXXXX.csv";
+    fd = mkstemps(track, 4);
+    close(fd);
+    snprintf(args, sizeof args, "track --spectrum ore-low-crosslevel --length 500 --dx 0.25 --seed 3 -o %s", track);
+    free(tu_run_ok(args));
+    snprintf(args, sizeof args, "simulate --track %s --speed 36 -o %s", track, path);
+    free(tu_run_ok(args));
+    snprintf(args, sizeof args, "comfort %s --json", path);
+    rep = tu_run_ok(args);
+    assert_true(tu_json_number(rep, "rms_w_y") > 0);
+    free(rep);
+    unlink(track);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -320,6 +483,8 @@ int main(void)
         cmocka_unit_test(resonance_csv),    cmocka_unit_test(freqresp_csv),
         cmocka_unit_test(modes_json),       cmocka_unit_test(simulate_outputs),
         cmocka_unit_test(outputs_are_atomic), cmocka_unit_test(paper_csv),
+        cmocka_unit_test(speed_and_vary_lists), cmocka_unit_test(spectra_found_anywhere),
+        cmocka_unit_test(wrong_token_named), cmocka_unit_test(comfort_reads_simulate),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

@@ -693,6 +693,9 @@ static void rms_band_beyond_double(void **state)
     in.nmax = 1e50;
     assert_int_equal(sky_rms_eval(&p, &in, &r, &e), SKY_EQUAD);
     assert_non_null(strstr(e.msg, "a narrower band may converge"));
+    /* one code per cause (issue 12): a quadrature is no eigenvalue iteration */
+    assert_string_equal(sky_strerror(e.code), "numerical integration did not reach its tolerance");
+    assert_null(strstr(sky_strerror(e.code), "eigenvalue"));
     char *out, *err;
     assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --band 1e-80:80 --speeds 50:50:1", &out, &err), 2);
     assert_string_equal(out, "");

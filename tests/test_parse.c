@@ -95,6 +95,78 @@ static void ranges(void **state)
     assert_close(x[2], 1.0, 4 * EPS, 0);
 }
 
+/* Issue 12: --speeds 50 and --speeds 10,50,80 were refused ("must be
+ * FROM:TO:STEP"); --vary lc=2:3:1 silently gave lc = 2 alone. */
+static void value_lists(void **state)
+{
+    (void)state;
+    sky_range r;
+    sky_error e;
+    /* one value, a list: the values exactly as typed, first and last as from/to */
+    assert_int_equal(sky_parse_range("50", &r, &e), SKY_OK);
+    assert_int_equal(r.count, 1);
+    assert_true(r.kind == SKY_RANGE_LIST && sky_range_value(&r, 0) == 50 && r.from == 50 && r.to == 50);
+    assert_int_equal(sky_parse_range("10,50,80", &r, &e), SKY_OK);
+    assert_int_equal(r.count, 3);
+    assert_true(sky_range_value(&r, 0) == 10 && sky_range_value(&r, 1) == 50 && sky_range_value(&r, 2) == 80);
+    assert_true(r.from == 10 && r.to == 80);
+    assert_int_equal(sky_parse_range(" 0.1 , 1/3 ", &r, &e), SKY_OK);
+    assert_true(sky_range_value(&r, 0) == 0.1 && sky_range_value(&r, 1) == 1.0 / 3.0);
+    /* the list must increase, name the item, stay within SKY_LIST_MAX */
+    assert_int_equal(sky_parse_range("10,50,50", &r, &e), SKY_EPARSE);
+    assert_non_null(strstr(e.msg, "item 3 (50) is not above item 2 (50)"));
+    assert_int_equal(sky_parse_range("10,x", &r, &e), SKY_EPARSE);
+    assert_non_null(strstr(e.msg, "item 2"));
+    assert_non_null(strstr(e.msg, "FROM:TO:STEP"));
+    assert_int_equal(sky_parse_range("", &r, &e), SKY_EPARSE);
+    char big[8 * (SKY_LIST_MAX + 1) + 8];
+    size_t k = 0;
+    for (int i = 0; i < SKY_LIST_MAX; i++) k += (size_t)sprintf(big + k, "%s%d", i ? "," : "", i);
+    assert_int_equal(sky_parse_range(big, &r, &e), SKY_OK);
+    assert_int_equal(r.count, SKY_LIST_MAX);
+    assert_true(sky_range_value(&r, SKY_LIST_MAX - 1) == SKY_LIST_MAX - 1);
+    sprintf(big + k, ",%d", SKY_LIST_MAX);
+    assert_int_equal(sky_parse_range(big, &r, &e), SKY_ERANGE);
+    assert_non_null(strstr(e.msg, "more than 256 values"));
+    /* the range forms are unchanged: a list never takes a ':' */
+    assert_int_equal(sky_parse_range("10:100:10", &r, &e), SKY_OK);
+    assert_true(r.kind == SKY_RANGE_STEP && r.count == 10);
+    assert_int_equal(sky_parse_range("1,2:3", &r, &e), SKY_EPARSE);
+    /* FROM:TO:COUNT: sky_linspace's values, both ends exact, downwards too */
+    assert_int_equal(sky_parse_range_count("0.05:0.6:12", 1000, &r, &e), SKY_OK);
+    double x[12];
+    sky_linspace(0.05, 0.6, 12, x);
+    assert_int_equal(r.count, 12);
+    for (size_t i = 0; i < 12; i++) assert_true(sky_range_value(&r, i) == x[i]);
+    assert_int_equal(sky_parse_range_count("3:2:2", 1000, &r, &e), SKY_OK);
+    assert_true(sky_range_value(&r, 0) == 3 && sky_range_value(&r, 1) == 2);
+    assert_int_equal(sky_parse_range_count("2,2.5,3", 1000, &r, &e), SKY_OK);
+    assert_true(r.count == 3 && sky_range_value(&r, 1) == 2.5);
+    /* COUNT 1 is one value: only when FROM == TO, else it says what it would drop */
+    assert_int_equal(sky_parse_range_count("2:2:1", 1000, &r, &e), SKY_OK);
+    assert_true(r.count == 1 && sky_range_value(&r, 0) == 2);
+    assert_int_equal(sky_parse_range_count("2:3:1", 1000, &r, &e), SKY_EPARSE);
+    assert_non_null(strstr(e.msg, "COUNT 1 gives only FROM = 2, not TO = 3"));
+    assert_int_equal(sky_parse_range_count("2:3:0", 1000, &r, &e), SKY_ERANGE);
+    assert_int_equal(sky_parse_range_count("2:3:1001", 1000, &r, &e), SKY_ERANGE);
+    assert_int_equal(sky_parse_range_count("2:3", 1000, &r, &e), SKY_EPARSE);
+    assert_int_equal(sky_parse_range_count("2:y:3", 1000, &r, &e), SKY_EPARSE);
+    assert_non_null(strstr(e.msg, "TO 'y' is not a finite number"));
+    /* the map axis takes both forms through the same parser */
+    sky_map_axis ax;
+    assert_int_equal(sky_map_axis_parse("lc=2,2.5,3", &ax, &e), SKY_OK);
+    assert_true(ax.param == sky_param_index("lc") && ax.count == 3 && ax.is_list);
+    assert_true(sky_map_axis_value(&ax, 0) == 2 && sky_map_axis_value(&ax, 1) == 2.5 && sky_map_axis_value(&ax, 2) == 3);
+    assert_true(ax.from == 2 && ax.to == 3);
+    assert_int_equal(sky_map_axis_parse("lc=2:3:3", &ax, &e), SKY_OK);
+    assert_true(!ax.is_list && sky_map_axis_value(&ax, 1) == 2.5);
+    assert_int_equal(sky_map_axis_parse("lc=2:3:1", &ax, &e), SKY_EPARSE);
+    assert_string_equal(e.msg, "'lc=2:3:1': COUNT 1 gives only FROM = 2, not TO = 3: give COUNT >= 2 (2:3:2 gives "
+                               "both ends), or the one value alone");
+    assert_int_equal(sky_map_axis_parse("b=0.3", &ax, &e), SKY_OK);
+    assert_true(ax.count == 1 && sky_map_axis_value(&ax, 0) == 0.3);
+}
+
 static void config_file(void **state)
 {
     (void)state;
@@ -187,7 +259,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(numbers), cmocka_unit_test(speeds), cmocka_unit_test(counts_lists),
-        cmocka_unit_test(ranges), cmocka_unit_test(config_file), cmocka_unit_test(atomic_files),
+        cmocka_unit_test(ranges), cmocka_unit_test(value_lists), cmocka_unit_test(config_file), cmocka_unit_test(atomic_files),
     };
     return cmocka_run_group_tests_name("parse", tests, NULL, NULL);
 }

@@ -745,6 +745,69 @@ static void remove_in(const char *dir, const char *file)
     unlink(path);
 }
 
+/* Issue 12: the program found its spectra only from the source tree's top.
+ * The search path: $SKYTRAIN_SPECTRA, ./spectra, beside the running program
+ * (this test is build/tests/test_spectrum, so DIR/../../spectra is the source
+ * tree's spectra/), the installed layout beside it, the compiled-in PREFIX. */
+static void search_path(void **state)
+{
+    (void)state;
+    char *saved = getenv("SKYTRAIN_SPECTRA") ? strdup(getenv("SKYTRAIN_SPECTRA")) : NULL;
+    char exe[4096];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    assert_true(len > 0);
+    exe[len] = '\0';
+    *strrchr(exe, '/') = '\0';   /* .../build/tests */
+    *strrchr(exe, '/') = '\0';   /* .../build       */
+    char src[4200], inst[4200], data[4200];
+    snprintf(inst, sizeof inst, "%s/share/skytrain/spectra", exe);
+    *strrchr(exe, '/') = '\0';   /* the source tree */
+    snprintf(src, sizeof src, "%s/spectra", exe);
+    snprintf(data, sizeof data, "%s/spectra", SKYTRAIN_DATADIR);
+    assert_string_equal(sky_spectrum_datadir(), data);
+    sky_spectrum_path p;
+    unsetenv("SKYTRAIN_SPECTRA");
+    sky_spectrum_search_path(&p);
+    assert_int_equal(p.count, 4);
+    assert_string_equal(p.dir[0], "./spectra");
+    assert_string_equal(p.dir[1], src);
+    assert_string_equal(p.dir[2], inst);
+    assert_string_equal(p.dir[3], data);
+    /* so a spectrum is found from any directory: the source tree's one */
+    char *cwd = getcwd(NULL, 0), tmp[] = "/tmp/skytrain-path-XXXXXX";
+    assert_non_null(mkdtemp(tmp));
+    assert_int_equal(chdir(tmp), 0);
+    sky_spectrum *s = NULL;
+    sky_error e;
+    int rc = sky_spectrum_find("ore-high-vertical", p.dir, p.count, &s, &e);
+    assert_int_equal(chdir(cwd), 0);
+    rmdir(tmp);
+    free(cwd);
+    if (rc) fail_msg("%s", e.msg);
+    assert_close(sky_spectrum_eval(s, 0.02), 4.0897e-4, 0, half_unit5(4.0897e-4));
+    sky_spectrum_destroy(s);
+    /* the environment first; empty is unset; a repeated directory once */
+    setenv("SKYTRAIN_SPECTRA", "/opt/my spectra", 1);
+    sky_spectrum_search_path(&p);
+    assert_int_equal(p.count, 5);
+    assert_string_equal(p.dir[0], "/opt/my spectra");
+    assert_string_equal(p.dir[1], "./spectra");
+    setenv("SKYTRAIN_SPECTRA", "", 1);
+    sky_spectrum_search_path(&p);
+    assert_int_equal(p.count, 4);
+    setenv("SKYTRAIN_SPECTRA", src, 1);
+    sky_spectrum_search_path(&p);
+    assert_int_equal(p.count, 4);
+    assert_string_equal(p.dir[0], src);
+    assert_string_equal(p.dir[2], inst);
+    /* every one of them is named when the spectrum is nowhere */
+    assert_int_equal(sky_spectrum_find("no-such-spectrum", p.dir, p.count, &s, &e), SKY_EIO);
+    for (size_t i = 0; i < p.count; i++) assert_non_null(strstr(e.msg, p.dir[i]));
+    if (saved) setenv("SKYTRAIN_SPECTRA", saved, 1);
+    else unsetenv("SKYTRAIN_SPECTRA");
+    free(saved);
+}
+
 static void find_and_list(void **state)
 {
     (void)state;
@@ -872,6 +935,7 @@ int main(void)
         cmocka_unit_test(csv_unit_tokens),
         cmocka_unit_test(csv_errors),
         cmocka_unit_test(malformed_files),
+        cmocka_unit_test(search_path),
         cmocka_unit_test(find_and_list),
         cmocka_unit_test(quantities_and_null),
     };

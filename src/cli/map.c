@@ -9,7 +9,7 @@
 #include "cli.h"
 
 static const char map_help[] =
-    "Usage: skytrain map --speeds FROM:TO:STEP [--vary NAME=FROM:TO:COUNT]...\n"
+    "Usage: skytrain map --speeds SPEEDS [--vary NAME=VALUES]...\n"
     "                    (--spectrum NAME | --psd FILE | --profile FILE) [--periodic]\n"
     "                    [--threads N] [--format csv|npy] [-o FILE] [--plot FILE] [--quiet]\n"
     "                    [every option of skytrain rms] [model options]\n"
@@ -23,9 +23,12 @@ static const char map_help[] =
     "--periodic periodic_amp (m/s^2, the amplitude of the harmonic's CG acceleration).\n"
     "An undamped point (damping 0) whose resonance lies in the band is inf.\n"
     "\n"
-    "  --speeds F:T:S     speeds in km/h from F by S up to T (T included when on the step) (required)\n"
-    "  --vary N=F:T:C     vary parameter N (mass inertia lc a b damping wavelength amplitude\n"
-    "                     gravity) over C values from F to T, both ends; up to 4 times\n"
+    "  --speeds SPEEDS    speeds in km/h: one (50), a list in increasing order (10,50,80),\n"
+    "                     or F:T:S from F by S up to T (T included when on the step) (required)\n"
+    "  --vary N=VALUES    vary parameter N (mass inertia lc a b damping wavelength amplitude\n"
+    "                     gravity) over one value, a list in increasing order (b=0.1,0.3,0.6),\n"
+    "                     or N=F:T:C, C values from F to T, both ends (C = 1 only when\n"
+    "                     F = T); up to 4 times\n"
     "  --threads N        worker threads (results are the same for any N)  [all cores]\n"
     "  --format csv|npy   npy: a NumPy .npy array of float64, shape (points, columns),\n"
     "                     the columns of the CSV in order (docs/comfort-maps.md)  [csv]\n"
@@ -117,7 +120,7 @@ int cmd_map(int argc, char **argv)
         if ((rc = cli_common(&c, opt, optarg, argv)) >= 0) return rc;
     }
     if ((rc = cli_finish(&c, argc, argv))) return rc;
-    if (!speeds) return cli_error(&c, EXIT_USAGE, "needs --speeds FROM:TO:STEP (km/h)");
+    if (!speeds) return cli_error(&c, EXIT_USAGE, "needs --speeds (km/h: 50, 10,50,80 or FROM:TO:STEP)");
     if (npy && !c.output) return cli_error(&c, EXIT_USAGE, "--format npy needs -o FILE (binary output)");
     sky_range sr;
     if ((rc = cli_speeds(&c, speeds, &sr))) return rc;

@@ -397,7 +397,7 @@ int cmd_psd(int argc, char **argv)
 static const char rms_help[] =
     "Usage: skytrain rms (--spectrum NAME | --psd FILE | --profile FILE)\n"
     "                    [--band LMIN:LMAX] [--periodic] [--periodic-only]\n"
-    "                    [--speeds FROM:TO:STEP] [--plot FILE] [model options]\n"
+    "                    [--speeds SPEEDS] [--plot FILE] [model options]\n"
     "\n"
     "RMS cabin response over speed to random track irregularities (docs/spectra.md):\n"
     "a cross-level spectrum G_D(n), or a vertical one on two independent support tracks\n"
@@ -431,8 +431,9 @@ static const char rms_help[] =
     "  --band LMIN:LMAX   wavelength band in m                   [the spectrum's own]\n"
     "  --periodic         add the paper's harmonic (--wavelength, --amplitude) as a line\n"
     "  --periodic-only    the harmonic alone: |H(Omega)| y0/sqrt(2)\n"
-    "  --speeds F:T:S     speeds in km/h from F by S up to T     [5:100:5]\n"
-    "                     (T included when it lies on the step)\n"
+    "  --speeds SPEEDS    speeds in km/h: one (50), a list in increasing order\n"
+    "                     (10,50,80), or F:T:S from F by S up to T (T included\n"
+    "                     when it lies on the step)                [5:100:5]\n"
     "  --axle-spacing M   axle distance L_a in a bogie; 0 = off  [2]\n"
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
     "  --weighting W      wb, wc, wd, wk or none: adds the column rms_acc_w\n"
@@ -627,7 +628,7 @@ int cli_excitation_load(const cli *c, cli_excitation *x, sky_spectrum **s, sky_t
         return cli_error(c, EXIT_USAGE, "--periodic-only uses the harmonic alone: drop --spectrum/--psd/--profile "
                                         "(or use --periodic to add it)");
     if (c->param_arg[sky_param_index("speed")])
-        return cli_error(c, EXIT_USAGE, "takes its speeds from --speeds FROM:TO:STEP, not --speed");
+        return cli_error(c, EXIT_USAGE, "takes its speeds from --speeds (50, 10,50,80 or FROM:TO:STEP), not --speed");
     if (nsrc == 0 && x->periodic != SKY_PERIODIC_ONLY)
         return cli_error(c, EXIT_USAGE, "needs --spectrum NAME, --psd FILE or --profile FILE (or --periodic-only)");
     sky_error e;
