@@ -501,15 +501,6 @@ int sky_accel_open(const char *path, double fs, sky_accel_reader **out, sky_erro
     r->info.t0 = t0;
     r->info.t_last = tprev;
     r->info.fs = fs > 0 ? fs : (double)(n - 1) / (tprev - t0);
-    if (!(fs > 0)) {
-        /* from the time column, whose 12 printed digits (the program's own
-         * CSV) leave the rate uncertain in about its 12th digit: a 200 Hz
-         * record of simulate --track gave 199.99999999999997 Hz, below the Wd
-         * filter's 200 Hz.  Rounded to 10 significant digits. */
-        char buf[32];
-        snprintf(buf, sizeof buf, "%.10g", r->info.fs);
-        r->info.fs = strtod(buf, NULL);
-    }
     r->vals = vals;   /* pass 2 reuses the row buffer */
     vals = NULL;
     /* rewind for the data pass */

@@ -87,7 +87,7 @@ int sky_map_axis_parse(const char *text, sky_map_axis *ax, sky_error *err)
         char pre[96];   /* the text is quoted once: "'lc=2:3:1': COUNT ..." */
         int n = snprintf(pre, sizeof pre, "range '%.60s': ", eq + 1);
         const char *m = n > 0 && strncmp(e.msg, pre, (size_t)n) == 0 ? e.msg + n : e.msg;
-        return sky_fail(err, e.code, "'%.80s': %s", text, m);
+        return sky_fail(err, SKY_EPARSE, "'%.80s': %s", text, m);
     }
     ax->param = idx;
     ax->from = r.from;

@@ -340,7 +340,9 @@ int sky_wfilter_create(sky_weighting w, double fs, sky_wfilter **out, sky_error 
         return sky_fail(err, SKY_EINVAL, "sample rate must be a finite number > 0 Hz (got %g)", fs);
     if (is_iso(w)) {
         double fmin = sky_wfilter_min_rate(w);
-        if (fs < fmin)
+        /* within 1e-9 of it is the rate: a rate read back from printed times
+         * (comfort of simulate --track's 200 Hz record gave 199.99999999999997) */
+        if (fs < fmin * (1 - 1e-9))
             return sky_fail(err, SKY_EINVAL,
                             "%s filter needs a sample rate of at least %g Hz (2 x its %g Hz band limit, so "
                             "that it stays within the ISO 8041 tolerances up to fs/2); got %g Hz",

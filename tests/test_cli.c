@@ -459,7 +459,7 @@ static void comfort_reads_simulate(void **state)
     unlink(ypath);
     /* simulate --track writes t_s, ay first as well; at 36 km/h over 0.25 m
      * it samples at exactly 200 Hz, the Wd filter's least rate, which comfort
-     * read back from the printed times as 199.99999999999997 Hz and refused */
+     * reads back from the printed times as 199.99999999999997 Hz (and refused) */
     char track[] = "/tmp/skytrain-trk-XXXXXX.csv";
     fd = mkstemps(track, 4);
     close(fd);

@@ -457,27 +457,27 @@ static void bad_ranges(void **state)
     sky_error e;
     spec_for(&S, s, SPEEDS, 5);
     S.naxes = 1;
-    S.axes[0] = (sky_map_axis){sky_param_index("b"), 0.5, -0.1, 7};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("b"), .from = 0.5, .to = -0.1, .count = 7};
     expect_fail(&S, SKY_EPARAM, "b (", "got -0.1");
-    S.axes[0] = (sky_map_axis){sky_param_index("b"), 0.5, 1, 0};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("b"), .from = 0.5, .to = 1, .count = 0};
     expect_fail(&S, SKY_EINVAL, "count", "b=");
-    S.axes[0] = (sky_map_axis){sky_param_index("mass"), NAN, 1, 3};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("mass"), .from = NAN, .to = 1, .count = 3};
     expect_fail(&S, SKY_EPARAM, "mass", "nan");
-    S.axes[0] = (sky_map_axis){sky_param_index("mass"), 0, 5000, 3};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("mass"), .from = 0, .to = 5000, .count = 3};
     expect_fail(&S, SKY_EPARAM, "mass", "got 0");
-    S.axes[0] = (sky_map_axis){sky_param_index("damping"), -0.1, 0.5, 3};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("damping"), .from = -0.1, .to = 0.5, .count = 3};
     expect_fail(&S, SKY_EPARAM, "damping", "got -0.1");
-    S.axes[0] = (sky_map_axis){sky_param_index("lc"), 1, INFINITY, 3};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("lc"), .from = 1, .to = INFINITY, .count = 3};
     expect_fail(&S, SKY_EPARAM, "lc", "inf");
-    S.axes[0] = (sky_map_axis){sky_param_index("wavelength"), -1, 2, 3};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("wavelength"), .from = -1, .to = 2, .count = 3};
     expect_fail(&S, SKY_EPARAM, "wavelength", "got -1");
-    S.axes[0] = (sky_map_axis){sky_param_index("speed"), 1, 2, 3};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("speed"), .from = 1, .to = 2, .count = 3};
     expect_fail(&S, SKY_EINVAL, "speed", NULL);
-    S.axes[0] = (sky_map_axis){99, 1, 2, 3};
+    S.axes[0] = (sky_map_axis){.param = 99, .from = 1, .to = 2, .count = 3};
     expect_fail(&S, SKY_EINVAL, "unknown parameter", NULL);
     S.naxes = 2;
-    S.axes[0] = (sky_map_axis){sky_param_index("b"), 0, 1, 3};
-    S.axes[1] = (sky_map_axis){sky_param_index("b"), 0, 1, 3};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("b"), .from = 0, .to = 1, .count = 3};
+    S.axes[1] = (sky_map_axis){.param = sky_param_index("b"), .from = 0, .to = 1, .count = 3};
     expect_fail(&S, SKY_EINVAL, "twice", NULL);
     S.naxes = 5;
     expect_fail(&S, SKY_EINVAL, "at most", NULL);
@@ -510,7 +510,7 @@ static void bad_ranges(void **state)
     S.rtol = 0;
     /* overflow of the derived quantities at a corner */
     S.naxes = 1;
-    S.axes[0] = (sky_map_axis){sky_param_index("a"), 1e-300, 0.2, 3};
+    S.axes[0] = (sky_map_axis){.param = sky_param_index("a"), .from = 1e-300, .to = 0.2, .count = 3};
     S.base.amplitude = 1e10;
     expect_fail(&S, SKY_EDOMAIN, "corner", NULL);
     S.base = sky_params_default();
@@ -528,7 +528,7 @@ static void bad_ranges(void **state)
     assert_int_equal(sky_map_axis_parse("b=x:0.6:3", &ax, &e), SKY_EPARSE);
     assert_int_equal(sky_map_axis_parse("b=1:2:3:4", &ax, &e), SKY_EPARSE);
     /* count 1 is the value `from` (numpy.linspace) */
-    ax = (sky_map_axis){sky_param_index("b"), 0.3, 0.9, 1};
+    ax = (sky_map_axis){.param = sky_param_index("b"), .from = 0.3, .to = 0.9, .count = 1};
     assert_true(sky_map_axis_value(&ax, 0) == 0.3);
     assert_int_equal(sky_map_execute(NULL, 0, 1, NULL, &e), SKY_EINVAL);
     sky_map_plan_destroy(NULL);

@@ -430,6 +430,10 @@ static void refusals(void **state)
         assert_non_null(strstr(e.msg, "ISO 8041"));
         assert_int_equal(sky_wfilter_create((sky_weighting)w, 100, &f, &e), SKY_EINVAL);
         assert_int_equal(sky_wfilter_create((sky_weighting)w, 1.0000001e5, &f, &e), SKY_EINVAL);
+        /* 200 Hz read back from printed times (issue 12) is 200 Hz */
+        assert_int_equal(sky_wfilter_create((sky_weighting)w, 199.99999999999997, &f, &e), SKY_OK);
+        sky_wfilter_destroy(f);
+        f = (sky_wfilter *)1;
         assert_non_null(strstr(e.msg, "resample"));
         const double bad[] = {0, -200, NAN, INFINITY};
         for (int k = 0; k < 4; k++) assert_int_equal(sky_wfilter_create((sky_weighting)w, bad[k], &f, &e), SKY_EINVAL);

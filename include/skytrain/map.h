@@ -92,8 +92,8 @@ typedef struct sky_map_axis {
 
 /* "NAME=FROM:TO:COUNT" or "NAME=V1,V2,..." (NAME as sky_param_index accepts
  * it, the values as sky_parse_range_count: COUNT a positive integer, 1 only
- * when FROM == TO; a list strictly increasing).  SKY_EPARSE or SKY_ERANGE
- * quoting the text; the values themselves are checked by sky_map_plan_create. */
+ * when FROM == TO; a list strictly increasing).  SKY_EPARSE quoting the
+ * text; the values themselves are checked by sky_map_plan_create. */
 int sky_map_axis_parse(const char *text, sky_map_axis *axis, sky_error *err);
 /* The i-th value (i < count), exactly as sky_linspace gives it. */
 double sky_map_axis_value(const sky_map_axis *axis, size_t i);

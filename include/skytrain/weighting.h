@@ -59,7 +59,8 @@ void sky_weighting_tolerance(double f, double *lower, double *upper);
 
 /* Sample rates accepted by sky_wfilter_create for an ISO weighting:
  * fs >= 2 f2 = 200 Hz (the sampled band must reach the 100 Hz band limit;
- * docs/comfort.md gives the reasoning) and fs <= 1e5 Hz (the high-pass poles
+ * docs/comfort.md gives the reasoning; 1e-9 below it counts as 200 Hz, the
+ * rate comfort reads back from printed times) and fs <= 1e5 Hz (the high-pass poles
  * approach z = 1 as 1 − r ≈ 1.78/fs, and rounding in the recursion grows as
  * fs²: 3e-8 of the output at 1e5 Hz).  SKY_W_NONE takes any finite fs > 0. */
 #define SKY_WFILTER_MAX_RATE 1e5
