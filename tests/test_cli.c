@@ -349,6 +349,19 @@ static void speed_and_vary_lists(void **state)
     free(single);
     free(grid);
     free(lists);
+    /* a STEP that misses TO ends before it: a note says so; a range that lands says nothing */
+    char *out, *err;
+    assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --speeds 10:100:20", &out, &err), 0);
+    assert_string_equal(err, "skytrain: rms: note: --speeds 10:100:20 ends at 90 km/h: 100 is not a whole number of "
+                             "steps from 10\n");
+    assert_non_null(strstr(out, "\n90,"));
+    assert_null(strstr(out, "\n100,"));
+    free(out);
+    free(err);
+    assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --speeds 0:0.3:0.1", &out, &err), 0);
+    assert_string_equal(err, "");
+    free(out);
+    free(err);
     /* 2:3:1 would be lc = 2 alone: refused, saying so */
     tu_run_fails("map --spectrum ore-low-crosslevel --speeds 50 --vary lc=2:3:1", 2,
                  "COUNT 1 gives only FROM = 2, not TO = 3");

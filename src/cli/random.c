@@ -433,7 +433,8 @@ static const char rms_help[] =
     "  --periodic-only    the harmonic alone: |H(Omega)| y0/sqrt(2)\n"
     "  --speeds SPEEDS    speeds in km/h: one (50), a list in increasing order\n"
     "                     (10,50,80), or F:T:S from F by S up to T (T included\n"
-    "                     when it lies on the step)                [5:100:5]\n"
+    "                     when it lies on the step, else a note says where the\n"
+    "                     speeds end)                            [5:100:5]\n"
     "  --axle-spacing M   axle distance L_a in a bogie; 0 = off  [2]\n"
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
     "  --weighting W      wb, wc, wd, wk or none: adds the column rms_acc_w\n"
@@ -662,6 +663,16 @@ int cli_speeds(const cli *c, const char *arg, sky_range *sr)
     if (sky_parse_range(arg, sr, &e)) return cli_error(c, EXIT_USAGE, "--speeds: %s", e.msg);
     if (sr->from < 0) return cli_error(c, EXIT_USAGE, "--speeds must be >= 0 km/h (got %g)", sr->from);
     if (sr->count > 1000000) return cli_error(c, EXIT_USAGE, "--speeds gives %zu speeds; at most 1e6", sr->count);
+    /* FROM:TO:STEP whose TO is not on the step ends before it: say so */
+    const char *c1 = strchr(arg, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    char to_text[128];
+    double to;
+    if (sr->kind == SKY_RANGE_STEP && c2 && (size_t)(c2 - c1 - 1) < sizeof to_text) {
+        snprintf(to_text, sizeof to_text, "%.*s", (int)(c2 - c1 - 1), c1 + 1);
+        if (sky_parse_double(to_text, &to, &e) == SKY_OK && to != sr->to)
+            fprintf(stderr, "skytrain: %s: note: --speeds %s ends at %g km/h: %g is not a whole number of steps "
+                    "from %g\n", c->cmd, arg, sr->to, to, sr->from);
+    }
     return 0;
 }
 
