@@ -429,6 +429,7 @@ static void wrong_token_named(void **state)
     tu_run_fails("rms -speeds 50", 2, "unknown option '-s' in '-speeds': a long option takes two dashes, --speeds");
     tu_run_fails("comfort -fs 200 x.csv", 2, "unknown option '-f' in '-fs'");
     tu_run_fails("params --json=yes", 2, "option '--json' takes no value (got '--json=yes'");
+    tu_run_fails("params --help=1", 2, "option '--help' takes no value");
     tu_run_fails("params --bogus", 2, "unknown option '--bogus'");
 }
 

@@ -116,13 +116,14 @@ static int unknown_option(const cli *c, char **argv)
     int argc = 0;
     while (argv[argc]) argc++;
     const char *tok = optind > 0 && optind - 1 < argc ? argv[optind - 1] : "?";
-    if (optopt > 0 && optopt < 128) {
-        const char *cur = optind < argc ? argv[optind] : NULL;
-        size_t tl = strlen(tok);
-        int prev_ends = tok[0] == '-' && tok[1] != '-' && tl >= 2 && tok[tl - 1] == optopt;
-        int in_cur = cur && cur[0] == '-' && cur[1] != '-' && strchr(cur + 1, optopt);
-        if (in_cur && !prev_ends) tok = cur;
-        if (tok[0] == '-' && tok[1] != '-' && strlen(tok) > 2) {
+    const char *cur = optind < argc ? argv[optind] : NULL;
+    size_t tl = strlen(tok);
+    /* --help=1 sets optopt to 'h' too: a short option only in a "-..." cluster */
+    int prev_ends = optopt > 0 && optopt < 128 && tok[0] == '-' && tok[1] != '-' && tl >= 2 && tok[tl - 1] == optopt;
+    int in_cur = optopt > 0 && optopt < 128 && cur && cur[0] == '-' && cur[1] != '-' && strchr(cur + 1, optopt);
+    if (prev_ends || in_cur) {
+        if (!prev_ends) tok = cur;
+        if (strlen(tok) > 2) {
             size_t nl = strcspn(tok + 1, "=");
             if (long_option(c, tok + 1, nl))
                 return cli_error(c, EXIT_USAGE, "unknown option '-%c' in '%s': a long option takes two dashes, "
@@ -133,7 +134,7 @@ static int unknown_option(const cli *c, char **argv)
         return cli_error(c, EXIT_USAGE, "unknown option '-%c' (see skytrain %s --help)", optopt, c->cmd);
     }
     const char *eq = strchr(tok, '=');
-    if (strncmp(tok, "--", 2) == 0 && eq) {
+    if (tok[0] == '-' && tok[1] == '-' && eq) {
         const struct option *o = long_option(c, tok + 2, (size_t)(eq - tok - 2));
         if (o && o->has_arg == no_argument)
             return cli_error(c, EXIT_USAGE, "option '--%s' takes no value (got '%s'; see skytrain %s --help)",
