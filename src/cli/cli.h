@@ -78,8 +78,9 @@ int cli_status_for(int code);
  * available") a run that needs more memory than the machine has free, where
  * malloc would succeed (overcommit) and the kernel kill the process later. */
 int cli_check_memory(const cli *c, double bytes, const char *what);
-/* Signal handling for the whole program (main calls it first): SIGPIPE becomes
- * "skytrain: CMD: write error on standard output: Broken pipe" and status 1;
+/* Signal handling for the whole program (main calls it first): SIGPIPE (a
+ * reader downstream went away) is a normal end, as for the standard tools:
+ * the temporary files removed, no message, the program ended by SIGPIPE;
  * SIGXFSZ is ignored (a write past `ulimit -f` fails with EFBIG: status 1 and
  * "writing 'FILE' failed: File too large"); every other signal that would end
  * the program (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1/2, SIGALRM, SIGXCPU,
@@ -221,7 +222,6 @@ int cli_excitation_load(const cli *c, cli_excitation *x, sky_spectrum **s, sky_t
 /* --speeds FROM:TO:STEP in km/h; 0 or an exit status. */
 int cli_speeds(const cli *c, const char *arg, sky_range *sr);
 int welch_option(const cli *c, int opt, const char *arg, welch_opts *w);
-size_t cli_spectra_dirs(const char **dirs);
 /* FILE:COLUMN: when arg is not an existing file and has a ':' with text on
  * both sides, the file into path and *column at the text after the last ':'
  * (returns 1); else arg itself into path and *column NULL (returns 0). */

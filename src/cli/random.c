@@ -14,29 +14,6 @@
 
 /* ------------------------------------------------------------ shared pieces */
 
-/* ./spectra, $SKYTRAIN_SPECTRA, then the installed copy: beside the program
- * (BIN/../share/skytrain/spectra, so an installed tree can be moved) and the
- * PREFIX it was built for. */
-size_t cli_spectra_dirs(const char **dirs)
-{
-    static char beside[4096];
-    size_t n = 0;
-    dirs[n++] = "spectra";
-    const char *env = getenv("SKYTRAIN_SPECTRA");
-    if (env && *env) dirs[n++] = env;
-    ssize_t len = readlink("/proc/self/exe", beside, sizeof beside - 40);
-    if (len > 0) {
-        beside[len] = '\0';
-        char *slash = strrchr(beside, '/');
-        if (slash) {
-            strcpy(slash, "/../share/skytrain/spectra");
-            dirs[n++] = beside;
-        }
-    }
-    dirs[n++] = SKYTRAIN_DATADIR "/spectra";
-    return n;
-}
-
 /* A spectrum by name (searched in the spectra directories), by path (.spec), or
  * a tabulated PSD as CSV (.csv) holding the given quantity. */
 int cli_find_spectrum(const cli *c, const char *name, int quantity, int rule, sky_spectrum **s)
@@ -50,9 +27,12 @@ int cli_find_spectrum(const cli *c, const char *name, int quantity, int rule, sk
     } else if (strchr(name, '/') || (len > 5 && strcmp(name + len - 5, ".spec") == 0)) {
         rc = sky_spectrum_load(name, s, &e);
     } else {
-        const char *dirs[4];
-        size_t nd = cli_spectra_dirs(dirs);
-        rc = sky_spectrum_find(name, dirs, nd, s, &e);
+        sky_spectrum_path sp;
+        sky_spectrum_search_path(&sp);
+        rc = sky_spectrum_find(name, sp.dir, sp.count, s, &e);
+        if (rc == SKY_EIO && !*s)   /* not found (a file found but broken is SKY_EPARSE) */
+            return cli_error(c, EXIT_USAGE, "%s; `skytrain spectrum list` names the spectra found, SKYTRAIN_SPECTRA=DIR "
+                             "adds a directory, and NAME may be the path of a .spec file", e.msg);
     }
     if (rc) return cli_input_error(c, &e);
     return 0;
@@ -184,9 +164,11 @@ static const char spectrum_help[] =
     "Usage: skytrain spectrum list\n"
     "       skytrain spectrum show NAME [--nmin N] [--nmax N] [--points K] [--plot FILE]\n"
     "\n"
-    "The standard track-irregularity spectra (docs/spectra.md).  They are looked up in\n"
-    "./spectra, then $SKYTRAIN_SPECTRA, then the installed share/skytrain/spectra; NAME may\n"
-    "also be the path of a .spec file.\n"
+    "The standard track-irregularity spectra (docs/spectra.md).  NAME is looked up as\n"
+    "NAME.spec in $SKYTRAIN_SPECTRA, then ./spectra, then beside the program: the source\n"
+    "tree's spectra/ (BIN/../../spectra, for build/bin/skytrain) and the installed\n"
+    "BIN/../share/skytrain/spectra, then " SKYTRAIN_DATADIR "/spectra; the first\n"
+    "found wins.  NAME may also be the path of a .spec file.\n"
     "\n"
     "list: name, quantity, band (wavelengths, m) and source of every spectrum found.\n"
     "show: CSV n_cpm (cycles/m), psd (one-sided, m^2/(cycle/m)), log-spaced.\n"
@@ -199,8 +181,10 @@ static const char spectrum_help[] =
 
 static int spectrum_list(cli *c)
 {
-    const char *dirs[4];
-    size_t nd = cli_spectra_dirs(dirs);
+    sky_spectrum_path sp;
+    sky_spectrum_search_path(&sp);
+    const char *const *dirs = sp.dir;
+    size_t nd = sp.count;
     char **all = NULL;
     size_t nall = 0;
     for (size_t i = 0; i < nd; i++) {
@@ -218,7 +202,11 @@ static int spectrum_list(cli *c)
     }
     if (nall == 0) {
         free(all);
-        return cli_error(c, EXIT_USAGE, "no spectra found in ./spectra, $SKYTRAIN_SPECTRA or the installed share/skytrain/spectra");
+        char list[4 * 4096 + 64] = "";
+        for (size_t i = 0, k = 0; i < nd && k < sizeof list; i++)
+            k += (size_t)snprintf(list + k, sizeof list - k, "%s%s", i ? ", " : "", dirs[i]);
+        return cli_error(c, EXIT_USAGE, "no spectra found (looked for *.spec in: %s); set SKYTRAIN_SPECTRA to a "
+                         "directory of .spec files", list);
     }
     sky_atomic_file *f;
     int rc = cli_open_output(c, &f);
@@ -409,7 +397,7 @@ int cmd_psd(int argc, char **argv)
 static const char rms_help[] =
     "Usage: skytrain rms (--spectrum NAME | --psd FILE | --profile FILE)\n"
     "                    [--band LMIN:LMAX] [--periodic] [--periodic-only]\n"
-    "                    [--speeds FROM:TO:STEP] [--plot FILE] [model options]\n"
+    "                    [--speeds SPEEDS] [--plot FILE] [model options]\n"
     "\n"
     "RMS cabin response over speed to random track irregularities (docs/spectra.md):\n"
     "a cross-level spectrum G_D(n), or a vertical one on two independent support tracks\n"
@@ -443,8 +431,10 @@ static const char rms_help[] =
     "  --band LMIN:LMAX   wavelength band in m                   [the spectrum's own]\n"
     "  --periodic         add the paper's harmonic (--wavelength, --amplitude) as a line\n"
     "  --periodic-only    the harmonic alone: |H(Omega)| y0/sqrt(2)\n"
-    "  --speeds F:T:S     speeds in km/h from F by S up to T     [5:100:5]\n"
-    "                     (T included when it lies on the step)\n"
+    "  --speeds SPEEDS    speeds in km/h: one (50), a list in increasing order\n"
+    "                     (10,50,80), or F:T:S from F by S up to T (T included\n"
+    "                     when it lies on the step, else a note says where the\n"
+    "                     speeds end)                            [5:100:5]\n"
     "  --axle-spacing M   axle distance L_a in a bogie; 0 = off  [2]\n"
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
     "  --weighting W      wb, wc, wd, wk or none: adds the column rms_acc_w\n"
@@ -639,7 +629,7 @@ int cli_excitation_load(const cli *c, cli_excitation *x, sky_spectrum **s, sky_t
         return cli_error(c, EXIT_USAGE, "--periodic-only uses the harmonic alone: drop --spectrum/--psd/--profile "
                                         "(or use --periodic to add it)");
     if (c->param_arg[sky_param_index("speed")])
-        return cli_error(c, EXIT_USAGE, "takes its speeds from --speeds FROM:TO:STEP, not --speed");
+        return cli_error(c, EXIT_USAGE, "takes its speeds from --speeds (50, 10,50,80 or FROM:TO:STEP), not --speed");
     if (nsrc == 0 && x->periodic != SKY_PERIODIC_ONLY)
         return cli_error(c, EXIT_USAGE, "needs --spectrum NAME, --psd FILE or --profile FILE (or --periodic-only)");
     sky_error e;
@@ -673,6 +663,16 @@ int cli_speeds(const cli *c, const char *arg, sky_range *sr)
     if (sky_parse_range(arg, sr, &e)) return cli_error(c, EXIT_USAGE, "--speeds: %s", e.msg);
     if (sr->from < 0) return cli_error(c, EXIT_USAGE, "--speeds must be >= 0 km/h (got %g)", sr->from);
     if (sr->count > 1000000) return cli_error(c, EXIT_USAGE, "--speeds gives %zu speeds; at most 1e6", sr->count);
+    /* FROM:TO:STEP whose TO is not on the step ends before it: say so */
+    const char *c1 = strchr(arg, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    char to_text[128];
+    double to;
+    if (sr->kind == SKY_RANGE_STEP && c2 && (size_t)(c2 - c1 - 1) < sizeof to_text) {
+        snprintf(to_text, sizeof to_text, "%.*s", (int)(c2 - c1 - 1), c1 + 1);
+        if (sky_parse_double(to_text, &to, &e) == SKY_OK && to != sr->to)
+            fprintf(stderr, "skytrain: %s: note: --speeds %s ends at %g km/h: %g is not a whole number of steps "
+                    "from %g\n", c->cmd, arg, sr->to, to, sr->from);
+    }
     return 0;
 }
 
