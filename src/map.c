@@ -1642,8 +1642,19 @@ static int check_block(const sky_map_plan *P, size_t first, size_t count, const 
     for (size_t i = 0; i < count; i++) {
         const sky_map_result *r = &out[i];
         const double v[6] = {r->acc, r->acc_wd, r->wz, r->acc_w, r->phi, r->yc};
-        int inf = 0;
-        for (int j = 0; j < 6; j++) inf |= isinf(v[j]) != 0;
+        static const unsigned bit[6] = {SKY_MAP_ACC, SKY_MAP_ACC_WD, SKY_MAP_WZ, SKY_MAP_ACC_W, SKY_MAP_PHI, SKY_MAP_YC};
+        int inf = 0, nan = 0;
+        for (int j = 0; j < 6; j++) {
+            inf |= isinf(v[j]) != 0;
+            nan |= (P->outputs & bit[j]) && isnan(v[j]);
+        }
+        /* NaN: 0 × ∞ on the way (a PSD that underflowed to 0 against a
+         * response that overflowed, soak seed 1, case 1769), where
+         * sky_rms_eval finds its integrand not finite and refuses */
+        if (nan)
+            return sky_fail(err, SKY_ERANGE,
+                            "grid point %zu: the RMS response is not a number: the response or the spectrum leaves "
+                            "the range of a double; narrow the band, or scale the data or the parameters", first + i);
         if (!inf) continue;
         size_t c[NDIM] = {0};   /* all set by decode; zeroed for gcc -O3's sake */
         decode(P, first + i, c);

@@ -1,3 +1,4 @@
+#include <float.h>
 #include <math.h>
 #include <string.h>
 #include "internal.h"
@@ -37,15 +38,28 @@ int sky_eq10_discrete(const sky_params *p, double dt, double Phi[16], double C[4
      * exponential's scaling and squaring loses the track states (b = 1e-100:
      * y(dt) came out 0, acc_cg NaN at b = 2.2e-308).  Then y, y' are taken
      * in units of s = 2^e, e = round(log2 b) (exact): A~ = S^-1 A S scales
-     * a23, a24 by s, x~0 = S^-1 x0, C~ = C S, and X = S x~. */
+     * a23, a24 by s, x~0 = S^-1 x0, C~ = C S, and X = S x~.  The entries
+     * with 1/b (a24, C4 = a24 lc) and y0 = A b/a are formed anew at
+     * b~ = b/s, so that neither 1/b overflows nor y0 underflows on the way. */
     *e = p->b >= 0x1p-20 && p->b <= 0x1p20 ? 0 : (int)lround(log2(p->b));
     if (*e) {
-        for (int j = 2; j < 4; j++) {
-            A[1 + 4 * j] = ldexp(A[1 + 4 * j], *e);
-            C[j] = ldexp(C[j], *e);
-        }
-        x0[2] = ldexp(x0[2], -*e);
+        sky_params q = *p;
+        q.b = ldexp(p->b, -*e);
+        double A2[16], C2[4], x2[4];
+        if ((rc = sky_ss_eq10(&q, A2, C2, x2, err))) return rc;
+        A[1 + 4 * 2] = ldexp(A[1 + 4 * 2], *e);   /* a23 s */
+        A[1 + 4 * 3] = A2[1 + 4 * 3];             /* a24 s = 2 D omega0 / b~ */
+        C[2] = ldexp(C[2], *e);                   /* (a23 lc - Omega^2) s */
+        C[3] = C2[3];                             /* a24 s lc */
+        x0[2] = x2[2];                            /* y0 / s */
     }
+    /* what no scaling brings back: a model whose A, C or y0 leave a double */
+    int finite = 1;
+    for (int i = 0; i < 16; i++) finite &= isfinite(A[i]) != 0;
+    for (int i = 0; i < 4; i++) finite &= isfinite(C[i]) && isfinite(x0[i]);
+    if (!finite)
+        return sky_fail(err, SKY_ERANGE,
+                        "eq. (10) at b = %g m leaves the range of a double (its matrices are not finite)", p->b);
     return sky_discretize(4, 0, A, 4, NULL, 0, dt, Phi, NULL, NULL, err);
 }
 

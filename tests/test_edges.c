@@ -1021,6 +1021,24 @@ static void simulate_tiny_b(void **state)
     for (int r = 0; r <= 10; r++)
         for (int k = 0; k < 6; k++) assert_true(isfinite(tu_csv_field(out, r, k)));
     free(out);
+    /* where 1/b itself overflows in a24 lc (the property test's soak, seed 2,
+     * case 2216: ay printed nan, then -inf): the entries with 1/b are formed
+     * at the scaled b.  phi does not depend on b (beta = y/b = A/a), so it
+     * equals the run at b = 1e-100 to the exponential's rounding (1e-9
+     * relative, or 1e-20 rad near its zeros); ay is finite throughout. */
+    char *ref;
+    const char *rest = "--duration 1.01263 --dt 0.0152087 --lc 4.86847 --wavelength 67.3277 --damping 0.569465";
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "simulate --b 2.2250738585072014e-308 %s", rest);
+    assert_int_equal(tu_run(cmd, &out, NULL), 0);
+    snprintf(cmd, sizeof cmd, "simulate --b 1e-100 %s", rest);
+    assert_int_equal(tu_run(cmd, &ref, NULL), 0);
+    for (int r = 0; r <= 66; r++) {
+        for (int k = 0; k < 6; k++) assert_true(isfinite(tu_csv_field(out, r, k)));
+        assert_close(tu_csv_field(out, r, 1), tu_csv_field(ref, r, 1), 1e-9, 1e-20);
+    }
+    free(out);
+    free(ref);
 }
 
 /* map at model values whose squares leave a double (K2: it printed nan
@@ -1145,6 +1163,31 @@ static void tiny_data_refused(void **state)
     unlink(small);
 }
 
+/* The soak's seed 1, case 1769: a profile of 4e-211 mm, whose squares
+ * underflow to a PSD of exactly 0, with b = 1e300, whose response
+ * overflows: 0 × ∞ is NaN.  rms refused (its integrand not finite) while
+ * map printed nan with exit 0; now both refuse, one line, exit 2. */
+static void map_nan_refused(void **state)
+{
+    (void)state;
+    char prof[] = "/tmp/skytrain-edges-nan-XXXXXX.csv";
+    FILE *f = fdopen(mkstemps(prof, 4), "w");
+    fputs("x_m,crosslevel_mm\n", f);
+    for (int k = 0; k < 2048; k++) fprintf(f, "%g,%.6e\n", 0.5 * k, 4e-211 * sin(0.05 * k) + 1e-211 * cos(0.9 * k));
+    fclose(f);
+    for (int m = 0; m < 2; m++) {
+        char cmd[300], *out, *err;
+        snprintf(cmd, sizeof cmd, "%s --profile %s --speeds 50 --b 1e300", m ? "map" : "rms", prof);
+        assert_int_equal(tu_run(cmd, &out, &err), 2);
+        assert_string_equal(out, "");
+        assert_non_null(strstr(err, "leaves the range of a double"));
+        assert_true(strchr(err, '\n') == err + strlen(err) - 1);
+        free(out);
+        free(err);
+    }
+    unlink(prof);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1174,6 +1217,7 @@ int main(void)
         cmocka_unit_test(map_extreme_squares),
         cmocka_unit_test(variance_beyond_double),
         cmocka_unit_test(tiny_data_refused),
+        cmocka_unit_test(map_nan_refused),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
