@@ -826,6 +826,15 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
                 g->Rhi0 = Rhi;
             }
         }
+        if (nc > 0 && g->npr == 0) {
+            /* every corner is an undamped resonance in the band, so every
+             * point of this speed is (D = 0 on the whole box, n_res monotone
+             * in the parameters): their outputs are inf whatever the grid,
+             * which is then not built (over a band of hundreds of decades it
+             * could not be: soak seed 8, case 1373, where rms printed inf) */
+            npan[s] = 0;
+            continue;
+        }
         rc = build_panels(g, rtol, &pan[s], &npan[s], mb, err);
     }
     if (rc) goto out;

@@ -1188,6 +1188,24 @@ static void map_nan_refused(void **state)
     unlink(prof);
 }
 
+/* The soak's seed 8, case 1373: undamped, the resonance inside a band of
+ * 600 decades.  rms printed the defined inf; map could not build a
+ * quadrature grid for it (more than 100000 panels, exit 1).  A speed whose
+ * every point is such a resonance needs no grid: map prints inf too. */
+static void map_undamped_wide_band(void **state)
+{
+    (void)state;
+    const char *rest = "--spectrum iso8608-a --band 1e-300:1e300 --speeds 5.18959 --lc 4.5293 --damping 0 "
+                       "--gravity 25.7843";
+    for (int m = 0; m < 2; m++) {
+        char cmd[300], *out;
+        snprintf(cmd, sizeof cmd, "%s %s", m ? "map" : "rms", rest);
+        assert_int_equal(tu_run(cmd, &out, NULL), 0);
+        for (int k = 1; k <= 3; k++) assert_true(isinf(tu_csv_field(out, 0, k)));   /* map: 3 outputs */
+        free(out);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1218,6 +1236,7 @@ int main(void)
         cmocka_unit_test(variance_beyond_double),
         cmocka_unit_test(tiny_data_refused),
         cmocka_unit_test(map_nan_refused),
+        cmocka_unit_test(map_undamped_wide_band),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
