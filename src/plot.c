@@ -25,6 +25,7 @@
 #include <errno.h>
 #include <math.h>
 #include <setjmp.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,10 +37,12 @@
 
 /* ------------------------------------------------------------ look & feel */
 
-/* Page geometry in device pixels (cairo: px for PNG, pt for SVG/PDF). */
-#define FIG_WIDTH        1000
-#define FIG_HEIGHT_ONE    700   /* a single panel                          */
-#define FIG_HEIGHT_EACH   450   /* per panel when several are stacked      */
+/* Page geometry in design units ("px" below): the layout is planned in
+ * these, a character of the tick labels being CHR_PX of them; on the page
+ * that character is CHR_PT points (sky_plot_set_page), so a design unit is
+ * CHR_PT / CHR_PX pt, and fig_g device units (cairo: px for PNG, pt for
+ * SVG/PDF) while a figure is drawn. */
+#define CHR_PT            9.0   /* tick label size on the page [pt]        */
 #define MAX_PANELS         24
 #define MARGIN_LEFT       108   /* room for y tick labels and the y label  */
 #define MARGIN_RIGHT       32
@@ -54,6 +57,8 @@
 #define LEGEND_SPACING    2.0   /* legend row pitch [character heights]    */
 #define LEGEND_LINE_FRAC  0.07  /* legend line sample [viewport widths]    */
 #define LEGEND_OFFSET     0.018 /* legend inset from the frame [viewport]  */
+#define LEGEND_LINE_PX     50   /* legend line sample [px]                 */
+#define LEGEND_GAP_PX      14   /* frame to a legend right of it [px]      */
 
 #define DATA_WIDTH        2.6
 #define FRAME_WIDTH       1.1
@@ -63,6 +68,50 @@
 #define MAX_TICKS         500   /* major ticks on an axis with a given spacing */
 #define PX_PER_MM   (72.0 / 25.4)  /* cairo devices: 72 device units per inch */
 #define CHR_PX      (CHR_MM * PX_PER_MM)
+#define FONT_RATIO  (4.0 / 3.0)  /* cairo: font size / PLplot character height (measured) */
+#define DU_PER_PT   (CHR_PX * FONT_RATIO / CHR_PT)  /* design units per point of the page */
+
+/* Device units per design unit of the figure being drawn (render sets it). */
+static double fig_g = 1.0;
+
+/* The page of the next figures (sky_plot_set_page); zeros: the defaults. */
+static sky_plot_page page_set;
+
+int sky_plot_set_page(const sky_plot_page *pg, sky_error *err)
+{
+    sky_error_clear(err);
+    if (!pg) { memset(&page_set, 0, sizeof page_set); return SKY_OK; }
+    double w = pg->width_in, h = pg->height_in, dpi = pg->dpi;
+    if (w != 0 || h != 0) {
+        if (!(w >= SKY_PLOT_MIN_WIDTH_IN && w <= SKY_PLOT_MAX_IN))
+            return sky_fail(err, SKY_EINVAL, "figure width %g in is outside [%g, %g] in", w,
+                            SKY_PLOT_MIN_WIDTH_IN, SKY_PLOT_MAX_IN);
+        if (!(h >= SKY_PLOT_MIN_HEIGHT_IN && h <= SKY_PLOT_MAX_IN))
+            return sky_fail(err, SKY_EINVAL, "figure height %g in is outside [%g, %g] in", h,
+                            SKY_PLOT_MIN_HEIGHT_IN, SKY_PLOT_MAX_IN);
+    }
+    if (dpi != 0 && !(dpi >= SKY_PLOT_MIN_DPI && isfinite(dpi)))
+        return sky_fail(err, SKY_EINVAL, "figure resolution %g dpi: it must be at least %g",
+                        dpi, SKY_PLOT_MIN_DPI);
+    double d = dpi != 0 ? dpi : SKY_PLOT_DEFAULT_DPI;
+    double side = w != 0 ? fmax(w, h) : SKY_PLOT_DEFAULT_WIDTH_IN;
+    if (!(floor(side * d + 0.5) <= SKY_PLOT_MAX_PIXELS))
+        return sky_fail(err, SKY_EINVAL, "a figure of %g in at %g dpi is %.0f pixels wide or tall "
+                        "(at most %d)", side, d, floor(side * d + 0.5), SKY_PLOT_MAX_PIXELS);
+    page_set = *pg;
+    return SKY_OK;
+}
+
+sky_plot_page sky_plot_get_page(size_t npanels)
+{
+    sky_plot_page pg = page_set;
+    if (pg.width_in == 0) {
+        pg.width_in = SKY_PLOT_DEFAULT_WIDTH_IN;
+        pg.height_in = npanels > 1 ? SKY_PLOT_PANEL_HEIGHT_IN * (double)npanels : SKY_PLOT_DEFAULT_HEIGHT_IN;
+    }
+    if (pg.dpi == 0) pg.dpi = SKY_PLOT_DEFAULT_DPI;
+    return pg;
+}
 #define YLABEL_DISP       4.6   /* y label centre from the frame [char heights], at least */
 #define XLABEL_DISP       2.9
 #define TICK_LABEL_GAP    1.0   /* between neighbouring x tick labels [char heights] */
@@ -196,10 +245,28 @@ typedef struct tick_plan {
     unsigned mant;  /* log: also label m×10^e for each bit m (2..9) set      */
 } tick_plan;
 
+/* The lines above a panel: its title wrapped to the page width, then the
+ * caption (the title's text after a newline, a heat map's caption) in
+ * smaller lines; height: the room they take above the frame [px]. */
+enum { HEAD_MAX = 8, HEAD_BYTES = 240 };
+typedef struct heading {
+    int n;
+    char line[HEAD_MAX][HEAD_BYTES];
+    double scale[HEAD_MAX];
+    double height;
+} heading;
+
 typedef struct panel_plan {
     const sky_plot_panel *p;
     axis_range x, y;
     tick_plan tx, ty;
+    const char *caption;   /* heat map: m->caption */
+    const char *note;      /* heat map: the best point lies on the grid's edge */
+    heading head;
+    int head_done;         /* head planned already (heat map: on the whole page width) */
+    int legend_out;        /* every corner of the frame would cover data: the legend goes */
+                           /* 1: right of the frame, 2: below the x label               */
+    double legend_room;    /* the room it takes there [px] */
 } panel_plan;
 
 /* Width used to widen a degenerate range around v. */
@@ -646,11 +713,120 @@ typedef struct fig_layout {
     double ylabel_disp;    /* y label centre from the frame [char heights] */
 } fig_layout;
 
-static void panel_rows(double H, size_t ip, size_t np, int title, double *top, double *bot)
+static void panel_rows(double H, size_t ip, size_t np, const heading *h, double *top, double *bot)
 {
     double slot = H / (double)np;
-    *top = slot * (double)ip + (title ? MARGIN_TOP_TITLE : MARGIN_TOP);
+    *top = slot * (double)ip + h->height;
     *bot = slot * (double)(ip + 1) - MARGIN_BOTTOM;
+}
+
+/* The same for a planned panel: a legend below it takes room at the bottom. */
+static void plan_rows(const struct panel_plan *pp, double H, size_t ip, size_t np, double *top, double *bot);
+
+/* Width of prose at scale 1 per character [char heights]: DejaVu Sans
+ * averages about 0.6 em, and the em is FONT_RATIO character heights. */
+#define TEXT_EM_CHR 0.72
+#define CAPTION_SCALE 0.92
+#define HEAD_PITCH   1.35   /* line pitch [char heights of the line above] */
+
+/* Append s[0..len) to h as lines of at most avail px, broken at spaces. */
+static void head_wrap(heading *h, const char *s, size_t len, double scale, double avail)
+{
+    size_t maxc = (size_t)fmax(8.0, floor(avail / (TEXT_EM_CHR * CHR_PX * scale)));
+    size_t i = 0;
+    while (i < len && h->n < HEAD_MAX) {
+        while (i < len && s[i] == ' ') i++;
+        if (i >= len) break;
+        size_t j = i, cps = 0, brk = 0;
+        while (j < len && (cps < maxc || (s[j] & 0xC0) == 0x80)) {
+            if ((s[j] & 0xC0) != 0x80) cps++;
+            j++;
+            if (j < len && s[j] == ' ') brk = j;
+        }
+        if (j < len && brk > i) j = brk;                     /* break at the last space */
+        while (j < len && j > i && (s[j] & 0xC0) == 0x80) j--; /* never inside a character */
+        size_t n = j - i;
+        if (n >= HEAD_BYTES) n = HEAD_BYTES - 1;
+        while (n > 0 && ((unsigned char)s[i + n] & 0xC0) == 0x80 && i + n < len) n--;
+        memcpy(h->line[h->n], s + i, n);
+        h->line[h->n][n] = '\0';
+        h->scale[h->n++] = scale;
+        i += n;
+    }
+}
+
+/* Plan the heading of a panel with title t and caption cap on a page W px wide. */
+static void plan_heading(heading *h, const char *t, const char *cap, const char *note, double W)
+{
+    h->n = 0;
+    double avail = W - 16;
+    if (t) {
+        size_t nl = strcspn(t, "\n");
+        head_wrap(h, t, nl, TITLE_SCALE, avail);
+        if (t[nl]) head_wrap(h, t + nl + 1, strlen(t + nl + 1), CAPTION_SCALE, avail);
+    }
+    if (cap) head_wrap(h, cap, strlen(cap), CAPTION_SCALE, avail);
+    if (note) head_wrap(h, note, strlen(note), CAPTION_SCALE, avail);
+    if (h->n == 0) { h->height = MARGIN_TOP; return; }
+    double off = 1.1 * CHR_PX * h->scale[h->n - 1];
+    for (int i = h->n - 2; i >= 0; i--) off += HEAD_PITCH * CHR_PX * h->scale[i];
+    h->height = off + CHR_PX * h->scale[0] + 12;
+}
+
+/* The legend's estimated size in px, rows and columns (see draw_legend). */
+typedef struct legend_est { size_t n, nrow, ncol, maxcp; double w, h; } legend_est;
+
+static void legend_estimate(const sky_plot_panel *p, double vp_h, double W, int outside, legend_est *le)
+{
+    memset(le, 0, sizeof *le);
+    for (size_t k = 0; k < p->nseries; k++) {
+        const char *l = p->series[k].label;
+        if (!l || !*l) continue;
+        le->n++;
+        size_t cp = 0;
+        for (const unsigned char *q = (const unsigned char *)l; *q; q++) if ((*q & 0xC0) != 0x80) cp++;
+        if (cp > MAX_LABEL_CHARS) cp = MAX_LABEL_CHARS;
+        if (cp > le->maxcp) le->maxcp = cp;
+    }
+    if (le->n == 0) return;
+    if (le->n > 1000) le->n = 1000;
+    double tch = CHR_PX * LEGEND_SCALE, row_h = LEGEND_SPACING * tch;
+    size_t rows_max = (size_t)fmax(1.0, floor((outside ? 0.95 : 0.5) * vp_h / row_h));
+    double colw = LEGEND_LINE_PX + 2.4 * tch + TEXT_EM_CHR * tch * (double)le->maxcp;
+    le->ncol = (le->n + rows_max - 1) / rows_max;
+    if (outside == 2) le->ncol = (size_t)fmin((double)le->n, fmax(1.0, floor((W - 24) / colw)));
+    le->nrow = (le->n + le->ncol - 1) / le->ncol;
+    le->w = (double)le->ncol * colw;
+    le->h = ((double)le->nrow * LEGEND_SPACING + 0.4) * tch;
+}
+
+static double overlap(const panel_plan *pp, const double r[4]);
+static const PLINT legend_corner[4] = {
+    PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
+    PL_POSITION_BOTTOM | PL_POSITION_RIGHT, PL_POSITION_BOTTOM | PL_POSITION_LEFT,
+};
+
+/* The corner (0..3) whose legend box covers the least data; *hits: how much. */
+static int legend_best_corner(const panel_plan *pp, const legend_est *le, double vp_w, double vp_h,
+                              double *hits_out)
+{
+    double w = le->w / vp_w, h = le->h / vp_h;
+    double ox = LEGEND_OFFSET, oy = LEGEND_OFFSET * vp_w / vp_h;
+    int best = 0;
+    double best_hits = INFINITY;
+    for (int q = 0; q < 4; q++) {
+        int right = (legend_corner[q] & PL_POSITION_RIGHT) != 0, top = (legend_corner[q] & PL_POSITION_TOP) != 0;
+        double r[4];
+        r[0] = right ? 1 - ox - w : ox;
+        r[1] = right ? 1 - ox : ox + w;
+        r[2] = top ? 1 - oy - h : oy;
+        r[3] = top ? 1 - oy : oy + h;
+        double hits = overlap(pp, r);
+        if (hits < best_hits) { best_hits = hits; best = q; }
+        if (hits == 0) break;
+    }
+    *hits_out = best_hits;
+    return best;
 }
 
 /* Plans the ticks of every panel and the margins they need: the left one
@@ -662,7 +838,8 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
     for (size_t i = 0; i < np; i++) {
         panel_plan *pp = &plans[i];
         double top, bot;
-        panel_rows(H, i, np, pp->p->title != NULL, &top, &bot);
+        if (!pp->head_done) plan_heading(&pp->head, pp->p->title, pp->caption, pp->note, W);
+        panel_rows(H, i, np, &pp->head, &top, &bot);
         plan_axis(&pp->ty, &pp->y, pp->p->ytick, bot - top, 0);
         double w = axis_widest(&pp->ty, &pp->y) + 0.5;        /* labels sit 0.5 off the frame */
         if (pp->p->ylabel) disp = fmax(disp, w + 0.9 + 0.5 * LABEL_SCALE);
@@ -670,18 +847,50 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
     }
     double left = fmax(disp * CHR_PX + 0.5 * LABEL_SCALE * CHR_PX + 20, bare * CHR_PX + 12);
     left = fmin(fmax(left, MARGIN_LEFT), 0.4 * W);
+    /* a legend that would cover data in every corner goes right of the frame */
+    double room = 0;
+    for (size_t i = 0; i < np; i++) {
+        panel_plan *pp = &plans[i];
+        double top, bot, hits;
+        legend_est le;
+        panel_rows(H, i, np, &pp->head, &top, &bot);
+        legend_estimate(pp->p, bot - top, W, 0, &le);
+        if (le.n == 0) continue;
+        legend_best_corner(pp, &le, W - left - MARGIN_RIGHT - 16, bot - top, &hits);
+        if (hits > 0) {
+            /* right of the frame if that leaves it 2/3 of the page, else below */
+            legend_estimate(pp->p, bot - top, W, 1, &le);
+            if (le.w + LEGEND_GAP_PX <= W / 3) {
+                pp->legend_out = 1;
+                pp->legend_room = le.w + LEGEND_GAP_PX;
+                room = fmax(room, pp->legend_room);
+            } else {
+                legend_estimate(pp->p, bot - top, W, 2, &le);
+                pp->legend_out = 2;
+                pp->legend_room = le.h + 4;
+                plan_rows(pp, H, i, np, &top, &bot);
+                plan_axis(&pp->ty, &pp->y, pp->p->ytick, bot - top, 0);
+            }
+        }
+    }
     double right = MARGIN_RIGHT, extra_left = 0;
     for (size_t i = 0; i < np; i++) {
         panel_plan *pp = &plans[i];
-        double len = W - left - MARGIN_RIGHT, before, after;
+        double len = W - left - MARGIN_RIGHT - room, before, after;
         plan_axis(&pp->tx, &pp->x, pp->p->xtick, len - 16, 1);   /* 16: room for a wider right margin */
         label_overhang(&pp->tx, &pp->x, len, &before, &after);
         right = fmax(right, after * CHR_PX + 8);
         extra_left = fmax(extra_left, before * CHR_PX + 8 - left);
     }
     L->left = fmin(left + fmax(extra_left, 0), 0.4 * W);
-    L->right = fmin(right, 0.25 * W);
+    L->right = fmin(right, 0.25 * W) + room;
     L->ylabel_disp = disp;
+}
+
+static void plan_rows(const panel_plan *pp, double H, size_t ip, size_t np, double *top, double *bot)
+{
+    panel_rows(H, ip, np, &pp->head, top, bot);
+    if (pp->legend_out == 2) *bot -= pp->legend_room;
 }
 
 /* ------------------------------------------------------------ rendering */
@@ -703,7 +912,9 @@ typedef struct plot_ctx {
     void *owned[8];                /* per-panel buffers; freed after each panel
                                     * and, after a longjmp, by the caller */
     int nowned;
-    int width, height;
+    double width, height;          /* page [design units] */
+    int dev_w, dev_h;              /* page [device units: PNG px, PDF/SVG pt] */
+    double g;                      /* device units per design unit */
     fig_layout layout;
     const struct map_plan *map;    /* a heat map instead of panels */
 } plot_ctx;
@@ -755,9 +966,9 @@ static double fit_scale(const char *s, double want, double chr_px, double avail_
     for (const unsigned char *p = (const unsigned char *)s; *p; p++)
         if ((*p & 0xC0) != 0x80) cps++;
     if (cps > MAX_LABEL_CHARS) cps = MAX_LABEL_CHARS;
-    double est = 0.68 * chr_px * want * (double)cps;
+    double est = TEXT_EM_CHR * chr_px * want * (double)cps;
     if (est <= avail_px) return want;
-    return fmax(0.55 * want, want * avail_px / est);
+    return fmax(8.0 / CHR_PT, want * avail_px / est);     /* never below 8 pt */
 }
 
 static int pl_failed(plot_ctx *c)
@@ -933,22 +1144,15 @@ static double overlap(const panel_plan *pp, const double r[4])
 }
 
 static void draw_legend(plot_ctx *c, const panel_plan *pp, double vp_w_px, double vp_h_px,
-                        double chr_px, sky_error *err, int *rc)
+                        sky_error *err, int *rc)
 {
     const sky_plot_panel *p = pp->p;
-    size_t nleg = 0, textbytes = 0, maxcp = 0;
-    for (size_t k = 0; k < p->nseries; k++) {
-        const char *l = p->series[k].label;
-        if (!l || !*l) continue;
-        nleg++;
-        textbytes += escaped_size(l);
-        size_t cp = 0;
-        for (const unsigned char *q = (const unsigned char *)l; *q; q++) if ((*q & 0xC0) != 0x80) cp++;
-        if (cp > MAX_LABEL_CHARS) cp = MAX_LABEL_CHARS;
-        if (cp > maxcp) maxcp = cp;
-    }
+    legend_est le;
+    legend_estimate(p, vp_h_px, c->width, pp->legend_out, &le);
+    size_t nleg = le.n, textbytes = 0;
     if (nleg == 0) return;
-    if (nleg > 1000) nleg = 1000;
+    for (size_t k = 0; k < p->nseries; k++)
+        if (p->series[k].label && *p->series[k].label) textbytes += escaped_size(p->series[k].label);
     size_t per = sizeof(PLINT) * 4 + sizeof(PLFLT) + sizeof(char *);
     char *mem = ctx_alloc(c, nleg * per + textbytes + 16);
     if (!mem) { *rc = sky_fail(err, SKY_ENOMEM, "out of memory drawing the legend"); return; }
@@ -964,48 +1168,40 @@ static void draw_legend(plot_ctx *c, const panel_plan *pp, double vp_w_px, doubl
         tcol[j] = COL_FG;
         lcol[j] = COL_SERIES0 + (PLINT)(k % N_SERIES_COLOURS);
         lsty[j] = 1 + (PLINT)((k / N_SERIES_COLOURS) % 3);
-        lwid[j] = DATA_WIDTH;
+        lwid[j] = fig_g * DATA_WIDTH;
         text[j] = tp;
         tp = escape_into(tp, l);
         j++;
     }
 
-    /* Estimated legend box in normalised viewport units, to pick the corner
-     * that covers the least of the data (top-right, top-left, bottom-right,
-     * bottom-left in that order of preference on a tie).  A legend taller
-     * than about half the panel is split into columns. */
-    double tch = chr_px * LEGEND_SCALE, row_h = LEGEND_SPACING * tch;
-    size_t rows_max = (size_t)fmax(1.0, floor(0.5 * vp_h_px / row_h));
-    size_t ncol = (nleg + rows_max - 1) / rows_max;
-    size_t nrow = (nleg + ncol - 1) / ncol;
-    double colw = LEGEND_LINE_FRAC + (2.4 * tch + 0.64 * tch * (double)maxcp) / vp_w_px;
-    double w = (double)ncol * colw;
-    double h = ((double)nrow * LEGEND_SPACING + 0.4) * tch / vp_h_px;
-    static const PLINT corner[4] = {
-        PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
-        PL_POSITION_BOTTOM | PL_POSITION_RIGHT, PL_POSITION_BOTTOM | PL_POSITION_LEFT,
-    };
-    double ox = LEGEND_OFFSET, oy = LEGEND_OFFSET * vp_w_px / vp_h_px;
-    int best = 0;
-    double best_hits = INFINITY;
-    for (int q = 0; q < 4; q++) {
-        int right = (corner[q] & PL_POSITION_RIGHT) != 0, top = (corner[q] & PL_POSITION_TOP) != 0;
-        double r[4];
-        r[0] = right ? 1 - ox - w : ox;
-        r[1] = right ? 1 - ox : ox + w;
-        r[2] = top ? 1 - oy - h : oy;
-        r[3] = top ? 1 - oy : oy + h;
-        double hits = overlap(pp, r);
-        if (hits < best_hits) { best_hits = hits; best = q; }
-        if (hits == 0) break;
+    /* Inside the frame, in the corner that covers the least of the data
+     * (top-right, top-left, bottom-right, bottom-left in that order of
+     * preference on a tie), or, when every corner covers some (plan_layout
+     * made room), right of the frame, level with its top.  A legend taller
+     * than about half the panel (inside; the panel outside) is split into
+     * columns. */
+    PLINT pos;
+    double ox, oy;
+    if (pp->legend_out == 1) {
+        pos = PL_POSITION_RIGHT | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT;
+        ox = LEGEND_GAP_PX / vp_w_px;
+        oy = 0;
+    } else if (pp->legend_out == 2) {    /* below the x label, centred on the page */
+        pos = PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT;
+        ox = (0.5 * c->width - c->layout.left) / vp_w_px - 0.5;
+        oy = (XLABEL_DISP + 1.2) * CHR_PX * LABEL_SCALE / vp_h_px;
+    } else {
+        double hits;
+        int best = legend_best_corner(pp, &le, vp_w_px, vp_h_px, &hits);
+        pos = legend_corner[best] | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT;
+        ox = LEGEND_OFFSET;
+        oy = LEGEND_OFFSET * vp_w_px / vp_h_px;
     }
-
     PLFLT lw, lh;
-    plschr(CHR_MM, 1.0);
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             corner[best] | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT, ox, oy,
-             LEGEND_LINE_FRAC, COL_BG, COL_LEGEND_BOX, 1, (PLINT)nrow, (PLINT)ncol, (PLINT)nleg, opts,
-             0.9, LEGEND_SCALE, LEGEND_SPACING, 0.0, tcol, (const char *const *)text,
+    plschr(CHR_MM * fig_g, 1.0);
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, ox, oy,
+             LEGEND_LINE_PX / vp_w_px, COL_BG, COL_LEGEND_BOX, 1, (PLINT)le.nrow, (PLINT)le.ncol,
+             (PLINT)nleg, opts, 0.9, LEGEND_SCALE, LEGEND_SPACING, 0.0, tcol, (const char *const *)text,
              NULL, NULL, NULL, NULL, lcol, lsty, lwid, NULL, NULL, NULL, NULL);
 }
 
@@ -1021,9 +1217,9 @@ static int draw_axes(plot_ctx *c, const panel_plan *pp, size_t ip, double left, 
     PLINT xs = pp->tx.log ? 0 : pp->tx.nsub, ys = pp->ty.log ? 0 : pp->ty.nsub;
     char xo[16], yo[16];
     pllsty(1);
-    plwidth(FRAME_WIDTH);
+    plwidth(fig_g * FRAME_WIDTH);
     plcol0(COL_FG);
-    plschr(CHR_MM, 1.0);
+    plschr(CHR_MM * fig_g, 1.0);
     snprintf(xo, sizeof xo, "bcnto%s%s%s", pp->tx.minor ? "s" : "", pp->x.log ? "l" : "", outward ? "i" : "");
     snprintf(yo, sizeof yo, "bcntvo%s%s%s", pp->ty.minor ? "s" : "", pp->y.log ? "l" : "", outward ? "i" : "");
     plslabelfunc(tick_label_cb, (PLPointer)pp);
@@ -1038,29 +1234,34 @@ static int draw_axes(plot_ctx *c, const panel_plan *pp, size_t ip, double left, 
         plmtex("lv", 0.5, (ex.at[i] - pp->y.lo) / (pp->y.hi - pp->y.lo), 1.0, ex.text[i]);
 
     /* axis labels and title */
-    const char *texts[3] = {p->xlabel, p->ylabel, p->title};
+    const char *texts[2] = {p->xlabel, p->ylabel};
     size_t need = 0;
-    for (int i = 0; i < 3; i++) if (texts[i]) need += escaped_size(texts[i]);
+    for (int i = 0; i < 2; i++) if (texts[i]) need += escaped_size(texts[i]);
     char *buf = need ? ctx_alloc(c, need) : NULL;
     if (need && !buf) return sky_fail(err, SKY_ENOMEM, "out of memory drawing panel %zu", ip);
     char *bp = buf;
     double cx = 0.5 * (left + right), wide = 2.0 * fmin(cx, W - cx) - 16;
     if (p->xlabel) {
         char *t = bp; bp = escape_into(bp, p->xlabel);
-        plschr(CHR_MM, fit_scale(p->xlabel, LABEL_SCALE, chr_px, wide));
+        plschr(CHR_MM * fig_g, fit_scale(p->xlabel, LABEL_SCALE, chr_px, wide));
         plmtex("b", XLABEL_DISP, 0.5, 0.5, t);
     }
     if (p->ylabel) {
         char *t = bp; bp = escape_into(bp, p->ylabel);
-        plschr(CHR_MM, fit_scale(p->ylabel, LABEL_SCALE, chr_px, vp_h + 40));
+        plschr(CHR_MM * fig_g, fit_scale(p->ylabel, LABEL_SCALE, chr_px, vp_h + 40));
         plmtex("l", c->layout.ylabel_disp, 0.5, 0.5, t);
     }
-    if (p->title) {
-        char *t = bp; bp = escape_into(bp, p->title);
-        plschr(CHR_MM, fit_scale(p->title, TITLE_SCALE, chr_px, wide));
-        plmtex("t", 1.1, 0.5, 0.5, t);
+    /* the heading, centred on the page, its last line nearest the frame */
+    const heading *h = &pp->head;
+    double off = 0, at = (0.5 * W - left) / (right - left);
+    for (int i = h->n - 1; i >= 0; i--) {
+        char esc[2 * HEAD_BYTES + 1];
+        escape_into(esc, h->line[i]);
+        off += i == h->n - 1 ? 1.1 * CHR_PX * h->scale[i] : HEAD_PITCH * CHR_PX * h->scale[i];
+        plschr(CHR_MM * fig_g, h->scale[i]);
+        plmtex("t", off / (CHR_PX * h->scale[i]), at, 0.5, esc);
     }
-    plschr(CHR_MM, 1.0);
+    plschr(CHR_MM * fig_g, 1.0);
     return SKY_OK;
 }
 
@@ -1068,12 +1269,11 @@ static int draw_panel(plot_ctx *c, const panel_plan *pp, size_t ip, size_t np, s
 {
     const sky_plot_panel *p = pp->p;
     double W = c->width, H = c->height, top, bot;
-    panel_rows(H, ip, np, p->title != NULL, &top, &bot);
+    plan_rows(pp, H, ip, np, &top, &bot);
     double left = c->layout.left, right = W - c->layout.right;
     plvpor(left / W, right / W, 1 - bot / H, 1 - top / H);
     plwind(pp->x.lo, pp->x.hi, pp->y.lo, pp->y.hi);
-    plschr(CHR_MM, 1.0);
-    double chr_px = CHR_PX;
+    plschr(CHR_MM * fig_g, 1.0);
     double vp_w = right - left, vp_h = bot - top;
     /* tick spacing for plbox: PLplot's decades on a logarithmic axis */
     PLFLT xt = pp->tx.log ? 0 : pp->tx.step, yt = pp->ty.log ? 0 : pp->ty.step;
@@ -1081,7 +1281,7 @@ static int draw_panel(plot_ctx *c, const panel_plan *pp, size_t ip, size_t np, s
 
     /* grid: minor lines on logarithmic axes, then major lines */
     pllsty(1);
-    plwidth(GRID_WIDTH);
+    plwidth(fig_g * GRID_WIDTH);
     int xminor_grid = pp->x.log && pp->tx.minor, yminor_grid = pp->y.log && pp->ty.minor;
     if (xminor_grid || yminor_grid) {
         plcol0(COL_GRID_MINOR);
@@ -1093,13 +1293,13 @@ static int draw_panel(plot_ctx *c, const panel_plan *pp, size_t ip, size_t np, s
     for (size_t k = 0; k < p->nseries; k++) {
         plcol0(COL_SERIES0 + (PLINT)(k % N_SERIES_COLOURS));
         pllsty(1 + (PLINT)((k / N_SERIES_COLOURS) % 3));
-        plwidth(DATA_WIDTH);
+        plwidth(fig_g * DATA_WIDTH);
         draw_series(c, pp, &p->series[k], vp_w, vp_h);
     }
 
     int rc = draw_axes(c, pp, ip, left, right, vp_h, 0, err);
     if (rc) return rc;
-    draw_legend(c, pp, vp_w, vp_h, chr_px, err, &rc);
+    draw_legend(c, pp, vp_w, vp_h, err, &rc);
     return rc;
 }
 
@@ -1235,6 +1435,49 @@ done:
     mp->sigdig = level_digits(mp->lev, mp->nlev);
 }
 
+static void fill_circle(double x, double y, double r_px, double wx_px, double wy_px);
+
+/* best_per: the index across line a (a column for 'x', a row for 'y') of
+ * its smallest drawable z; SIZE_MAX if it has none. */
+static size_t best_across(const map_plan *mp, size_t a)
+{
+    const sky_plot_map *m = mp->m;
+    int perx = m->best_per == 'x';
+    size_t nacross = perx ? m->ny : m->nx, best = SIZE_MAX;
+    double bv = INFINITY;
+    for (size_t b = 0; b < nacross; b++) {
+        double v = map_value(m, perx ? a * m->ny + b : b * m->ny + a);
+        if (!isnan(v) && (best == SIZE_MAX || v < bv)) { bv = v; best = b; }
+    }
+    return best;
+}
+
+/* best_per: the best point of every column (row) as a white-edged dark line
+ * with dots, breaking where a line has no value. */
+static void draw_best_line(const map_plan *mp, double vp_w, double vp_h)
+{
+    const sky_plot_map *m = mp->m;
+    const panel_plan *pp = &mp->pp;
+    double wx = (pp->x.hi - pp->x.lo) / vp_w, wy = (pp->y.hi - pp->y.lo) / vp_h;
+    int perx = m->best_per == 'x';
+    size_t nline = perx ? m->nx : m->ny;
+    for (int pass = 0; pass < 2; pass++) {
+        plcol0(pass ? COL_FG : COL_BG);
+        plwidth(fig_g * (pass ? 1.6 : 4.2));
+        pllsty(1);
+        PLFLT lx[2], ly[2];
+        int have = 0;
+        for (size_t a = 0; a < nline; a++) {
+            size_t b = best_across(mp, a);
+            if (b == SIZE_MAX) { have = 0; continue; }
+            double x = perx ? m->x[a] : m->x[b], y = perx ? m->y[b] : m->y[a];
+            if (have) { lx[1] = x; ly[1] = y; plline(2, lx, ly); }
+            lx[0] = x; ly[0] = y; have = 1;
+            fill_circle(x, y, pass ? 2.6 : 4.4, wx, wy);
+        }
+    }
+}
+
 static int plan_map(const sky_plot_map *m, map_plan *mp, sky_error *err)
 {
     mp->m = m;
@@ -1261,6 +1504,8 @@ static int plan_map(const sky_plot_map *m, map_plan *mp, sky_error *err)
             !(cell_edge(v, n, n) - cell_edge(v, n, 0) < INFINITY))
             return sky_fail(err, SKY_EINVAL, "heat map: the %c coordinates span too wide a range", "xy"[a]);
     }
+    if (m->best_per != 0 && m->best_per != 'x' && m->best_per != 'y')
+        return sky_fail(err, SKY_EINVAL, "heat map: best_per is %d (0, 'x' or 'y')", m->best_per);
     if (m->ncontours > MAP_MAX_CONTOURS)
         return sky_fail(err, SKY_EINVAL, "heat map: %zu contour lines asked for (at most %d)",
                         m->ncontours, MAP_MAX_CONTOURS);
@@ -1291,6 +1536,20 @@ static int plan_map(const sky_plot_map *m, map_plan *mp, sky_error *err)
     mp->zlo = lo;
     mp->zhi = hi;
     plan_levels(mp);
+    /* a best point on the edge of the grid: the optimum may lie beyond it */
+    int edge = 0;
+    if (m->mark_min) {
+        size_t i = mp->imin / m->ny, j = mp->imin % m->ny;
+        edge = i == 0 || i == m->nx - 1 || j == 0 || j == m->ny - 1;
+    }
+    if (m->best_per) {
+        size_t nline = m->best_per == 'x' ? m->nx : m->ny, nacross = m->best_per == 'x' ? m->ny : m->nx;
+        for (size_t a = 0; a < nline; a++) {
+            size_t b = best_across(mp, a);
+            if (b != SIZE_MAX && (b == 0 || b == nacross - 1)) edge = 1;
+        }
+    }
+    if (edge) mp->pp.note = "The best point lies on the edge of the grid: the optimum may be outside it.";
 
     sky_plot_panel *p = &mp->panel;
     memset(p, 0, sizeof *p);
@@ -1310,7 +1569,10 @@ static int plan_map(const sky_plot_map *m, map_plan *mp, sky_error *err)
 static void plan_map_layout(map_plan *mp, double W, double H, fig_layout *L)
 {
     double top, bot;
-    panel_rows(H, 0, 1, mp->m->title != NULL, &top, &bot);
+    mp->pp.caption = mp->m->caption;
+    plan_heading(&mp->pp.head, mp->m->title, mp->m->caption, mp->pp.note, W);
+    mp->pp.head_done = 1;
+    panel_rows(H, 0, 1, &mp->pp.head, &top, &bot);
     plan_axis(&mp->cb.ty, &mp->cb.y, 0, bot - top, 0);
     mp->cb.tx = mp->cb.ty;
     double w = axis_widest(&mp->cb.ty, &mp->cb.y) + 0.6;
@@ -1409,9 +1671,9 @@ static void draw_min_marker(plot_ctx *c, const map_plan *mp, double vp_w, double
     fill_rect(pp->x.lo + bx0 * wx, pp->x.lo + bx1 * wx,
               pp->y.lo + (ty - 0.75 * ch) * wy, pp->y.lo + (ty + 0.75 * ch) * wy);
     plcol0(COL_FG);
-    plschr(CHR_MM, MIN_LABEL_SCALE);
+    plschr(CHR_MM * fig_g, MIN_LABEL_SCALE);
     plptex(pp->x.lo + tx * wx, pp->y.lo + (ty - 0.0 * ch) * wy, 1.0, 0.0, right ? 0.0 : 1.0, text);
-    plschr(CHR_MM, 1.0);
+    plschr(CHR_MM * fig_g, 1.0);
 }
 
 /* PLcGrid for pltr1 from PLplot's non-const pointer members. */
@@ -1429,7 +1691,7 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
     const panel_plan *pp = &mp->pp;
     size_t nx = m->nx, ny = m->ny, n = nx * ny;
     double W = c->width, H = c->height, top, bot;
-    panel_rows(H, 0, 1, m->title != NULL, &top, &bot);
+    panel_rows(H, 0, 1, &pp->head, &top, &bot);
     double left = c->layout.left, right = W - c->layout.right;
     double vp_w = right - left, vp_h = bot - top;
 
@@ -1465,7 +1727,7 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
 
     plvpor(left / W, right / W, 1 - bot / H, 1 - top / H);
     plwind(pp->x.lo, pp->x.hi, pp->y.lo, pp->y.hi);
-    plschr(CHR_MM, 1.0);
+    plschr(CHR_MM * fig_g, 1.0);
     plcol0(COL_BLANK);
     fill_rect(pp->x.lo, pp->x.hi, pp->y.lo, pp->y.hi);
 
@@ -1512,8 +1774,8 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
          * colour map, dark ones over the bright half */
         PLcGrid centres = make_grid(xc, (PLINT)nx, yc, (PLINT)ny);
         pllsty(1);
-        plwidth(CONTOUR_WIDTH);
-        plschr(CHR_MM, 1.0);
+        plwidth(fig_g * CONTOUR_WIDTH);
+        plschr(CHR_MM * fig_g, 1.0);
         pl_setcontlabelformat(5, mp->sigdig);
         pl_setcontlabelparam(0.004, CONTOUR_LABEL_SCALE, 0.35, 1);
         for (size_t k = 0; k < mp->nlev; k++) {
@@ -1525,7 +1787,7 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
         }
         pl_setcontlabelparam(0.006, 0.3, 0.1, 0);     /* PLplot's defaults */
         pl_setcontlabelformat(4, 2);
-        plschr(CHR_MM, 1.0);
+        plschr(CHR_MM * fig_g, 1.0);
         if (mp->nblank > 0) {                          /* contours do not cross blanks */
             plcol0(COL_BLANK);
             for (size_t k = 0; k < n; k++)
@@ -1535,6 +1797,7 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
                 }
         }
     }
+    if (m->best_per) draw_best_line(mp, vp_w, vp_h);
     if (m->mark_min) draw_min_marker(c, mp, vp_w, vp_h);
 
     int rc = draw_axes(c, pp, 0, left, right, vp_h, 1, err);
@@ -1555,8 +1818,8 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
     const PLFLT *vals[1] = {vals0};
     PLFLT cw, chh;
     plcol0(COL_FG);
-    plwidth(FRAME_WIDTH);
-    plschr(CHR_MM, 1.0);
+    plwidth(fig_g * FRAME_WIDTH);
+    plschr(CHR_MM * fig_g, 1.0);
     plslabelfunc(tick_label_cb, (PLPointer)&mp->cb);
     plcolorbar(&cw, &chh, PL_COLORBAR_GRADIENT | PL_COLORBAR_ORIENT_TOP,
                PL_POSITION_INSIDE | PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_VIEWPORT,
@@ -1575,9 +1838,9 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
         if (!zl) return sky_fail(err, SKY_ENOMEM, "out of memory drawing the colour bar");
         escape_into(zl, m->zlabel);
         double wlab = axis_widest(t, &mp->cb.y) + 0.6;
-        plschr(CHR_MM, fit_scale(m->zlabel, LABEL_SCALE, CHR_PX, vp_h + 40));
+        plschr(CHR_MM * fig_g, fit_scale(m->zlabel, LABEL_SCALE, CHR_PX, vp_h + 40));
         plmtex("r", wlab + 0.6 + 0.5 * LABEL_SCALE, 0.5, 0.5, zl);
-        plschr(CHR_MM, 1.0);
+        plschr(CHR_MM * fig_g, 1.0);
     }
     return SKY_OK;
 }
@@ -1628,6 +1891,19 @@ static int verify_output(int fd, const char *dev, const char *path, sky_error *e
     return SKY_OK;
 }
 
+/* The page of the figure: device size from sky_plot_get_page, the layout's
+ * size in design units, and the scale between them. */
+static void set_page(plot_ctx *c, const char *dev, size_t npanels)
+{
+    sky_plot_page pg = sky_plot_get_page(npanels);
+    double per_in = strcmp(dev, "pngcairo") == 0 ? pg.dpi : 72.0;   /* device units per inch */
+    c->dev_w = (int)floor(pg.width_in * per_in + 0.5);
+    c->dev_h = (int)floor(pg.height_in * per_in + 0.5);
+    c->g = per_in / 72.0 / DU_PER_PT;
+    c->width = c->dev_w / c->g;
+    c->height = c->dev_h / c->g;
+}
+
 static int render(plot_ctx *c, const char *path, const char *dev, const panel_plan *plans,
                   size_t np, sky_error *err)
 {
@@ -1660,7 +1936,8 @@ static int render(plot_ctx *c, const char *path, const char *dev, const panel_pl
 
     plsdev(dev);
     plsfnam(plname);
-    plspage(0.0, 0.0, c->width, c->height, 0, 0);
+    plspage(0.0, 0.0, c->dev_w, c->dev_h, 0, 0);
+    fig_g = c->g;
     plscmap0(cmap_r, cmap_g, cmap_b, N_COLOURS);
     plscolbg(255, 255, 255);
     plinit();
@@ -1756,8 +2033,7 @@ int sky_plot_write(const char *path, const sky_plot_panel *panels, size_t npanel
 
     plot_ctx *c = sky_calloc(1, sizeof *c);
     if (!c) { sky_free(plans); return sky_fail(err, SKY_ENOMEM, "out of memory plotting '%s'", path); }
-    c->width = FIG_WIDTH;
-    c->height = npanels == 1 ? FIG_HEIGHT_ONE : FIG_HEIGHT_EACH * (int)npanels;
+    set_page(c, dev, npanels);
     plan_layout(plans, npanels, c->width, c->height, &c->layout);
 
     int rc = finish_figure(c, run_trapped(c, path, dev, plans, npanels, err), err);
@@ -1783,8 +2059,7 @@ int sky_plot_map_write(const char *path, const sky_plot_map *m, sky_error *err)
 
     plot_ctx *c = sky_calloc(1, sizeof *c);
     if (!c) { sky_free(mp); return sky_fail(err, SKY_ENOMEM, "out of memory plotting '%s'", path); }
-    c->width = FIG_WIDTH;
-    c->height = FIG_HEIGHT_ONE;
+    set_page(c, dev, 1);
     plan_map_layout(mp, c->width, c->height, &c->layout);
     c->map = mp;
 

@@ -35,6 +35,44 @@ typedef struct sky_plot_panel {
     size_t nseries;
     double xtick, ytick;  /* major tick spacing on linear axes; 0: automatic */
 } sky_plot_panel;
+/* A title is wrapped at spaces onto as many lines as the page width needs;
+ * the text after a newline in it is a caption: smaller lines under it. */
+
+/* ------------------------------------------------------------ page size
+ *
+ * Every figure is drawn on a page of width_in x height_in inches: a PNG of
+ * width_in*dpi x height_in*dpi pixels (rounded), a PDF or SVG page of
+ * width_in*72 x height_in*72 pt.  Text is set at 8 to 11 pt of that page
+ * (tick labels 9 pt, axis labels 9.7 pt, titles 10.4 pt, legends and notes
+ * 8.3 pt), lines and margins in proportion, so that a figure placed at its
+ * size reads like the document around it; a title too long for the width
+ * is wrapped onto more lines, not shrunk.  The default is a one-column
+ * figure, 6.4 x 4.8 in (two or more stacked panels: 6.4 x 3 in per panel),
+ * at 150 dpi. */
+typedef struct sky_plot_page {
+    double width_in, height_in;  /* page size [in]; both 0: the default size   */
+    double dpi;                  /* PNG pixels per inch; 0: 150                */
+} sky_plot_page;
+
+#define SKY_PLOT_DEFAULT_WIDTH_IN   6.4
+#define SKY_PLOT_DEFAULT_HEIGHT_IN  4.8
+#define SKY_PLOT_PANEL_HEIGHT_IN    3.0   /* per panel, two or more stacked */
+#define SKY_PLOT_DEFAULT_DPI        150.0
+#define SKY_PLOT_MIN_WIDTH_IN       2.0
+#define SKY_PLOT_MIN_HEIGHT_IN      1.5
+#define SKY_PLOT_MAX_IN             50.0
+#define SKY_PLOT_MIN_DPI            30.0
+#define SKY_PLOT_MAX_PIXELS         16384   /* PNG pixels along either side */
+
+/* Check pg and make it the page of the figures written after it (NULL: back
+ * to the defaults).  SKY_EINVAL, leaving the page as it was, for a width
+ * outside [2, 50] in, a height outside [1.5, 50] in (only one of them 0 is
+ * not allowed either), a dpi outside [30, ...] that is not finite, or a
+ * PNG side of more than 16384 pixels.  Process-wide state, like PLplot's. */
+int sky_plot_set_page(const sky_plot_page *pg, sky_error *err);
+/* The page the next figure of npanels stacked panels (a heat map: 1) gets,
+ * the defaults filled in. */
+sky_plot_page sky_plot_get_page(size_t npanels);
 
 
 /* Tick labels: on a linear axis the ticks are at multiples of the spacing
@@ -83,13 +121,20 @@ typedef struct sky_plot_map {
                                   /* short label "min z = …" (the best point of a comfort map)*/
     /* added fields (zero/NULL in a designated initialiser: the default) */
     const char *zname;            /* the symbol in the min label, e.g. "a_w"; NULL: "z"         */
+    const char *caption;          /* a smaller line (wrapped) under the title, e.g. the fixed   */
+                                  /* parameters; NULL: none                                    */
+    int best_per;                 /* 'x': for each x the y of the smallest z is marked and the */
+                                  /* marks joined by a line (the best point per column, e.g.  */
+                                  /* per speed); 'y': the same per row; 0: not drawn           */
+                                  /* mark_min and best_per note on the figure when the best   */
+                                  /* lies on the edge of the grid (the optimum may be outside) */
 } sky_plot_map;
 
 /* Write the heat map to path (.png, .svg or .pdf, as sky_plot_write; the
- * page is 1000 x 700).  SKY_EINVAL, before any file is touched, for a NULL
+ * page as sky_plot_set_page says).  SKY_EINVAL, before any file is touched, for a NULL
  * map or array, nx or ny < 2, more than 4,000,000 cells, coordinates that
  * are not finite and strictly increasing, no finite z (on a logarithmic
- * scale: none > 0), ncontours > 100, or text that is not UTF-8; SKY_EPLOT
+ * scale: none > 0), ncontours > 100, best_per not 0, 'x' or 'y', or text that is not UTF-8; SKY_EPLOT
  * if PLplot fails; SKY_EIO if the file cannot be written. */
 int sky_plot_map_write(const char *path, const sky_plot_map *m, sky_error *err);
 

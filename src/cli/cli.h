@@ -35,10 +35,23 @@ typedef struct cli {
     const char *plot;                          /* --plot FILE                  */
     int json;                                  /* --json                       */
     const struct option *opts;                 /* the option table (cli_init)  */
+    const char *fig_title;                     /* --title TEXT ("": none)      */
 } cli;
 
 /* Option codes for the options every command shares. */
 enum { OPT_PARAM0 = 1000, OPT_CONFIG = 1100, OPT_PLOT, OPT_JSON, OPT_FIRST_OWN = 1200 };
+/* The figure options (src/cli/plotopts.c) of every command with --plot. */
+enum { OPT_FIGSIZE = 1150, OPT_DPI, OPT_TITLE };
+/* Append them to opts[k..] when own has "plot" (or "outdir": --figsize and
+ * --dpi only); returns the new k. */
+size_t cli_plot_options_add(const struct option *own, struct option *opts, size_t k);
+/* Take one of them: -1 (taken, go on) or exit status 2 for a bad value. */
+int cli_plot_option(cli *c, int opt, const char *arg);
+#define CLI_FIGURE_HELP                                                                 \
+    "  --figsize W,H      figure size in inches (PDF/SVG: W*72 x H*72 pt; text 8-11 pt)\n" \
+    "                     [6.4,4.8; two stacked panels 6.4,6]\n"                          \
+    "  --dpi N            PNG resolution, pixels per inch (PNG: W*N x H*N px)  [150]\n"   \
+    "  --title TEXT       the figure's title instead of the command's (\"\": none)\n"
 
 /* Start a command: fills defaults, copies `own` options and the shared ones
  * into opts (capacity 64). */
@@ -109,13 +122,31 @@ int cli_plot(const cli *c, const char *path, const sky_plot_panel *panels, size_
  * with a zoom panel on the last 0.5 s when the run is longer than 2 s. */
 int fig_resonance(const cli *c, const char *path, const double *ratios, size_t nr, const double *eta,
                   size_t n, int logx);
+/* The same with a vehicle's own ratio added as a curve, and its operating
+ * point (eta at its speed) marked on it. */
+typedef struct fig_vehicle { double ratio, eta, speed_kmh; } fig_vehicle;
+int fig_resonance_vehicle(const cli *c, const char *path, const double *ratios, size_t nr, const double *eta,
+                          size_t n, int logx, const fig_vehicle *v);
 int fig_time(const cli *c, const char *path, const char *title, const double *t, size_t n,
              const double *const *acc, const char *const *labels, size_t ns);
 
-/* The comfort map figure: one swept axis, curves of vals[0..n) (acc) and
- * vals[n..2n) (acc_wd); two, a heat map of acc_wd. */
+/* A phase in degrees over a sweep made continuous: each finite value moved by
+ * whole turns to within 180 degrees of the finite one before it (unwrapped). */
+void fig_unwrap_deg(double *ph, size_t n);
+
+/* map --slice NAME=VALUE[,NAME=VALUE]: grid dimensions (0: speed) fixed at
+ * an index for the figure. */
+typedef struct fig_slice { size_t n, dim[1 + SKY_MAP_MAX_AXES], at[1 + SKY_MAP_MAX_AXES]; } fig_slice;
+/* Parse --slice (arg NULL: none) against the grid, and check that one or two
+ * swept axes are left for the figure; 0 or exit status 2 (before computing). */
+int fig_map_slice(const cli *c, const char *arg, const sky_map_plan *plan, const sky_map_spec *spec,
+                  const sky_range *sr, fig_slice *sl);
+/* The comfort map figure of the plane sl leaves: one swept axis, curves of
+ * acc (vals[0..total)) and acc_wd (vals[total..2 total)); two, a heat map of
+ * acc_wd with the best design per speed (speed an axis) or the best point,
+ * captioned with source (the excitation), the band and the fixed parameters. */
 int fig_map(const cli *c, const char *path, const sky_map_plan *plan, const sky_map_spec *spec,
-            const sky_range *sr, const size_t *swept, size_t nsw, const double *vals);
+            const sky_range *sr, const fig_slice *sl, const char *source, const double *vals);
 
 /* Numbers: CSV writes inf/-inf/nan for non-finite values; JSON writes null. */
 void cli_csv_num(FILE *f, double v);

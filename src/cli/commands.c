@@ -90,7 +90,9 @@ static const char resonance_help[] =
     "The undamped resonance diagram, eq. (6): the CG acceleration relative to the joint\n"
     "acceleration, (1 - r eta^2)/(1 - eta^2), for inertia ratios r = J_C/J_B.\n"
     "CSV: eta, then one column ratio_R per ratio, in the order given (signed values;\n"
-    "'inf' where eta = 1 exactly).  The model options are accepted but not used.\n"
+    "'inf' where eta = 1 exactly).  With model options (or --config) the vehicle they\n"
+    "describe adds its own ratio J_C/J_B = J_C/(J_C + m l_c^2) as a last column\n"
+    "vehicle_ratio_R, and --plot marks its curve and its operating point, eta at --speed.\n"
     "\n"
     "  --ratios LIST      comma-separated J_C/J_B values in [0, 1]; fractions allowed\n"
     "                     [0,0.1,0.242,1/3,0.5,0.75,1]\n"
@@ -99,6 +101,7 @@ static const char resonance_help[] =
     "  --points N         number of points, both ends included   [1000]\n"
     "  --log              space the points logarithmically (eta-min > 0)\n"
     "  --plot FILE        the paper's Fig. 4 (|eq. 6|, logarithmic axis): .png .svg .pdf\n"
+    CLI_FIGURE_HELP
     "\n"
     "Example:  skytrain resonance --ratios 0,1/3,1 --eta-max 5 --points 501\n\n";
 
@@ -125,7 +128,7 @@ int cmd_resonance(int argc, char **argv)
              case OPT_LOG: logsp = 1; break;
              case OPT_PLOT: c.plot = optarg; break;)
     if ((rc = cli_finish(&c, argc, argv))) return rc;
-    double ratios[64];
+    double ratios[65];
     size_t nr;
     sky_error e;
     if (sky_parse_list(ratios_arg, ratios, 64, &nr, &e))
@@ -140,6 +143,16 @@ int cmd_resonance(int argc, char **argv)
         return cli_error(&c, EXIT_USAGE, "--eta-max (%g) must be greater than --eta-min (%g)", etamax, etamin);
     if (logsp && !(etamin > 0)) return cli_error(&c, EXIT_USAGE, "--log needs --eta-min > 0");
     if (npts < 2) return cli_error(&c, EXIT_USAGE, "--points must be >= 2");
+    /* a vehicle described on the command line or in --config: its own ratio too */
+    int vehicle = c.config != NULL;
+    for (int i = 0; i < SKY_PARAM_COUNT; i++) vehicle |= c.param_arg[i] != NULL;
+    fig_vehicle veh = {0, 0, 0};
+    if (vehicle) {
+        sky_derived d;
+        if (sky_derive(&c.p, &d, &e)) return cli_lib_error(&c, &e);
+        veh = (fig_vehicle){d.ratio, d.eta, c.p.speed * 3.6};
+        ratios[nr++] = d.ratio;      /* (room: sky_parse_list took at most 64 of 65) */
+    }
     double *eta = malloc(npts * sizeof *eta), *val = malloc(npts * nr * sizeof *val);
     if (!eta || !val) { free(eta); free(val); return cli_error(&c, EXIT_RUNTIME, "out of memory"); }
     (logsp ? sky_logspace : sky_linspace)(etamin, etamax, npts, eta);
@@ -153,7 +166,7 @@ int cmd_resonance(int argc, char **argv)
     if ((rc = cli_open_output(&c, &f))) goto out;
     FILE *o = sky_atomic_stream(f);
     fputs("eta", o);
-    for (size_t j = 0; j < nr; j++) fprintf(o, ",ratio_%.10g", ratios[j]);
+    for (size_t j = 0; j < nr; j++) fprintf(o, ",%sratio_%.10g", vehicle && j == nr - 1 ? "vehicle_" : "", ratios[j]);
     fputc('\n', o);
     for (size_t k = 0; k < npts; k++) {
         cli_csv_num(o, eta[k]);
@@ -161,7 +174,8 @@ int cmd_resonance(int argc, char **argv)
         fputc('\n', o);
     }
     if ((rc = cli_commit_output(&c, f))) goto out;
-    if (c.plot) rc = fig_resonance(&c, c.plot, ratios, nr, eta, npts, logsp);
+    if (c.plot) rc = fig_resonance_vehicle(&c, c.plot, ratios, nr - (vehicle ? 1 : 0), eta, npts, logsp,
+                                           vehicle ? &veh : NULL);
 out:
     free(eta);
     free(val);
@@ -273,17 +287,16 @@ int cmd_freqresp(int argc, char **argv)
         static const char *outunit[][2] = {{"(m/s²)/m", "(m/s²)/rad"}, {"rad/m", "rad/rad"}, {"m/m", "m/rad"}};
         snprintf(ylab, sizeof ylab, "%s%s| [%s]", outname[out], in == SKY_IN_Y ? "y" : "β",
                  outunit[out][in]);
-        snprintf(title, sizeof title, "Frequency response %s to %s (D = %g, f₀ = %.3g Hz, f_exc = %.3g Hz)",
+        snprintf(title, sizeof title, "Frequency response %s to %s\nD = %g, f₀ = %.3g Hz, f_exc = %.3g Hz",
                  in == SKY_IN_Y ? "joint displacement y" : "bogie roll β",
                  out == SKY_OUT_ACC ? "CG acceleration" : out == SKY_OUT_PHI ? "cabin angle φ" : "CG displacement y_c",
                  c.p.damping, d.f0, d.f_exc);
-        /* break the phase line where the principal value wraps through ±180° */
-        for (size_t k = npts; k-- > 1;)
-            if (fabs(ph[k] - ph[k - 1]) > 180.0) ph[k - 1] = NAN;
+        /* the phase unwrapped: no jump where the principal value passes ±180° */
+        fig_unwrap_deg(ph, npts);
         sky_plot_series sm = {fz, mag, npts, NULL}, sp = {fz, ph, npts, NULL};
         sky_plot_panel pan[2] = {
             {"frequency f [Hz]", ylab, title, logsp, 1, NAN, NAN, NAN, NAN, &sm, 1, 0, 0},
-            {"frequency f [Hz]", "phase [deg]", NULL, logsp, 0, NAN, NAN, -180, 180, &sp, 1, 0, 90},
+            {"frequency f [Hz]", "phase (unwrapped) [deg]", NULL, logsp, 0, NAN, NAN, NAN, NAN, &sp, 1, 0, 90},
         };
         rc = cli_plot(&c, c.plot, pan, 2);
     }

@@ -60,6 +60,7 @@ void cli_init(cli *c, const char *cmd, const char *help, const struct option *ow
     c->opts = opts;
     size_t k = 0;
     for (; own && own[k].name; k++) opts[k] = own[k];
+    k = cli_plot_options_add(own, opts, k);
     for (size_t i = 0; i < sizeof shared / sizeof shared[0]; i++) opts[k++] = shared[i];
     memset(&opts[k], 0, sizeof opts[k]);
     opterr = 0;
@@ -109,6 +110,7 @@ int cli_common(cli *c, int opt, const char *arg, char **argv)
         c->config = arg;
         return -1;
     case 'o': c->output = arg; return -1;
+    case OPT_FIGSIZE: case OPT_DPI: case OPT_TITLE: return cli_plot_option(c, opt, arg);
     case 'h': fputs(c->help, stdout); fputs(cli_model_help, stdout); return EXIT_OK;
     case ':':
         return cli_error(c, EXIT_USAGE, "option '%s' needs a value (see skytrain %s --help)",
@@ -486,6 +488,12 @@ int cli_plot(const cli *c, const char *path, const sky_plot_panel *panels, size_
 {
     sky_error e;
     sky_error_clear(&e);
+    sky_plot_panel own[24];               /* --title: the first panel's, replaced */
+    if (c->fig_title && n >= 1 && n <= sizeof own / sizeof own[0]) {
+        memcpy(own, panels, n * sizeof *own);
+        own[0].title = *c->fig_title ? c->fig_title : NULL;
+        panels = own;
+    }
     if (sky_plot_write(path, panels, n, &e)) return cli_lib_error(c, &e);
     return 0;
 }

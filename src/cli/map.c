@@ -29,8 +29,13 @@ static const char map_help[] =
     "  --threads N        worker threads (results are the same for any N)  [all cores]\n"
     "  --format csv|npy   npy: a NumPy .npy array of float64, shape (points, columns),\n"
     "                     the columns of the CSV in order (docs/comfort-maps.md)  [csv]\n"
-    "  --plot FILE        two swept axes: heat map of rms_acc_wd with contours and the best\n"
-    "                     point marked; one swept axis: curves.  .png .svg .pdf\n"
+    "  --plot FILE        two swept axes: heat map of rms_acc_wd with contours, the best\n"
+    "                     design per speed (speed an axis; else the best point) marked and\n"
+    "                     the fixed parameters in the caption; one swept axis: curves.\n"
+    "                     .png .svg .pdf\n"
+    "  --slice N=V[,N=V]  three or four swept axes: the plane of the figure, each named\n"
+    "                     axis (speed or a --vary name) at its grid value V\n"
+    CLI_FIGURE_HELP
     "  --quiet            no progress bar (it is drawn only when stderr is a terminal)\n"
     "  (and --band --periodic --periodic-only --axle-spacing --bogie-spacing --weighting\n"
     "   --quantity and the Welch options exactly as for skytrain rms)\n"
@@ -38,7 +43,7 @@ static const char map_help[] =
     "Example:  skytrain map --speeds 10:100:10 --vary b=0.05:0.6:12 \\\n"
     "              --spectrum ore-low-crosslevel --periodic --plot map.png -o map.csv\n\n";
 
-enum { OPT_VARY = OPT_FIRST_OWN + 120, OPT_THREADS, OPT_FORMAT, OPT_QUIET, OPT_MAPSPEEDS };
+enum { OPT_VARY = OPT_FIRST_OWN + 120, OPT_THREADS, OPT_FORMAT, OPT_QUIET, OPT_MAPSPEEDS, OPT_SLICE };
 
 static const char *param_unit_suffix(int i)
 {
@@ -86,8 +91,9 @@ int cmd_map(int argc, char **argv)
         EXCITATION_OPTIONS, {"speeds", required_argument, NULL, OPT_MAPSPEEDS},
         {"vary", required_argument, NULL, OPT_VARY}, {"threads", required_argument, NULL, OPT_THREADS},
         {"format", required_argument, NULL, OPT_FORMAT}, {"quiet", no_argument, NULL, OPT_QUIET},
-        {"plot", required_argument, NULL, OPT_PLOT}, {0, 0, 0, 0}};
+        {"plot", required_argument, NULL, OPT_PLOT}, {"slice", required_argument, NULL, OPT_SLICE}, {0, 0, 0, 0}};
     cli_init(&c, "map", map_help, own, opts);
+    const char *slice = NULL;
     const char *speeds = NULL;
     const char *vary[SKY_MAP_MAX_AXES];
     size_t nvary = 0, threads = 0;
@@ -112,6 +118,7 @@ int cmd_map(int argc, char **argv)
             continue;
         case OPT_QUIET: quiet = 1; continue;
         case OPT_PLOT: c.plot = optarg; continue;
+        case OPT_SLICE: slice = optarg; continue;
         }
         if ((rc = cli_excitation_option(&c, opt, optarg, &x)) >= 0) { if (rc) return rc; continue; }
         if ((rc = cli_common(&c, opt, optarg, argv)) >= 0) return rc;
@@ -157,15 +164,10 @@ int cmd_map(int argc, char **argv)
     cli_check_coverage(&c, &x, &c.p, &sr);
     spec.outputs = SKY_MAP_COMFORT | (x.weighting_given ? SKY_MAP_ACC_W : 0);
     if (sky_map_plan_create(&spec, &plan, &e)) { rc = cli_lib_error(&c, &e); goto out; }
-    size_t total = sky_map_plan_size(plan), shape[1 + SKY_MAP_MAX_AXES];
-    size_t ndim = sky_map_plan_shape(plan, shape);
-    /* swept axes (more than one value) for the figure */
-    size_t swept[1 + SKY_MAP_MAX_AXES], nsw = 0;
-    for (size_t d = 0; d < ndim; d++) if (shape[d] > 1) swept[nsw++] = d;
-    if (c.plot && (nsw < 1 || nsw > 2)) {
-        rc = cli_error(&c, EXIT_USAGE, "--plot needs one or two swept axes (this grid has %zu)", nsw);
-        goto out;
-    }
+    size_t total = sky_map_plan_size(plan);
+    fig_slice sl;   /* the plane of the figure */
+    if (slice && !c.plot) { rc = cli_error(&c, EXIT_USAGE, "--slice picks the plane of --plot FILE: give both"); goto out; }
+    if (c.plot && (rc = fig_map_slice(&c, slice, plan, &spec, &sr, &sl))) goto out;
     if (c.plot && total > 4000000) {
         rc = cli_error(&c, EXIT_USAGE, "--plot: %zu points are too many for a figure (at most 4e6)", total);
         goto out;
@@ -227,7 +229,13 @@ int cmd_map(int argc, char **argv)
     if (bar) fputc('\n', stderr);
     rc = cli_commit_output(&c, f);
     f = NULL;
-    if (!rc && c.plot) rc = fig_map(&c, c.plot, plan, &spec, &sr, swept, nsw, keep);
+    if (!rc && c.plot) {
+        char src[300];
+        snprintf(src, sizeof src, "%s%s%s", x.spec ? "spectrum " : x.psdfile ? "PSD " : x.proffile ? "profile " : "",
+                 x.spec ? x.spec : x.psdfile ? x.psdfile : x.proffile ? x.proffile : "the paper's harmonic only",
+                 x.periodic == SKY_PERIODIC_ADD ? " with the paper's harmonic" : "");
+        rc = fig_map(&c, c.plot, plan, &spec, &sr, &sl, src, keep);
+    }
 out:
     sky_atomic_abort(f);
     free(blk);

@@ -299,11 +299,9 @@ int cmd_tfestimate(int argc, char **argv)
             mm[k] = cabs(hm[k + 1]);
             pm[k] = phase_deg(hm[k + 1]);
         }
-        /* break the phase lines where the principal value wraps through ±180° */
-        for (size_t k = n; k-- > 1;) {
-            if (fabs(p1[k] - p1[k - 1]) > 180.0) p1[k - 1] = NAN;
-            if (fabs(pm[k] - pm[k - 1]) > 180.0) pm[k - 1] = NAN;
-        }
+        /* the phases unwrapped: no jump where the principal value passes ±180° */
+        fig_unwrap_deg(p1, n);
+        fig_unwrap_deg(pm, n);
         char yl[200], title[200], ux[72], uy[72];
         unit_or_name(ux, sizeof ux, s.xunit, in_name);
         unit_or_name(uy, sizeof uy, s.yunit, out_name);
@@ -318,7 +316,7 @@ int cmd_tfestimate(int argc, char **argv)
         sky_plot_series sp[2] = {{fx, p1, n, "H1 estimate"}, {fx, pm, n, ml}};
         sky_plot_panel pan[2] = {
             {xl, yl, title, 1, 1, NAN, NAN, NAN, NAN, sm, model ? 2 : 1, 0, 0},
-            {xl, "phase [deg]", NULL, 1, 0, NAN, NAN, -180, 180, sp, model ? 2 : 1, 0, 90},
+            {xl, "phase (unwrapped) [deg]", NULL, 1, 0, NAN, NAN, NAN, NAN, sp, model ? 2 : 1, 0, 90},
         };
         rc = cli_plot(&c, c.plot, pan, 2);
         free(buf);
