@@ -12,9 +12,9 @@ DATADIR    = $(PREFIX)/share/skytrain
 MANDIR     = $(PREFIX)/share/man/man1
 PCDIR      = $(LIBDIR)/pkgconfig
 
-DEPS_PC   := fftw3 lapacke openblas plplot cmocka inih
+DEPS_PC   := fftw3 lapacke openblas plplot cmocka inih libpng zlib
 DEB_PKGS  := build-essential pkg-config libfftw3-dev liblapacke-dev libopenblas-dev \
-             libplplot-dev plplot-driver-cairo fonts-dejavu-core libcmocka-dev libinih-dev \
+             libplplot-dev plplot-driver-cairo fonts-dejavu-core libcmocka-dev libinih-dev libpng-dev \
              clang libclang-rt-14-dev
 
 CSTD      := -std=c11
@@ -108,6 +108,9 @@ demo: all
 $(B)/tests/%: tests/%.c tests/testutil.h $(STATIC)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) $(CMOCKA_CFLAGS) -Itests $(LDFLAGS_EXTRA) -o $@ $< $(STATIC) $(CMOCKA_LIBS) $(LDLIBS_ALL)
+
+# test_figures reads the figures back: PNG pixels (libpng), PDF streams (zlib)
+$(B)/tests/test_figures: CMOCKA_LIBS += $(shell pkg-config --libs libpng zlib 2>/dev/null)
 
 test: all
 	@$(MAKE) --no-print-directory run-tests

@@ -49,12 +49,14 @@
 #define MARGIN_TOP         22   /* without a title                         */
 #define MARGIN_TOP_TITLE   48
 #define MARGIN_BOTTOM      78
+#define MARGIN_BOTTOM_BARE 44   /* tick labels only, no x label            */
 
 #define CHR_MM            5.6   /* base character height [mm] (~16 px)     */
 #define LABEL_SCALE       1.08  /* axis labels relative to tick labels     */
 #define TITLE_SCALE       1.15
 #define LEGEND_SCALE      0.92
 #define LEGEND_SPACING    2.0   /* legend row pitch [character heights]    */
+#define LEGEND_SPACING_BELOW 1.5   /* the same, a legend below the frame    */
 #define LEGEND_LINE_FRAC  0.07  /* legend line sample [viewport widths]    */
 #define LEGEND_OFFSET     0.018 /* legend inset from the frame [viewport]  */
 #define LEGEND_LINE_PX     50   /* legend line sample [px]                 */
@@ -254,6 +256,9 @@ typedef struct heading {
     char line[HEAD_MAX][HEAD_BYTES];
     double scale[HEAD_MAX];
     double height;
+    double skip;           /* room under it for a y label above the frame [px] */
+    double bottom;         /* margin under the frame [px]: tick labels and x label */
+    int no_xlabel;         /* the x label is left to the panel below (the same text) */
 } heading;
 
 typedef struct panel_plan {
@@ -263,6 +268,7 @@ typedef struct panel_plan {
     const char *caption;   /* heat map: m->caption */
     const char *note;      /* heat map: the best point lies on the grid's edge */
     heading head;
+    double head0;          /* the first panel's heading height [px] (the top of the page) */
     int head_done;         /* head planned already (heat map: on the whole page width) */
     int legend_out;        /* every corner of the frame would cover data: the legend goes */
                            /* 1: right of the frame, 2: below the x label               */
@@ -713,11 +719,14 @@ typedef struct fig_layout {
     double ylabel_disp;    /* y label centre from the frame [char heights] */
 } fig_layout;
 
-static void panel_rows(double H, size_t ip, size_t np, const heading *h, double *top, double *bot)
+/* Rows of panel ip of np: the first panel's heading (head0) at the top of
+ * the page, the rest shared out equally; a later panel's own heading within
+ * its share. */
+static void panel_rows(double H, size_t ip, size_t np, const heading *h, double head0, double *top, double *bot)
 {
-    double slot = H / (double)np;
-    *top = slot * (double)ip + h->height;
-    *bot = slot * (double)(ip + 1) - MARGIN_BOTTOM;
+    double slot = (H - head0) / (double)np;
+    *top = head0 + slot * (double)ip + (ip > 0 ? h->height : 0);
+    *bot = head0 + slot * (double)(ip + 1) - h->bottom;
 }
 
 /* The same for a planned panel: a legend below it takes room at the bottom. */
@@ -728,6 +737,7 @@ static void plan_rows(const struct panel_plan *pp, double H, size_t ip, size_t n
 #define TEXT_EM_CHR 0.72
 #define CAPTION_SCALE 0.92
 #define HEAD_PITCH   1.35   /* line pitch [char heights of the line above] */
+#define HEAD_FIRST   1.4    /* the frame to the lowest line [its char heights] */
 
 /* Append s[0..len) to h as lines of at most avail px, broken at spaces. */
 static void head_wrap(heading *h, const char *s, size_t len, double scale, double avail)
@@ -755,22 +765,37 @@ static void head_wrap(heading *h, const char *s, size_t len, double scale, doubl
     }
 }
 
+#define YLABEL_ABOVE_PX (1.5 * CHR_PX * LABEL_SCALE)
+#define YLABEL_OVER_PX   60   /* a y label may reach this far beyond the frame (both ends together) */
+
+/* Characters (code points) of s, at most MAX_LABEL_CHARS. */
+static double label_chars(const char *s)
+{
+    size_t cps = 0;
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++)
+        if ((*p & 0xC0) != 0x80) cps++;
+    return (double)(cps > MAX_LABEL_CHARS ? MAX_LABEL_CHARS : cps);
+}
+
 /* Plan the heading of a panel with title t and caption cap on a page W px wide. */
-static void plan_heading(heading *h, const char *t, const char *cap, const char *note, double W)
+static void plan_heading(heading *h, const char *t, const char *cap, const char *note, double W, int sub)
 {
     h->n = 0;
+    h->skip = 0;
+    h->bottom = MARGIN_BOTTOM;
+    h->no_xlabel = 0;
     double avail = W - 16;
     if (t) {
         size_t nl = strcspn(t, "\n");
-        head_wrap(h, t, nl, TITLE_SCALE, avail);
+        head_wrap(h, t, nl, sub ? CAPTION_SCALE : TITLE_SCALE, avail);   /* a lower panel's: smaller */
         if (t[nl]) head_wrap(h, t + nl + 1, strlen(t + nl + 1), CAPTION_SCALE, avail);
     }
     if (cap) head_wrap(h, cap, strlen(cap), CAPTION_SCALE, avail);
     if (note) head_wrap(h, note, strlen(note), CAPTION_SCALE, avail);
     if (h->n == 0) { h->height = MARGIN_TOP; return; }
-    double off = 1.1 * CHR_PX * h->scale[h->n - 1];
+    double off = HEAD_FIRST * CHR_PX * h->scale[h->n - 1];
     for (int i = h->n - 2; i >= 0; i--) off += HEAD_PITCH * CHR_PX * h->scale[i];
-    h->height = off + CHR_PX * h->scale[0] + 12;
+    h->height = off + CHR_PX * h->scale[0] + (sub ? 4 : 12);
 }
 
 /* The legend's estimated size in px, rows and columns (see draw_legend). */
@@ -790,14 +815,15 @@ static void legend_estimate(const sky_plot_panel *p, double vp_h, double W, int 
     }
     if (le->n == 0) return;
     if (le->n > 1000) le->n = 1000;
-    double tch = CHR_PX * LEGEND_SCALE, row_h = LEGEND_SPACING * tch;
+    double pitch = outside == 2 ? LEGEND_SPACING_BELOW : LEGEND_SPACING;
+    double tch = CHR_PX * LEGEND_SCALE, row_h = pitch * tch;
     size_t rows_max = (size_t)fmax(1.0, floor((outside ? 0.95 : 0.5) * vp_h / row_h));
     double colw = LEGEND_LINE_PX + 2.4 * tch + TEXT_EM_CHR * tch * (double)le->maxcp;
     le->ncol = (le->n + rows_max - 1) / rows_max;
     if (outside == 2) le->ncol = (size_t)fmin((double)le->n, fmax(1.0, floor((W - 24) / colw)));
     le->nrow = (le->n + le->ncol - 1) / le->ncol;
     le->w = (double)le->ncol * colw;
-    le->h = ((double)le->nrow * LEGEND_SPACING + 0.4) * tch;
+    le->h = ((double)le->nrow * pitch + 0.4) * tch;
 }
 
 static double overlap(const panel_plan *pp, const double r[4]);
@@ -838,8 +864,23 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
     for (size_t i = 0; i < np; i++) {
         panel_plan *pp = &plans[i];
         double top, bot;
-        if (!pp->head_done) plan_heading(&pp->head, pp->p->title, pp->caption, pp->note, W);
-        panel_rows(H, i, np, &pp->head, &top, &bot);
+        if (!pp->head_done) plan_heading(&pp->head, pp->p->title, pp->caption, pp->note, W, i > 0);
+        /* stacked panels with the same x label: only the lowest shows it */
+        if (i + 1 < np && pp->p->xlabel && plans[i + 1].p->xlabel &&
+            strcmp(pp->p->xlabel, plans[i + 1].p->xlabel) == 0) {
+            pp->head.no_xlabel = 1;
+            pp->head.bottom = MARGIN_BOTTOM_BARE;
+        }
+        pp->head0 = plans[0].head.height;
+        panel_rows(H, i, np, &pp->head, pp->head0, &top, &bot);
+        /* a y label longer than the frame is high, even at 8 pt: a line above it */
+        if (pp->p->ylabel && pp->head.skip == 0 &&
+            label_chars(pp->p->ylabel) * TEXT_EM_CHR * CHR_PX * 8.0 / CHR_PT > bot - top + YLABEL_OVER_PX) {
+            pp->head.skip = YLABEL_ABOVE_PX;
+            pp->head.height += YLABEL_ABOVE_PX;
+            pp->head0 = plans[0].head.height;
+            panel_rows(H, i, np, &pp->head, pp->head0, &top, &bot);
+        }
         plan_axis(&pp->ty, &pp->y, pp->p->ytick, bot - top, 0);
         double w = axis_widest(&pp->ty, &pp->y) + 0.5;        /* labels sit 0.5 off the frame */
         if (pp->p->ylabel) disp = fmax(disp, w + 0.9 + 0.5 * LABEL_SCALE);
@@ -853,21 +894,27 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
         panel_plan *pp = &plans[i];
         double top, bot, hits;
         legend_est le;
-        panel_rows(H, i, np, &pp->head, &top, &bot);
+        panel_rows(H, i, np, &pp->head, pp->head0, &top, &bot);
         legend_estimate(pp->p, bot - top, W, 0, &le);
         if (le.n == 0) continue;
         legend_best_corner(pp, &le, W - left - MARGIN_RIGHT - 16, bot - top, &hits);
         if (hits > 0) {
-            /* right of the frame if that leaves it 2/3 of the page, else below */
+            /* right of the frame if that leaves it 2/3 of the page width, else
+             * below if that leaves the panel 3/4 of its height, or on a small
+             * page (the legend will not fit inside either) more than half;
+             * else inside after all, where it covers least */
             legend_estimate(pp->p, bot - top, W, 1, &le);
+            legend_est lb;
+            legend_estimate(pp->p, bot - top, W, 2, &lb);
             if (le.w + LEGEND_GAP_PX <= W / 3) {
                 pp->legend_out = 1;
                 pp->legend_room = le.w + LEGEND_GAP_PX;
                 room = fmax(room, pp->legend_room);
-            } else {
-                legend_estimate(pp->p, bot - top, W, 2, &le);
+            } else if ((lb.h + 4 <= 0.25 * H / (double)np ||
+                        ((le.h > 0.5 * (bot - top) || le.w > 0.5 * (W - left)) && lb.h + 4 <= 0.45 * H / (double)np)) &&
+                       bot - top - (lb.h + 4) >= 3 * CHR_PX) {
                 pp->legend_out = 2;
-                pp->legend_room = le.h + 4;
+                pp->legend_room = lb.h + 4;
                 plan_rows(pp, H, i, np, &top, &bot);
                 plan_axis(&pp->ty, &pp->y, pp->p->ytick, bot - top, 0);
             }
@@ -889,7 +936,7 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
 
 static void plan_rows(const panel_plan *pp, double H, size_t ip, size_t np, double *top, double *bot)
 {
-    panel_rows(H, ip, np, &pp->head, top, bot);
+    panel_rows(H, ip, np, &pp->head, pp->head0, top, bot);
     if (pp->legend_out == 2) *bot -= pp->legend_room;
 }
 
@@ -1201,7 +1248,8 @@ static void draw_legend(plot_ctx *c, const panel_plan *pp, double vp_w_px, doubl
     plschr(CHR_MM * fig_g, 1.0);
     pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, ox, oy,
              LEGEND_LINE_PX / vp_w_px, COL_BG, COL_LEGEND_BOX, 1, (PLINT)le.nrow, (PLINT)le.ncol,
-             (PLINT)nleg, opts, 0.9, LEGEND_SCALE, LEGEND_SPACING, 0.0, tcol, (const char *const *)text,
+             (PLINT)nleg, opts, 0.9, LEGEND_SCALE, pp->legend_out == 2 ? LEGEND_SPACING_BELOW : LEGEND_SPACING,
+             0.0, tcol, (const char *const *)text,
              NULL, NULL, NULL, NULL, lcol, lsty, lwid, NULL, NULL, NULL, NULL);
 }
 
@@ -1241,23 +1289,27 @@ static int draw_axes(plot_ctx *c, const panel_plan *pp, size_t ip, double left, 
     if (need && !buf) return sky_fail(err, SKY_ENOMEM, "out of memory drawing panel %zu", ip);
     char *bp = buf;
     double cx = 0.5 * (left + right), wide = 2.0 * fmin(cx, W - cx) - 16;
-    if (p->xlabel) {
+    if (p->xlabel && !pp->head.no_xlabel) {
         char *t = bp; bp = escape_into(bp, p->xlabel);
         plschr(CHR_MM * fig_g, fit_scale(p->xlabel, LABEL_SCALE, chr_px, wide));
         plmtex("b", XLABEL_DISP, 0.5, 0.5, t);
     }
-    if (p->ylabel) {
+    if (p->ylabel && pp->head.skip > 0) {       /* too long for the side: above the frame */
         char *t = bp; bp = escape_into(bp, p->ylabel);
-        plschr(CHR_MM * fig_g, fit_scale(p->ylabel, LABEL_SCALE, chr_px, vp_h + 40));
+        plschr(CHR_MM * fig_g, fit_scale(p->ylabel, LABEL_SCALE, chr_px, W - left - 8));
+        plmtex("t", 0.75, 0.0, 0.0, t);
+    } else if (p->ylabel) {
+        char *t = bp; bp = escape_into(bp, p->ylabel);
+        plschr(CHR_MM * fig_g, fit_scale(p->ylabel, LABEL_SCALE, chr_px, vp_h + YLABEL_OVER_PX));
         plmtex("l", c->layout.ylabel_disp, 0.5, 0.5, t);
     }
     /* the heading, centred on the page, its last line nearest the frame */
     const heading *h = &pp->head;
-    double off = 0, at = (0.5 * W - left) / (right - left);
+    double off = h->skip, at = (0.5 * W - left) / (right - left);
     for (int i = h->n - 1; i >= 0; i--) {
         char esc[2 * HEAD_BYTES + 1];
         escape_into(esc, h->line[i]);
-        off += i == h->n - 1 ? 1.1 * CHR_PX * h->scale[i] : HEAD_PITCH * CHR_PX * h->scale[i];
+        off += i == h->n - 1 ? HEAD_FIRST * CHR_PX * h->scale[i] : HEAD_PITCH * CHR_PX * h->scale[i];
         plschr(CHR_MM * fig_g, h->scale[i]);
         plmtex("t", off / (CHR_PX * h->scale[i]), at, 0.5, esc);
     }
@@ -1320,7 +1372,7 @@ static int draw_panel(plot_ctx *c, const panel_plan *pp, size_t ip, size_t np, s
 #define CB_GAP            26    /* frame to colour bar [px]               */
 #define CB_WIDTH          22    /* colour bar width [px]                  */
 #define CONTOUR_WIDTH     1.0
-#define CONTOUR_LABEL_SCALE 0.8
+#define CONTOUR_LABEL_SCALE 0.92  /* 8.3 pt */
 #define CONTOUR_LIGHT_BELOW 0.5   /* colour-map position below which contours are light */
 #define MARKER_R_PX       7.0
 #define MIN_LABEL_SCALE   0.95
@@ -1549,7 +1601,7 @@ static int plan_map(const sky_plot_map *m, map_plan *mp, sky_error *err)
             if (b != SIZE_MAX && (b == 0 || b == nacross - 1)) edge = 1;
         }
     }
-    if (edge) mp->pp.note = "The best point lies on the edge of the grid: the optimum may be outside it.";
+    if (edge) mp->pp.note = "Best on the grid's edge: the optimum may lie outside it.";
 
     sky_plot_panel *p = &mp->panel;
     memset(p, 0, sizeof *p);
@@ -1570,9 +1622,10 @@ static void plan_map_layout(map_plan *mp, double W, double H, fig_layout *L)
 {
     double top, bot;
     mp->pp.caption = mp->m->caption;
-    plan_heading(&mp->pp.head, mp->m->title, mp->m->caption, mp->pp.note, W);
+    plan_heading(&mp->pp.head, mp->m->title, mp->m->caption, mp->pp.note, W, 0);
     mp->pp.head_done = 1;
-    panel_rows(H, 0, 1, &mp->pp.head, &top, &bot);
+    mp->pp.head0 = mp->pp.head.height;
+    panel_rows(H, 0, 1, &mp->pp.head, mp->pp.head0, &top, &bot);
     plan_axis(&mp->cb.ty, &mp->cb.y, 0, bot - top, 0);
     mp->cb.tx = mp->cb.ty;
     double w = axis_widest(&mp->cb.ty, &mp->cb.y) + 0.6;
@@ -1685,13 +1738,74 @@ static PLcGrid make_grid(PLFLT *xg, PLINT nx, PLFLT *yg, PLINT ny)
     return g;
 }
 
+/* The contour labels, drawn here rather than by plcont, whose labels can
+ * fall on the frame and be cut there: for each level the crossing of a
+ * contour with a line between neighbouring cell centres (z linear between
+ * them, in log z on a logarithmic scale) whose label box keeps furthest
+ * from the frame and from the labels already placed, all of it at least
+ * 3 px inside the frame and off blank cells; the box is filled with the
+ * colour of the cell beneath, so the line stops at the text. */
+static void draw_contour_labels(const map_plan *mp, const double *zc, const double *zi, double vp_w, double vp_h)
+{
+    const sky_plot_map *m = mp->m;
+    const panel_plan *pp = &mp->pp;
+    size_t nx = m->nx, ny = m->ny;
+    double wx = (pp->x.hi - pp->x.lo) / vp_w, wy = (pp->y.hi - pp->y.lo) / vp_h;
+    double ch = CHR_PX * CONTOUR_LABEL_SCALE;
+    enum { MAXL = MAP_MAX_CONTOURS };
+    double placed[MAXL][4];          /* boxes [px]: x0, x1, y0, y1 */
+    size_t np = 0;
+    for (size_t k = 0; k < mp->nlev; k++) {
+        double lev = mp->lev[k], tl = m->logz ? log10(lev) : lev;
+        char text[64];
+        snprintf(text, sizeof text, "%.*g", mp->sigdig, lev);
+        double hw = 0.5 * label_width(text) * 0.88 * ch + 2, hh = 0.62 * ch;
+        double best = -1, bx = 0, by = 0, bz = 0;
+        for (size_t i = 0; i < nx; i++)
+            for (size_t j = 0; j < ny; j++)
+                for (int dir = 0; dir < 2; dir++) {
+                    size_t i2 = i + (dir == 0), j2 = j + (dir == 1);
+                    if (i2 >= nx || j2 >= ny) continue;
+                    double a = zc[i * ny + j], b = zc[i2 * ny + j2];
+                    if (m->logz) { if (!(a > 0 && b > 0)) continue; a = log10(a); b = log10(b); }
+                    if (!((a - tl) * (b - tl) < 0)) continue;
+                    double t = (tl - a) / (b - a);
+                    double x = m->x[i] + t * (m->x[i2] - m->x[i]), y = m->y[j] + t * (m->y[j2] - m->y[j]);
+                    size_t ci = t < 0.5 ? i : i2, cj = t < 0.5 ? j : j2;
+                    if (isnan(zi[ci * ny + cj])) continue;
+                    double px = (x - pp->x.lo) / wx, py = (y - pp->y.lo) / wy;
+                    double d = fmin(fmin(px - hw, vp_w - px - hw), fmin(py - hh, vp_h - py - hh));
+                    if (d < 3) continue;
+                    d = fmin(d, 3 * ch);               /* far enough from the frame */
+                    for (size_t q = 0; q < np; q++) {
+                        double dx = fmax(placed[q][0] - (px + hw), (px - hw) - placed[q][1]);
+                        double dy = fmax(placed[q][2] - (py + hh), (py - hh) - placed[q][3]);
+                        d = fmin(d, fmax(dx, dy));
+                    }
+                    if (d > best) { best = d; bx = px; by = py; bz = zi[ci * ny + cj]; }
+                }
+        if (best < 0) continue;               /* no room for this level's label */
+        placed[np][0] = bx - hw; placed[np][1] = bx + hw;
+        placed[np][2] = by - hh; placed[np][3] = by + hh;
+        np++;
+        plcol1((bz - mp->zlo) / (mp->zhi - mp->zlo));
+        fill_rect(pp->x.lo + (bx - hw) * wx, pp->x.lo + (bx + hw) * wx,
+                  pp->y.lo + (by - hh) * wy, pp->y.lo + (by + hh) * wy);
+        double at = (tl - mp->zlo) / (mp->zhi - mp->zlo);
+        plcol0(at < CONTOUR_LIGHT_BELOW ? COL_CONTOUR_LIGHT : COL_CONTOUR);
+        plschr(CHR_MM * fig_g, CONTOUR_LABEL_SCALE);
+        plptex(pp->x.lo + bx * wx, pp->y.lo + by * wy, 1.0, 0.0, 0.5, text);
+    }
+    plschr(CHR_MM * fig_g, 1.0);
+}
+
 static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
 {
     const sky_plot_map *m = mp->m;
     const panel_plan *pp = &mp->pp;
     size_t nx = m->nx, ny = m->ny, n = nx * ny;
     double W = c->width, H = c->height, top, bot;
-    panel_rows(H, 0, 1, &pp->head, &top, &bot);
+    panel_rows(H, 0, 1, &pp->head, pp->head0, &top, &bot);
     double left = c->layout.left, right = W - c->layout.right;
     double vp_w = right - left, vp_h = bot - top;
 
@@ -1776,8 +1890,6 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
         pllsty(1);
         plwidth(fig_g * CONTOUR_WIDTH);
         plschr(CHR_MM * fig_g, 1.0);
-        pl_setcontlabelformat(5, mp->sigdig);
-        pl_setcontlabelparam(0.004, CONTOUR_LABEL_SCALE, 0.35, 1);
         for (size_t k = 0; k < mp->nlev; k++) {
             PLFLT lev = mp->lev[k];
             double at = ((m->logz ? log10(lev) : lev) - mp->zlo) / (mp->zhi - mp->zlo);
@@ -1785,8 +1897,6 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
             plcont((PLFLT_MATRIX)rc2, (PLINT)nx, (PLINT)ny, 1, (PLINT)nx, 1, (PLINT)ny, &lev, 1,
                    pltr1, &centres);
         }
-        pl_setcontlabelparam(0.006, 0.3, 0.1, 0);     /* PLplot's defaults */
-        pl_setcontlabelformat(4, 2);
         plschr(CHR_MM * fig_g, 1.0);
         if (mp->nblank > 0) {                          /* contours do not cross blanks */
             plcol0(COL_BLANK);
@@ -1796,6 +1906,7 @@ static int draw_map(plot_ctx *c, const map_plan *mp, sky_error *err)
                     fill_rect(xe[i], xe[i + 1], ye[j], ye[j + 1]);
                 }
         }
+        draw_contour_labels(mp, zc, zi, vp_w, vp_h);
     }
     if (m->best_per) draw_best_line(mp, vp_w, vp_h);
     if (m->mark_min) draw_min_marker(c, mp, vp_w, vp_h);
@@ -2035,6 +2146,17 @@ int sky_plot_write(const char *path, const sky_plot_panel *panels, size_t npanel
     if (!c) { sky_free(plans); return sky_fail(err, SKY_ENOMEM, "out of memory plotting '%s'", path); }
     set_page(c, dev, npanels);
     plan_layout(plans, npanels, c->width, c->height, &c->layout);
+    for (size_t i = 0; i < npanels; i++) {      /* a page too short for its panels */
+        double top, bot;
+        plan_rows(&plans[i], c->height, i, npanels, &top, &bot);
+        if (!(bot - top >= 2 * CHR_PX)) {
+            sky_plot_page pg = sky_plot_get_page(npanels);
+            sky_free(c);
+            sky_free(plans);
+            return sky_fail(err, SKY_EINVAL, "figure '%s': %zu panels do not fit on a page %g in high "
+                            "(give it a taller page)", path, npanels, pg.height_in);
+        }
+    }
 
     int rc = finish_figure(c, run_trapped(c, path, dev, plans, npanels, err), err);
     sky_free(plans);

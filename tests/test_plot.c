@@ -11,9 +11,22 @@
 
 static char g_dir[64];
 
+/* Most tests read the figures at a page of 1000 x 700 (px at 72 dpi, pt):
+ * their bands and distances are in those units.  Tests of the page itself
+ * set their own and restore this one. */
+/* The library's design unit is CHR_PT / (CHR_PX * 4/3) pt (src/plot.c:
+ * 9 pt characters, 5.6 mm = 15.87 units, cairo's font 4/3 of PLplot's
+ * character height): a page of 1000 x 700 units is 5.906 x 4.134 in; the
+ * PNG at 169.3 dpi is 1000 x 700 px, and SVG/PDF coordinates are U units
+ * per design unit. */
+#define DU_PER_PT (5.6 * 72.0 / 25.4 * 4.0 / 3.0 / 9.0)
+#define U(px) ((px) / DU_PER_PT)
+static const sky_plot_page legacy_page = {1000.0 / 72 / DU_PER_PT, 700.0 / 72 / DU_PER_PT, 72 * DU_PER_PT};
+
 static int setup_dir(void **state)
 {
     (void)state;
+    if (sky_plot_set_page(&legacy_page, NULL)) return -1;
     strcpy(g_dir, "/tmp/skytrain-plot-test.XXXXXX");
     if (!mkdtemp(g_dir)) return -1;
     umask(022);
@@ -192,15 +205,15 @@ static int svg_runs(const char *svg, svg_run *out, int max)
             if (r.n == 0) { r.x0 = x; r.y = y; }
             else if (fabs(y - r.y) > 0.5) flat = 0;
             r.xl = x;
-            r.x1 = x + 13;
+            r.x1 = x + U(13);
             size_t len = strlen(r.glyphs);
             snprintf(r.glyphs + len, sizeof r.glyphs - len, "%.*s,", (int)(q - id), id);
             r.n++;
         }
         if (r.n == 0 || !flat) continue;
         svg_run *prev = nr > 0 ? &out[nr - 1] : NULL;
-        if (prev && r.y < prev->y - 3 && r.y > prev->y - 20 && r.x0 > prev->xl &&
-            r.x0 < prev->xl + 20) {
+        if (prev && r.y < prev->y - U(3) && r.y > prev->y - U(20) && r.x0 > prev->xl &&
+            r.x0 < prev->xl + U(20)) {
             size_t len = strlen(prev->glyphs);
             snprintf(prev->glyphs + len, sizeof prev->glyphs - len, "^%s", r.glyphs);
             prev->n += r.n;
@@ -232,8 +245,8 @@ static int tick_runs(const char *svg, int yaxis, svg_run *out, int max)
     int na = svg_runs(svg, all, 2000), n = 0;
     for (int i = 0; i < na && n < max; i++) {
         const svg_run *r = &all[i];
-        int hit = yaxis ? r->xl < f.x0 - 5 && r->y > f.y0 - 20 && r->y < f.y1 + 20
-                        : r->y > f.y1 + 15 && r->y < f.y1 + 40;
+        int hit = yaxis ? r->xl < f.x0 - U(5) && r->y > f.y0 - U(20) && r->y < f.y1 + U(20)
+                        : r->y > f.y1 + U(15) && r->y < f.y1 + U(40);
         if (hit) out[n++] = *r;
     }
     for (int i = 1; i < n; i++)          /* insertion sort */
@@ -409,7 +422,7 @@ static void test_figures_in_sequence(void **state)
     assert_int_equal(before, after);
     assert_png(a);
     assert_png(b);
-    assert_int_equal(png_height(a), 900);   /* two stacked panels, 450 each */
+    assert_int_equal(png_height(a), 700);   /* the page: the whole figure, however many panels */
     assert_int_equal(png_height(b), 700);
     size_t n = 0;
     unsigned char *t = slurp(c, &n);
@@ -486,7 +499,7 @@ static void test_nan_and_nonpositive_render(void **state)
     sky_error e;
     assert_int_equal(sky_plot_write(path, p, 3, &e), SKY_OK);
     assert_png(path);
-    assert_int_equal(png_height(path), 1350);
+    assert_int_equal(png_height(path), 700);   /* the page holds all three panels */
     assert_int_equal(sky_plot_write(out_path("gaps.svg"), p, 3, &e), SKY_OK);
     assert_no_temporaries();
 }
@@ -609,9 +622,11 @@ static void test_awkward_data_renders(void **state)
     p[3].title = "title with ## hashes #u and a long tail ……………………………………………………………";
     const char *path = out_path("awkward.png");
     sky_error e;
+    sky_plot_set_page(NULL, NULL);            /* the default page: 3 in per panel */
     assert_int_equal(sky_plot_write(path, p, 4, &e), SKY_OK);
-    assert_png(path);
+    assert_int_equal(png_height(path), 4 * 3 * 150);
     assert_int_equal(sky_plot_write(out_path("awkward.pdf"), p, 4, &e), SKY_OK);
+    sky_plot_set_page(&legacy_page, NULL);
     assert_no_temporaries();
 }
 
@@ -884,7 +899,18 @@ static void test_legend_avoids_data(void **state)
     svg_paths box = svg_scan(svg, "stroke:rgb(66.666667%,66.666667%,66.666667%)");
     free(svg);
     assert_true(box.n >= 1);
-    assert_true(box.x1 < 0.5 * (frame.x0 + frame.x1));
+    /* every corner holds data here: the legend goes right of the frame */
+    assert_true(box.x0 > frame.x1);
+
+    /* with the bottom left free it goes there, inside */
+    for (int i = 0; i < M; i++) y2[i] = 0.9 - 0.3 * x[i];
+    for (int i = 0; i < M; i++) y[i] = x[i] < 0.5 ? 0.5 + 0.9 * x[i] : 0.95;
+    svg = write_svg("legend2.svg", &p, 1);
+    frame = svg_scan(svg, FRAME_STROKE);
+    box = svg_scan(svg, "stroke:rgb(66.666667%,66.666667%,66.666667%)");
+    free(svg);
+    assert_true(box.n >= 1);
+    assert_true(box.x1 < 0.5 * (frame.x0 + frame.x1) && box.x0 > frame.x0);
 }
 
 /* A target that is not a regular file (sky_atomic_* writes it in place):
@@ -969,13 +995,18 @@ static void test_many_panels(void **state)
     }
     const char *path = out_path("many.png");
     sky_error e;
+    /* a page of 4.134 in cannot hold 12 panels: refused, nothing written */
+    assert_int_equal(sky_plot_write(path, p, 12, &e), SKY_EINVAL);
+    assert_non_null(strstr(e.msg, "taller"));
+    assert_false(file_exists(path));
+    sky_plot_set_page(NULL, NULL);            /* the default page grows by 3 in per panel */
     int rc = sky_plot_write(path, p, 12, &e);
     if (rc) fail_msg("%d %s", rc, e.msg);
-    assert_png(path);
-    assert_int_equal(png_height(path), 12 * 450);
+    assert_int_equal(png_height(path), 12 * 3 * 150);
     assert_int_equal(sky_plot_write(out_path("many.pdf"), p, 24, &e), SKY_OK);
     assert_int_equal(sky_plot_write(out_path("toomany.png"), p, 25, &e), SKY_EINVAL);
     assert_false(file_exists(out_path("toomany.png")));
+    sky_plot_set_page(&legacy_page, NULL);
 }
 
 /* The target is a directory: the rename fails -> SKY_EIO, temporary gone. */
@@ -1199,7 +1230,7 @@ static sky_plot_map sample_map(void)
             map_z[i * MAP_NY + j] = 0.2 + 0.3 * pow((map_x[i] - x0) / 40, 2)
                                     + 2.0 * pow(map_y[j] - y0, 2);
     sky_plot_map m = {map_x, MAP_NX, map_y, MAP_NY, map_z, "speed v [km/h]", "offset b [m]",
-                      "RMS acceleration [m/s²]", "comfort", 0, 6, 1, NULL};
+                      "RMS acceleration [m/s²]", "comfort", 0, 6, 1, NULL, NULL, 0};
     return m;
 }
 
@@ -1286,7 +1317,7 @@ static void test_map_png_svg_written(void **state)
     assert_non_null(strstr(svg, "</svg>"));
     /* the axes span the cells: half a spacing beyond the first and last coordinate */
     svg_box a = plot_area(svg, NULL);
-    assert_true(a.x1 - a.x0 > 500 && a.y1 - a.y0 > 400);
+    assert_true(a.x1 - a.x0 > U(500) && a.y1 - a.y0 > U(400));
     free(svg);
     const char *pdf = out_path("map.pdf");
     assert_int_equal(sky_plot_map_write(pdf, &m, &e), SKY_OK);
@@ -1412,7 +1443,7 @@ static void assert_marker_at(const char *svg, double xv, double yv, double xlo, 
     int n = svg_fills(svg, WHITE_FILL, w, 64), found = -1;
     for (int i = 0; i < n; i++) {
         double bw = w[i].x1 - w[i].x0, bh = w[i].y1 - w[i].y0;
-        if (bw > 6 && bw < 16 && bh > 6 && bh < 16) { assert_int_equal(found, -1); found = i; }
+        if (bw > U(6) && bw < U(16) && bh > U(6) && bh < U(16)) { assert_int_equal(found, -1); found = i; }
     }
     assert_true(found >= 0);
     double mx = 0.5 * (w[found].x0 + w[found].x1), my = 0.5 * (w[found].y0 + w[found].y1);

@@ -287,16 +287,15 @@ int cmd_freqresp(int argc, char **argv)
         static const char *outunit[][2] = {{"(m/s²)/m", "(m/s²)/rad"}, {"rad/m", "rad/rad"}, {"m/m", "m/rad"}};
         snprintf(ylab, sizeof ylab, "%s%s| [%s]", outname[out], in == SKY_IN_Y ? "y" : "β",
                  outunit[out][in]);
-        snprintf(title, sizeof title, "Frequency response %s to %s\nD = %g, f₀ = %.3g Hz, f_exc = %.3g Hz",
-                 in == SKY_IN_Y ? "joint displacement y" : "bogie roll β",
-                 out == SKY_OUT_ACC ? "CG acceleration" : out == SKY_OUT_PHI ? "cabin angle φ" : "CG displacement y_c",
+        snprintf(title, sizeof title, "Frequency response %s → %s\nD = %g, f₀ = %.3g Hz, f_exc = %.3g Hz",
+                 in == SKY_IN_Y ? "y" : "β", out == SKY_OUT_ACC ? "a_CG" : out == SKY_OUT_PHI ? "φ" : "y_c",
                  c.p.damping, d.f0, d.f_exc);
         /* the phase unwrapped: no jump where the principal value passes ±180° */
         fig_unwrap_deg(ph, npts);
         sky_plot_series sm = {fz, mag, npts, NULL}, sp = {fz, ph, npts, NULL};
         sky_plot_panel pan[2] = {
             {"frequency f [Hz]", ylab, title, logsp, 1, NAN, NAN, NAN, NAN, &sm, 1, 0, 0},
-            {"frequency f [Hz]", "phase (unwrapped) [deg]", NULL, logsp, 0, NAN, NAN, NAN, NAN, &sp, 1, 0, 90},
+            {"frequency f [Hz]", "phase [deg]", NULL, logsp, 0, NAN, NAN, NAN, NAN, &sp, 1, 0, 90},
         };
         rc = cli_plot(&c, c.plot, pan, 2);
     }

@@ -488,10 +488,13 @@ int cli_plot(const cli *c, const char *path, const sky_plot_panel *panels, size_
 {
     sky_error e;
     sky_error_clear(&e);
-    sky_plot_panel own[24];               /* --title: the first panel's, replaced */
+    sky_plot_panel own[24];               /* --title: the first panel's, replaced (its caption, */
+    char title[1600];                     /* the text after a newline, kept)                  */
     if (c->fig_title && n >= 1 && n <= sizeof own / sizeof own[0]) {
         memcpy(own, panels, n * sizeof *own);
-        own[0].title = *c->fig_title ? c->fig_title : NULL;
+        const char *cap = panels[0].title ? strchr(panels[0].title, '\n') : NULL;
+        snprintf(title, sizeof title, "%s%s", c->fig_title, cap ? cap : "");
+        own[0].title = *title ? title : NULL;
         panels = own;
     }
     if (sky_plot_write(path, panels, n, &e)) return cli_lib_error(c, &e);

@@ -36,7 +36,7 @@ int fig_resonance_vehicle(const cli *c, const char *path, const double *ratios, 
     for (size_t j = 0; j < nr + (v ? 1 : 0); j++) {
         double r = j < nr ? ratios[j] : v->ratio;
         for (size_t k = 0; k < n; k++) mag[j * n + k] = fabs(sky_eq6(r, eta[k]));
-        snprintf(labels[j], sizeof labels[j], "%sJ_C/J_B = %.3g", j < nr ? "" : "this vehicle: ", r);
+        snprintf(labels[j], sizeof labels[j], j < nr ? "J_C/J_B = %.3g" : "vehicle: %.3g", r);
         s[j] = (sky_plot_series){eta, mag + j * n, n, labels[j]};
     }
     static const double yrange[2] = {1e-3, 1e2};
@@ -45,7 +45,7 @@ int fig_resonance_vehicle(const cli *c, const char *path, const double *ratios, 
         /* the operating point: a vertical line at its η and a dot on the vehicle's curve */
         opx[0] = opx[1] = v->eta;
         opy[0] = fabs(sky_eq6(v->ratio, v->eta));
-        snprintf(labels[nr + 1], sizeof labels[nr + 1], "operating point η = %.3g at %.4g km/h", v->eta,
+        snprintf(labels[nr + 1], sizeof labels[nr + 1], "η = %.3g (%.4g km/h)", v->eta,
                  v->speed_kmh);
         s[nr + 1] = (sky_plot_series){opx, yrange, 2, labels[nr + 1]};
         s[nr + 2] = (sky_plot_series){opx, opy, 1, NULL};
@@ -182,7 +182,7 @@ static void map_caption(const sky_map_spec *spec, const sky_range *sr, const siz
     size_t n = 0;
 #define ADD(...) do { int k_ = snprintf(buf + n, n < len ? len - n : 0, __VA_ARGS__); \
                       if (k_ > 0) n = n + (size_t)k_ < len ? n + (size_t)k_ : len - 1; } while (0)
-    ADD("%s, %.3g to %.3g cycles/m; ", source, spec->input.nmin, spec->input.nmax);
+    ADD("%s, %.3g–%.3g cycles/m; ", source, spec->input.nmin, spec->input.nmax);
     int first = 1;
     for (int i = 0; i < SKY_PARAM_COUNT; i++) {
         int d = -1;                                      /* the grid dimension of parameter i */
@@ -202,7 +202,7 @@ static void map_caption(const sky_map_spec *spec, const sky_range *sr, const siz
         /* the paper's symbols, in the order of the parameters (params.h) */
         static const char *sym[SKY_PARAM_COUNT] = {"m", "J_C", "l_c", "a", "b", "v", "l", "A", "D", "g"};
         static const char *unit[SKY_PARAM_COUNT] = {" kg", " kg m²", " m", " m", " m", " km/h", " m", " m", "", " m/s²"};
-        ADD("%s%s = %.4g%s", first ? "" : ", ", sym[i], i == sky_param_index("speed") ? v * 3.6 : v, unit[i]);
+        ADD("%s%s = %.6g%s", first ? "" : ", ", sym[i], i == sky_param_index("speed") ? v * 3.6 : v, unit[i]);
         first = 0;
     }
 #undef ADD
@@ -252,7 +252,7 @@ int fig_map(const cli *c, const char *path, const sky_map_plan *plan, const sky_
             snprintf(cap + n, sizeof cap - n, "; line: best per speed");
         }
         const char *t = c->fig_title ? (*c->fig_title ? c->fig_title : NULL)
-                                     : "Comfort map: a_w, the Wd-weighted RMS of the lateral CG acceleration";
+                                     : "Comfort map: Wd-weighted lateral RMS a_w";
         sky_plot_map m = {xv, nx, yv, ny, z + nx * ny, xl, yl, "a_w [m/s²]",
                           t, 0, 8, !best, "a_w", cap, best};
         sky_error e;

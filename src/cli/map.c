@@ -233,7 +233,7 @@ int cmd_map(int argc, char **argv)
         char src[300];
         snprintf(src, sizeof src, "%s%s%s", x.spec ? "spectrum " : x.psdfile ? "PSD " : x.proffile ? "profile " : "",
                  x.spec ? x.spec : x.psdfile ? x.psdfile : x.proffile ? x.proffile : "the paper's harmonic only",
-                 x.periodic == SKY_PERIODIC_ADD ? " with the paper's harmonic" : "");
+                 x.periodic == SKY_PERIODIC_ADD ? " + the paper's harmonic" : "");
         rc = fig_map(&c, c.plot, plan, &spec, &sr, &sl, src, keep);
     }
 out:

@@ -168,7 +168,8 @@ int cli_simulate_track(cli *c, const char *path, double La, double Lb)
     if ((rc = cli_commit_output(c, f))) goto out;
     if (c->plot) {
         char title[160], label[48];
-        snprintf(title, sizeof title, "Lateral CG acceleration on %s at %g km/h", path, v * 3.6);
+        const char *base = strrchr(path, '/');     /* the file's name: the title stays short */
+        snprintf(title, sizeof title, "Lateral CG acceleration on %s at %g km/h", base ? base + 1 : path, v * 3.6);
         snprintf(label, sizeof label, "D = %g", c->p.damping);
         const double *plotted[1] = {r.acc};
         const char *labels[1] = {label};
