@@ -48,7 +48,7 @@
 #define MARGIN_RIGHT       32
 #define MARGIN_TOP         22   /* without a title                         */
 #define MARGIN_TOP_TITLE   48
-#define MARGIN_BOTTOM      78
+#define MARGIN_BOTTOM      70
 #define MARGIN_BOTTOM_BARE 44   /* tick labels only, no x label            */
 
 #define CHR_MM            5.6   /* base character height [mm] (~16 px)     */
@@ -61,6 +61,7 @@
 #define LEGEND_OFFSET     0.018 /* legend inset from the frame [viewport]  */
 #define LEGEND_LINE_PX     50   /* legend line sample [px]                 */
 #define LEGEND_GAP_PX      14   /* frame to a legend right of it [px]      */
+#define LEGEND_BELOW_PX   ((XLABEL_DISP + 1.2) * CHR_PX * LABEL_SCALE)   /* frame to a legend below it */
 
 #define DATA_WIDTH        2.6
 #define FRAME_WIDTH       1.1
@@ -778,24 +779,44 @@ static double label_chars(const char *s)
 }
 
 /* Plan the heading of a panel with title t and caption cap on a page W px wide. */
-static void plan_heading(heading *h, const char *t, const char *cap, const char *note, double W, int sub)
+#define HEAD_SHARE 0.36   /* the heading's most of the page height */
+
+static void plan_heading(heading *h, const char *t, const char *cap, const char *note, double W, double H, int sub)
 {
     h->n = 0;
     h->skip = 0;
     h->bottom = MARGIN_BOTTOM;
     h->no_xlabel = 0;
     double avail = W - 16;
+    int nt = 0;                        /* lines of the title proper */
     if (t) {
         size_t nl = strcspn(t, "\n");
         head_wrap(h, t, nl, sub ? CAPTION_SCALE : TITLE_SCALE, avail);   /* a lower panel's: smaller */
+        nt = h->n;
         if (t[nl]) head_wrap(h, t + nl + 1, strlen(t + nl + 1), CAPTION_SCALE, avail);
     }
     if (cap) head_wrap(h, cap, strlen(cap), CAPTION_SCALE, avail);
+    int nc = h->n;                     /* title and caption lines; the note's follow */
     if (note) head_wrap(h, note, strlen(note), CAPTION_SCALE, avail);
     if (h->n == 0) { h->height = MARGIN_TOP; return; }
-    double off = HEAD_FIRST * CHR_PX * h->scale[h->n - 1];
-    for (int i = h->n - 2; i >= 0; i--) off += HEAD_PITCH * CHR_PX * h->scale[i];
-    h->height = off + CHR_PX * h->scale[0] + (sub ? 4 : 12);
+    for (;;) {
+        double off = HEAD_FIRST * CHR_PX * h->scale[h->n - 1];
+        for (int i = h->n - 2; i >= 0; i--) off += HEAD_PITCH * CHR_PX * h->scale[i];
+        h->height = off + CHR_PX * h->scale[0] + (sub ? 4 : 12);
+        /* at most HEAD_SHARE of the page: the caption loses its last lines
+         * (the one left ends in an ellipsis); the title and the note stay */
+        if (h->height <= HEAD_SHARE * H || nc - 1 < nt + 1) break;
+        memmove(h->line[nc - 1], h->line[nc], (size_t)(h->n - nc) * sizeof h->line[0]);
+        memmove(&h->scale[nc - 1], &h->scale[nc], (size_t)(h->n - nc) * sizeof h->scale[0]);
+        h->n--;
+        nc--;
+        size_t len = strlen(h->line[nc - 1]);
+        if (len + 4 < HEAD_BYTES && nc - 1 >= nt) {
+            while (len > 0 && h->line[nc - 1][len - 1] == ' ') len--;
+            if (len >= 4 && strcmp(h->line[nc - 1] + len - 3, "…") == 0) len -= 3;
+            memcpy(h->line[nc - 1] + len, " …", 5);
+        }
+    }
 }
 
 /* The legend's estimated size in px, rows and columns (see draw_legend). */
@@ -864,7 +885,7 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
     for (size_t i = 0; i < np; i++) {
         panel_plan *pp = &plans[i];
         double top, bot;
-        if (!pp->head_done) plan_heading(&pp->head, pp->p->title, pp->caption, pp->note, W, i > 0);
+        if (!pp->head_done) plan_heading(&pp->head, pp->p->title, pp->caption, pp->note, W, H, i > 0);
         /* stacked panels with the same x label: only the lowest shows it */
         if (i + 1 < np && pp->p->xlabel && plans[i + 1].p->xlabel &&
             strcmp(pp->p->xlabel, plans[i + 1].p->xlabel) == 0) {
@@ -914,7 +935,7 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
                         ((le.h > 0.5 * (bot - top) || le.w > 0.5 * (W - left)) && lb.h + 4 <= 0.45 * H / (double)np)) &&
                        bot - top - (lb.h + 4) >= 3 * CHR_PX) {
                 pp->legend_out = 2;
-                pp->legend_room = lb.h + 4;
+                pp->legend_room = LEGEND_BELOW_PX + lb.h + 10 - MARGIN_BOTTOM;
                 plan_rows(pp, H, i, np, &top, &bot);
                 plan_axis(&pp->ty, &pp->y, pp->p->ytick, bot - top, 0);
             }
@@ -1236,7 +1257,7 @@ static void draw_legend(plot_ctx *c, const panel_plan *pp, double vp_w_px, doubl
     } else if (pp->legend_out == 2) {    /* below the x label, centred on the page */
         pos = PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT;
         ox = (0.5 * c->width - c->layout.left) / vp_w_px - 0.5;
-        oy = (XLABEL_DISP + 1.2) * CHR_PX * LABEL_SCALE / vp_h_px;
+        oy = LEGEND_BELOW_PX / vp_h_px;
     } else {
         double hits;
         int best = legend_best_corner(pp, &le, vp_w_px, vp_h_px, &hits);
@@ -1622,7 +1643,7 @@ static void plan_map_layout(map_plan *mp, double W, double H, fig_layout *L)
 {
     double top, bot;
     mp->pp.caption = mp->m->caption;
-    plan_heading(&mp->pp.head, mp->m->title, mp->m->caption, mp->pp.note, W, 0);
+    plan_heading(&mp->pp.head, mp->m->title, mp->m->caption, mp->pp.note, W, H, 0);
     mp->pp.head_done = 1;
     mp->pp.head0 = mp->pp.head.height;
     panel_rows(H, 0, 1, &mp->pp.head, mp->pp.head0, &top, &bot);
@@ -1712,20 +1733,39 @@ static void draw_min_marker(plot_ctx *c, const map_plan *mp, double vp_w, double
         *tp = '\0';
     }
 
-    double ch = CHR_PX * MIN_LABEL_SCALE;
+    /* The label's box: right of the marker, else left of it, else (a frame
+     * too narrow for either) above or below it, moved sideways into the
+     * frame; never cut at the frame (a box wider than the frame starts at
+     * its left edge, the text at 8 pt). */
+    double scale = MIN_LABEL_SCALE, ch = CHR_PX * scale;
     double tw = label_width(text) * 0.88 * ch;       /* label_width: digits' advance; text is narrower */
-    double gap = MARKER_R_PX + 6, pad = 5;
+    double gap = MARKER_R_PX + 6, pad = 5, edge = 3;
+    if (tw + 2 * pad > vp_w - 2 * edge) {            /* wider than the frame: smaller, down to 8 pt */
+        double s8 = 8.0 / CHR_PT;
+        scale = fmax(s8, scale * (vp_w - 2 * edge - 2 * pad) / (tw + 2 * pad));
+        tw *= scale / MIN_LABEL_SCALE;
+        ch = CHR_PX * scale;
+    }
+    double bw = tw + 2 * pad, bh = 1.5 * ch;
     double px = (x - pp->x.lo) / wx, py = (y - pp->y.lo) / wy;
-    int right = px + gap + tw + 2 * pad < vp_w - 4;
-    double tx = right ? px + gap + pad : px - gap - pad;     /* text anchor [px] */
-    double ty = fmin(fmax(py, 0.9 * ch + 4), vp_h - 0.9 * ch - 4);
-    double bx0 = right ? tx - pad : tx - tw - pad, bx1 = right ? tx + tw + pad : tx + pad;
+    double bx0, by0;                                 /* the box's lower left corner [px] */
+    if (px + gap + bw <= vp_w - edge) {
+        bx0 = px + gap;
+        by0 = py - 0.5 * bh;
+    } else if (px - gap - bw >= edge) {
+        bx0 = px - gap - bw;
+        by0 = py - 0.5 * bh;
+    } else {
+        bx0 = px - 0.5 * bw;
+        by0 = py + gap + bh <= vp_h - edge ? py + gap : py - gap - bh;
+    }
+    bx0 = fmax(edge, fmin(bx0, vp_w - edge - bw));
+    by0 = fmax(edge, fmin(by0, vp_h - edge - bh));
     plcol0(COL_LABEL_BG);
-    fill_rect(pp->x.lo + bx0 * wx, pp->x.lo + bx1 * wx,
-              pp->y.lo + (ty - 0.75 * ch) * wy, pp->y.lo + (ty + 0.75 * ch) * wy);
+    fill_rect(pp->x.lo + bx0 * wx, pp->x.lo + (bx0 + bw) * wx, pp->y.lo + by0 * wy, pp->y.lo + (by0 + bh) * wy);
     plcol0(COL_FG);
-    plschr(CHR_MM * fig_g, MIN_LABEL_SCALE);
-    plptex(pp->x.lo + tx * wx, pp->y.lo + (ty - 0.0 * ch) * wy, 1.0, 0.0, right ? 0.0 : 1.0, text);
+    plschr(CHR_MM * fig_g, scale);
+    plptex(pp->x.lo + (bx0 + pad) * wx, pp->y.lo + (by0 + 0.5 * bh) * wy, 1.0, 0.0, 0.0, text);
     plschr(CHR_MM * fig_g, 1.0);
 }
 

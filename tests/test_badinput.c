@@ -681,6 +681,54 @@ static const bcase cases[] = {
     {"output-is-a-paper-figure", NULL, NULL, NULL, "paper --outdir @OUT@ -o @OUT@/./fig4-resonance.png", 2,
      "skytrain: paper: -o @OUT@/./fig4-resonance.png is the figure @OUT@/fig4-resonance.png that --outdir @OUT@ "
      "receives; name another file", 0, 0, 0},
+    /* the figure options (--figsize, --dpi, --title; map --slice): refused before anything is computed */
+    {"figsize-too-narrow", NULL, NULL, NULL, "resonance --points 3 --figsize 1,2 --plot @OUT@/r.png -o @OUTFILE@", 2,
+     "skytrain: resonance: --figsize 1,2: figure width 1 in is outside [2.5, 50] in", 0, 0, 0},
+    {"figsize-too-tall", NULL, NULL, NULL, "resonance --points 3 --figsize 6,60 --plot @OUT@/r.png -o @OUTFILE@", 2,
+     "skytrain: resonance: --figsize 6,60: figure height 60 in is outside [2, 50] in", 0, 0, 0},
+    {"figsize-one-number", NULL, NULL, NULL, "freqresp --figsize 6.4 --plot @OUT@/f.png -o @OUTFILE@", 2,
+     "skytrain: freqresp: --figsize 6.4: give WIDTH,HEIGHT in inches, e.g. 6.4,4.8 (one column) or 3.5,2.6", 0, 0, 0},
+    {"figsize-zero", NULL, NULL, NULL, "simulate --figsize 0,4 --plot @OUT@/s.png -o @OUTFILE@", 2,
+     "skytrain: simulate: --figsize 0,4: figure width and height must both be given and not 0", 0, 0, 0},
+    {"figsize-nan", NULL, NULL, NULL, "resonance --figsize nan,3 --plot @OUT@/r.png -o @OUTFILE@", 2,
+     "skytrain: resonance: --figsize nan,3: give WIDTH,HEIGHT in inches, e.g. 6.4,4.8 (one column) or 3.5,2.6", 0, 0, 0},
+    {"dpi-fraction", NULL, NULL, NULL, "spectrum show ore-low-vertical --dpi 2.5 --plot @OUT@/s.png -o @OUTFILE@", 2,
+     "skytrain: spectrum: --dpi 2.5: give the PNG resolution in pixels per inch, a whole number such as 150 or 300",
+     0, 0, 0},
+    {"dpi-too-low", NULL, NULL, NULL, "resonance --dpi 10 --plot @OUT@/r.png -o @OUTFILE@", 2,
+     "skytrain: resonance: --dpi 10: figure resolution 10 dpi: it must be at least 30", 0, 0, 0},
+    {"dpi-too-many-pixels", NULL, NULL, NULL, "resonance --figsize 40,40 --dpi 600 --plot @OUT@/r.png -o @OUTFILE@", 2,
+     "skytrain: resonance: --dpi 600: a figure of 40 in at 600 dpi is 24000 pixels wide or tall (at most 16384)",
+     0, 0, 0},
+    {"dpi-without-a-figure", NULL, NULL, NULL, "params --dpi 300 -o @OUTFILE@", 2,
+     "skytrain: params: unknown option '--dpi' (see skytrain params --help)", 0, 0, 0},
+    {"title-on-paper", NULL, NULL, NULL, "paper --outdir @OUT@ --title x -o @OUTFILE@", 2,
+     "skytrain: paper: unknown option '--title' (see skytrain paper --help)", 0, 0, 0},
+    {"map-three-axes-no-slice", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.1:0.5:3 --vary damping=0.1:0.3:2 --quiet "
+     "--plot @OUT@/m.png -o @OUTFILE@", 2,
+     "skytrain: map: --plot: the grid has 3 swept axes and a figure shows two: pick the plane with --slice "
+     "NAME=VALUE[,NAME=VALUE] (e.g. --slice speed=10)", 0, 0, 0},
+    {"map-slice-off-grid", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.1:0.5:3 --vary damping=0.1:0.3:2 --quiet "
+     "--slice b=0.25 --plot @OUT@/m.png -o @OUTFILE@", 2,
+     "skytrain: map: --slice b=0.25: 0.25 is not a value of the grid's b axis (nearest: 0.3)", 0, 0, 0},
+    {"map-slice-not-swept", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.1:0.5:3 --quiet --slice mass=5000 "
+     "--plot @OUT@/m.png -o @OUTFILE@", 2,
+     "skytrain: map: --slice mass=5000: mass is not a swept axis of this grid (a --speeds or --vary axis with more "
+     "than one value)", 0, 0, 0},
+    {"map-slice-form", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.1:0.5:3 --quiet --slice speed "
+     "--plot @OUT@/m.png -o @OUTFILE@", 2,
+     "skytrain: map: --slice speed: give NAME=VALUE[,NAME=VALUE], NAME an axis of the grid (speed or a --vary "
+     "name), e.g. --slice speed=50", 0, 0, 0},
+    {"map-slice-without-plot", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.1:0.5:3 --quiet --slice speed=10 -o @OUTFILE@", 2,
+     "skytrain: map: --slice picks the plane of --plot FILE: give both", 0, 0, 0},
+    {"map-slice-leaves-none", NULL, NULL, NULL,
+     "map --spectrum ore-low-crosslevel --speeds 10:20:10 --quiet --slice speed=10 --plot @OUT@/m.png -o @OUTFILE@", 2,
+     "skytrain: map: --plot needs one or two swept axes (this grid has 0 left after --slice)", 0, 0, 0},
     /* options given twice, and a model parameter that a sweep replaces */
     {"option-given-twice", NULL, NULL, NULL, "rms --spectrum ore-low-crosslevel --spectrum iso8608-a --speeds 10:20:10 -o @OUTFILE@", 2,
      "skytrain: rms: --spectrum given twice ('ore-low-crosslevel' and 'iso8608-a'): give it once", 0, 0, 0},

@@ -231,12 +231,184 @@ static void pdf_page_and_text_sizes(void **state)
         }
 }
 
+/* ---------------------------------------------------- reading cairo's SVG */
+
+/* The stroked paths of a colour (cairo: style="...stroke:rgb(R%,G%,B%)...")
+ * and their points' bounding boxes; n paths, at most max. */
+typedef struct svg_box { double x0, x1, y0, y1; int npts; double fx, fy, lx, ly; } svg_box;
+
+static int svg_paths(const char *svg, const char *stroke, svg_box *out, int max)
+{
+    int n = 0;
+    for (const char *p = strstr(svg, "<path "); p && n < max; p = strstr(p + 1, "<path ")) {
+        const char *end = strchr(p, '>'), *d = strstr(p, " d=\""), *st = strstr(p, stroke);
+        if (!end || !d || d > end || !st || st > end) continue;
+        svg_box b = {INFINITY, -INFINITY, INFINITY, -INFINITY, 0, 0, 0, 0, 0};
+        int k = 0;
+        for (const char *q = d + 4; q < end && *q != '"';) {
+            if ((*q >= '0' && *q <= '9') || *q == '-' || *q == '.') {
+                char *e;
+                double v = strtod(q, &e);
+                if (k++ % 2 == 0) { b.x0 = fmin(b.x0, v); b.x1 = fmax(b.x1, v); b.npts++; b.lx = v; if (k == 1) b.fx = v; }
+                else { b.y0 = fmin(b.y0, v); b.y1 = fmax(b.y1, v); b.ly = v; if (k == 2) b.fy = v; }
+                q = e;
+            } else {
+                q++;
+            }
+        }
+        out[n++] = b;
+    }
+    return n;
+}
+
+#define BLUE "stroke:rgb(0%,44.705882%,69.803922%)"        /* series 0 (Okabe-Ito blue) */
+#define VERMILLION "stroke:rgb(83.529412%,36.862745%,0%)"  /* series 1 */
+#define BLACK "stroke:rgb(0%,0%,0%)"                       /* frame and ticks */
+
+static char *run_svg(const char *args, const char *name)
+{
+    char out[400], cmd[1200];
+    snprintf(out, sizeof out, "%s/%s", dir, name);
+    snprintf(cmd, sizeof cmd, "%s --plot %s -o /dev/null", args, out);
+    free(tu_run_ok(cmd));
+    FILE *f = fopen(out, "rb");
+    assert_non_null(f);
+    char *b = calloc(1, 1 << 24);
+    size_t n = fread(b, 1, (1 << 24) - 1, f);
+    b[n] = '\0';
+    fclose(f);
+    return b;
+}
+
+/* The frame: the bounding box of the black strokes. */
+static svg_box frame_of(const char *svg)
+{
+    static svg_box b[4000];
+    svg_box f = {INFINITY, -INFINITY, INFINITY, -INFINITY, 0, 0, 0, 0, 0};
+    int n = svg_paths(svg, BLACK, b, 4000);
+    for (int i = 0; i < n; i++) {
+        f.x0 = fmin(f.x0, b[i].x0); f.x1 = fmax(f.x1, b[i].x1);
+        f.y0 = fmin(f.y0, b[i].y0); f.y1 = fmax(f.y1, b[i].y1);
+    }
+    return f;
+}
+
+/* resonance with vehicle options: the vehicle's own ratio J_C/(J_C + m l_c^2)
+ * as a last column vehicle_ratio_R of eq. (6), (1 - r eta^2)/(1 - eta^2);
+ * without them (nor --config) the columns of the default diagram only. */
+static void resonance_vehicle_column(void **state)
+{
+    (void)state;
+    char *plain = tu_run_ok("resonance --points 5 --eta-max 4");
+    assert_null(strstr(plain, "vehicle"));
+    assert_memory_equal(plain, "eta,ratio_0,ratio_0.1,ratio_0.242,ratio_0.3333333333,ratio_0.5,ratio_0.75,ratio_1\n", 82);
+    char *veh = tu_run_ok("resonance --points 5 --eta-max 4 --mass 8000 --inertia 15000 --lc 2.4");
+    double r = 15000.0 / (15000.0 + 8000.0 * 2.4 * 2.4);
+    char head[200];
+    snprintf(head, sizeof head, "%.*s,vehicle_ratio_%.10g\n", (int)strcspn(plain, "\n"), plain, r);
+    assert_memory_equal(veh, head, strlen(head));
+    /* the other columns as before; the new one is eq. (6) at r */
+    const char *pl = strchr(plain, '\n') + 1, *vl = strchr(veh, '\n') + 1;
+    for (int row = 0; row < 5; row++) {
+        size_t n = strcspn(pl, "\n");
+        assert_memory_equal(vl, pl, n);
+        assert_int_equal(vl[n], ',');
+        double eta = row, want = eta == 1 ? INFINITY : (1 - r * eta * eta) / (1 - eta * eta);
+        double got = strtod(vl + n + 1, NULL);
+        if (isinf(want)) assert_true(isinf(got));
+        else assert_close(got, want, 1e-11, 0);   /* 12 significant digits printed */
+        pl += n + 1;
+        vl = strchr(vl, '\n') + 1;
+    }
+    free(plain);
+    free(veh);
+    /* a --config file describes a vehicle too */
+    char cfg[300], args[600];
+    snprintf(cfg, sizeof cfg, "%s/v.ini", dir);
+    FILE *f = fopen(cfg, "w");
+    fputs("mass = 8000\ninertia = 15000\nlc = 2.4\n", f);
+    fclose(f);
+    snprintf(args, sizeof args, "resonance --points 3 --config %s", cfg);
+    char *c = tu_run_ok(args);
+    assert_non_null(strstr(c, ",vehicle_ratio_0.2455795678\n"));
+    free(c);
+}
+
+/* --plot with a vehicle: a vertical line at its operating eta = Omega/omega0,
+ * Omega = 2 pi v / l, omega0^2 = m g l_c / J_B (docs/model.md), at --speed. */
+static void resonance_vehicle_marked(void **state)
+{
+    (void)state;
+    char *svg = run_svg("resonance --points 400 --mass 8000 --inertia 15000 --lc 2.4 --speed 40", "rv.svg");
+    double JB = 15000.0 + 8000.0 * 2.4 * 2.4, w0 = sqrt(8000.0 * 9.81 * 2.4 / JB);
+    double eta = 2 * M_PI * (40 / 3.6) / 2.0 / w0;          /* ~19.8, inside 0..30 */
+    /* PLplot draws the (dashed) line as short vertical segments, all at one x */
+    static svg_box b[4000];
+    svg_box f = frame_of(svg);
+    int n = svg_paths(svg, VERMILLION, b, 4000);
+    double along = 0, want = f.x0 + eta / 30.0 * (f.x1 - f.x0);
+    for (int i = 0; i < n; i++)
+        if (b[i].npts == 2 && b[i].x1 - b[i].x0 < 0.01 && b[i].y1 - b[i].y0 > 0.5 && fabs(b[i].x0 - want) < 0.5)
+            along += b[i].y1 - b[i].y0;                     /* within half a point of eta */
+    assert_true(along > 0.4 * (f.y1 - f.y0));             /* dashes: about half the frame's height */
+    free(svg);
+    svg = run_svg("resonance --points 400", "r.svg");       /* no vehicle: no such line */
+    f = frame_of(svg);
+    n = svg_paths(svg, VERMILLION, b, 4000);
+    along = 0;
+    for (int i = 0; i < n; i++)
+        if (b[i].npts == 2 && b[i].x1 - b[i].x0 < 0.01 && fabs(b[i].x0 - want) < 0.5) along += b[i].y1 - b[i].y0;
+    assert_true(along < 0.05 * (f.y1 - f.y0));
+    free(svg);
+}
+
+/* The Bode phase is unwrapped: one unbroken line, no jump from -180 to 180
+ * degrees (freqresp's acceleration passes the resonance near 0.29 Hz). */
+static void bode_phase_unwrapped(void **state)
+{
+    (void)state;
+    char *svg = run_svg("freqresp --points 1000", "f.svg");
+    static svg_box b[400];
+    int n = svg_paths(svg, BLUE, b, 400), breaks = 0;
+    /* cairo writes a long line as several paths, each starting where the
+     * last ended; a break in the line is a path that starts elsewhere */
+    for (int i = 1; i < n; i++) breaks += hypot(b[i].fx - b[i - 1].lx, b[i].fy - b[i - 1].ly) > 0.01;
+    assert_true(n >= 2);
+    assert_int_equal(breaks, 1);            /* only from the magnitude's line to the phase's */
+    free(svg);
+    char *csv = tu_run_ok("freqresp --points 1000");   /* the CSV keeps the principal value */
+    assert_non_null(strstr(csv, ",180\n") ? csv : strstr(csv, ",-1"));
+    free(csv);
+}
+
+/* --title TEXT replaces the title ("" removes it; the frame grows), and a
+ * title too long for one line is wrapped (the frame shrinks), not shrunk. */
+static void title_option(void **state)
+{
+    (void)state;
+    char *a = run_svg("resonance --points 200", "t0.svg");
+    char *b = run_svg("resonance --points 200 --title ''", "t1.svg");
+    char *c = run_svg("resonance --points 200 --title 'A title that is long enough to need three lines on a "
+                      "page of three and a half inches, as a caption would be in a journal'", "t2.svg");
+    char *d = run_svg("resonance --points 200 --figsize 3.5,2.6 --title 'A title that is long enough to need "
+                      "three lines on a page of three and a half inches, as a caption would be in a journal'", "t3.svg");
+    svg_box fa = frame_of(a), fb = frame_of(b), fc = frame_of(c), fd = frame_of(d);
+    assert_true(fb.y1 - fb.y0 > fa.y1 - fa.y0 + 10);       /* no title line: ~ 2 lines of room more */
+    assert_true(fc.y1 - fc.y0 < fa.y1 - fa.y0 + 1);
+    assert_true(fd.y1 - fd.y0 < 0.6 * 187);                 /* several lines above it at 3.5 x 2.6 */
+    free(a); free(b); free(c); free(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_figure_fits_its_page),
         cmocka_unit_test(dpi_sets_the_pixels),
         cmocka_unit_test(pdf_page_and_text_sizes),
+        cmocka_unit_test(resonance_vehicle_column),
+        cmocka_unit_test(resonance_vehicle_marked),
+        cmocka_unit_test(bode_phase_unwrapped),
+        cmocka_unit_test(title_option),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

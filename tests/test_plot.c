@@ -1491,6 +1491,157 @@ static void test_map_min_marker(void **state)
     free(svg);
 }
 
+#define LABEL_BOX_FILL "fill:rgb(100%,100%,100%);fill-opacity:0.8"   /* the min label's box (alpha 0.82) */
+
+/* The min label's box lies wholly inside the frame wherever the minimum is:
+ * at each corner of the grid and in its middle, on a wide page and on the
+ * smallest (2.5 x 2 in), whose frame is too narrow for the label on either
+ * side of the marker. */
+static void test_map_min_label_inside(void **state)
+{
+    (void)state;
+    const int corner[5][2] = {{0, 0}, {MAP_NX - 1, 0}, {0, MAP_NY - 1}, {MAP_NX - 1, MAP_NY - 1}, {MAP_NX / 2, MAP_NY / 2}};
+    for (int q = 0; q < 10; q++) {
+        sky_plot_map m = sample_map();
+        map_z[corner[q % 5][0] * MAP_NY + corner[q % 5][1]] = 0.01;
+        m.zname = "a_w";
+        if (q >= 5) {
+            sky_plot_page small = {2.5, 2.0, 150};
+            assert_int_equal(sky_plot_set_page(&small, NULL), SKY_OK);
+        }
+        char name[32];
+        snprintf(name, sizeof name, "corner%d.svg", q);
+        char *svg = write_map_svg(name, &m);
+        sky_plot_set_page(&legacy_page, NULL);
+        svg_box a = plot_area(svg, NULL), b[8];
+        int n = svg_fills(svg, LABEL_BOX_FILL, b, 8);
+        assert_int_equal(n, 1);
+        if (b[0].x0 < a.x0 - 0.01 || b[0].x1 > a.x1 + 0.01 || b[0].y0 < a.y0 - 0.01 || b[0].y1 > a.y1 + 0.01)
+            fail_msg("case %d: the label box %g..%g x %g..%g leaves the frame %g..%g x %g..%g", q, b[0].x0,
+                     b[0].x1, b[0].y0, b[0].y1, a.x0, a.x1, a.y0, a.y1);
+        free(svg);
+    }
+}
+
+/* Contour labels are whole inside the frame: no glyph run that starts in
+ * the plot area reaches out of it (cut at the frame), also with contours
+ * close along the top edge. */
+static void test_map_contour_labels_inside(void **state)
+{
+    (void)state;
+    for (int q = 0; q < 2; q++) {
+        sky_plot_map m = sample_map();
+        if (q == 1)   /* levels nearly parallel to the top edge, crowded there */
+            for (int i = 0; i < MAP_NX; i++)
+                for (int j = 0; j < MAP_NY; j++) map_z[i * MAP_NY + j] = exp(0.5 * j) + 0.01 * i;
+        m.ncontours = 12;
+        char *svg = write_map_svg(q ? "cl1.svg" : "cl0.svg", &m);
+        svg_box a = plot_area(svg, NULL);
+        static svg_run r[2000];
+        int n = svg_runs(svg, r, 2000), inside = 0;
+        for (int i = 0; i < n; i++) {
+            if (!(r[i].x0 > a.x0 && r[i].x0 < a.x1 && r[i].y > a.y0 && r[i].y < a.y1)) continue;
+            inside++;
+            /* the glyphs: about 0.72 of 8.3 pt above the baseline, the last one's advance after it */
+            if (r[i].y - 6 < a.y0 || r[i].xl + 5 > a.x1)
+                fail_msg("case %d: text %s at %g..%g, baseline %g, is cut at the frame %g..%g x %g..%g", q,
+                         r[i].glyphs, r[i].x0, r[i].xl, r[i].y, a.x0, a.x1, a.y0, a.y1);
+        }
+        assert_true(inside >= 3);          /* contour labels and the min label were found */
+        free(svg);
+    }
+}
+
+/* best_per 'x': the best y of each column, joined by a white-edged line
+ * (here y = map_y[MAP_JMIN] in every column: a horizontal line from the
+ * first column to the last); a best point on the grid's edge adds the note
+ * line above the frame, which is then lower. */
+static void test_map_best_per_column(void **state)
+{
+    (void)state;
+    sky_plot_map m = sample_map();
+    m.mark_min = 0;
+    m.best_per = 'x';
+    char *svg = write_map_svg("best.svg", &m);
+    svg_box a = plot_area(svg, NULL);
+    double xlo = map_x[0] - 2.5, xhi = map_x[MAP_NX - 1] + 2.5;
+    double ylo = map_y[0] - 0.025, yhi = map_y[MAP_NY - 1] + 0.025;
+    double ex0 = a.x0 + (map_x[0] - xlo) / (xhi - xlo) * (a.x1 - a.x0);
+    double ex1 = a.x0 + (map_x[MAP_NX - 1] - xlo) / (xhi - xlo) * (a.x1 - a.x0);
+    double ey = a.y1 - (map_y[MAP_JMIN] - ylo) / (yhi - ylo) * (a.y1 - a.y0);
+    static svg_box w[4000];
+    int n = svg_fills(svg, "stroke:rgb(100%,100%,100%)", w, 4000), found = 0;
+    /* (svg_fills matches any style: here the white strokes) */
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < n; i++)
+        if (fabs(w[i].y0 - ey) < 0.5 && fabs(w[i].y1 - ey) < 0.5) { found++; lo = fmin(lo, w[i].x0); hi = fmax(hi, w[i].x1); }
+    assert_true(found >= 1);
+    assert_close(lo, ex0, 0, 0.5);
+    assert_close(hi, ex1, 0, 0.5);
+    free(svg);
+    double h_inner = a.y1 - a.y0;
+    /* the best of every column on the bottom row: the note */
+    for (int i = 0; i < MAP_NX; i++)
+        for (int j = 0; j < MAP_NY; j++) map_z[i * MAP_NY + j] = 1 + j + 0.1 * i;
+    svg = write_map_svg("best-edge.svg", &m);
+    a = plot_area(svg, NULL);
+    assert_true(a.y1 - a.y0 < h_inner - 5);
+    free(svg);
+    /* bad best_per */
+    m.best_per = 'z';
+    sky_error e;
+    assert_int_equal(sky_plot_map_write(out_path("bad-best.png"), &m, &e), SKY_EINVAL);
+    assert_non_null(strstr(e.msg, "best_per"));
+}
+
+/* sky_plot_set_page: the PNG is width*dpi x height*dpi pixels, a PDF page
+ * width*72 x height*72 pt (MediaBox, rounded to whole points: PLplot's page
+ * is in whole device units); the defaults are 6.4 x 4.8 in (stacked panels
+ * 3 in each) at 150 dpi; bad values are refused and change nothing. */
+static void test_page_size(void **state)
+{
+    (void)state;
+    fill_data();
+    sky_plot_series s[1] = {{fx, fy1, N, "a"}};
+    sky_plot_panel p[2] = {simple_panel(s, 1), simple_panel(s, 1)};
+    sky_error e;
+    sky_plot_page pg = {3.5, 2.6, 300};
+    assert_int_equal(sky_plot_set_page(&pg, &e), SKY_OK);
+    const char *png = out_path("page.png"), *pdf = out_path("page.pdf");
+    assert_int_equal(sky_plot_write(png, p, 1, &e), SKY_OK);
+    size_t n = 0;
+    unsigned char *b = slurp(png, &n);
+    unsigned w = (unsigned)b[16] << 24 | (unsigned)b[17] << 16 | (unsigned)b[18] << 8 | b[19];
+    free(b);
+    assert_int_equal(w, 1050);
+    assert_int_equal(png_height(png), 780);
+    assert_int_equal(sky_plot_write(pdf, p, 2, &e), SKY_OK);   /* the page holds both panels */
+    b = slurp(pdf, &n);
+    assert_non_null(memmem(b, n, "/MediaBox [ 0 0 252 187 ]", 25));
+    free(b);
+    /* the defaults */
+    assert_int_equal(sky_plot_set_page(NULL, &e), SKY_OK);
+    sky_plot_page d1 = sky_plot_get_page(1), d2 = sky_plot_get_page(2);
+    assert_true(d1.width_in == 6.4 && d1.height_in == 4.8 && d1.dpi == 150);
+    assert_true(d2.width_in == 6.4 && d2.height_in == 6.0);
+    assert_int_equal(sky_plot_write(png, p, 2, &e), SKY_OK);
+    assert_int_equal(png_height(png), 900);
+    assert_int_equal(sky_plot_write(pdf, p, 1, &e), SKY_OK);
+    b = slurp(pdf, &n);
+    assert_non_null(memmem(b, n, "/MediaBox [ 0 0 461 346 ]", 25));
+    free(b);
+    /* refused: nothing changes */
+    const sky_plot_page bad[] = {{2.4, 3, 150}, {6, 1.9, 150}, {51, 3, 150}, {6, 3, 29}, {6, 3, NAN},
+                                 {NAN, 3, 150}, {6, INFINITY, 150}, {0, 3, 150}, {40, 40, 600}, {-6, 3, 150}};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(sky_plot_set_page(&bad[i], &e), SKY_EINVAL);
+        assert_true(strlen(e.msg) > 10);
+        sky_plot_page now = sky_plot_get_page(1);
+        assert_true(now.width_in == 6.4 && now.height_in == 4.8 && now.dpi == 150);
+    }
+    assert_int_equal(sky_plot_set_page(&legacy_page, &e), SKY_OK);
+}
+
 static void test_map_twice(void **state)
 {
     (void)state;
@@ -1556,6 +1707,10 @@ int main(void)
         cmocka_unit_test(test_map_nan_cells),
         cmocka_unit_test(test_map_logz),
         cmocka_unit_test(test_map_min_marker),
+        cmocka_unit_test(test_map_min_label_inside),
+        cmocka_unit_test(test_map_contour_labels_inside),
+        cmocka_unit_test(test_map_best_per_column),
+        cmocka_unit_test(test_page_size),
         cmocka_unit_test(test_map_twice),
     };
     return cmocka_run_group_tests(tests, setup_dir, teardown_dir);

@@ -58,15 +58,15 @@ typedef struct sky_plot_page {
 #define SKY_PLOT_DEFAULT_HEIGHT_IN  4.8
 #define SKY_PLOT_PANEL_HEIGHT_IN    3.0   /* per panel, two or more stacked */
 #define SKY_PLOT_DEFAULT_DPI        150.0
-#define SKY_PLOT_MIN_WIDTH_IN       2.0
-#define SKY_PLOT_MIN_HEIGHT_IN      1.5
+#define SKY_PLOT_MIN_WIDTH_IN       2.5
+#define SKY_PLOT_MIN_HEIGHT_IN      2.0
 #define SKY_PLOT_MAX_IN             50.0
 #define SKY_PLOT_MIN_DPI            30.0
 #define SKY_PLOT_MAX_PIXELS         16384   /* PNG pixels along either side */
 
 /* Check pg and make it the page of the figures written after it (NULL: back
  * to the defaults).  SKY_EINVAL, leaving the page as it was, for a width
- * outside [2, 50] in, a height outside [1.5, 50] in (only one of them 0 is
+ * outside [2.5, 50] in, a height outside [2, 50] in (only one of them 0 is
  * not allowed either), a dpi outside [30, ...] that is not finite, or a
  * PNG side of more than 16384 pixels.  Process-wide state, like PLplot's. */
 int sky_plot_set_page(const sky_plot_page *pg, sky_error *err);
