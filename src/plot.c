@@ -1735,13 +1735,22 @@ static void draw_min_marker(plot_ctx *c, const map_plan *mp, double vp_w, double
 
     /* The label's box: right of the marker, else left of it, else (a frame
      * too narrow for either) above or below it, moved sideways into the
-     * frame; never cut at the frame (a box wider than the frame starts at
-     * its left edge, the text at 8 pt). */
+     * frame; never cut at the frame (a frame too narrow for the whole label
+     * even at 8 pt gets the value alone, or the number alone). */
     double scale = MIN_LABEL_SCALE, ch = CHR_PX * scale;
     double tw = label_width(text) * 0.88 * ch;       /* label_width: digits' advance; text is narrower */
     double gap = MARKER_R_PX + 6, pad = 5, edge = 3;
+    double s8 = 8.0 / CHR_PT, fits = (vp_w - 2 * edge - 2 * pad) / (s8 / scale);
+    if (tw > fits) {                                 /* even at 8 pt wider than the frame: the value alone */
+        char *val = strstr(text, " = ") + 3;
+        memmove(text, val, strlen(val) + 1);
+        tw = label_width(text) * 0.88 * ch;
+        if (tw > fits && unit) {                     /* and without its unit */
+            *strchr(text, ' ') = '\0';
+            tw = label_width(text) * 0.88 * ch;
+        }
+    }
     if (tw + 2 * pad > vp_w - 2 * edge) {            /* wider than the frame: smaller, down to 8 pt */
-        double s8 = 8.0 / CHR_PT;
         scale = fmax(s8, scale * (vp_w - 2 * edge - 2 * pad) / (tw + 2 * pad));
         tw *= scale / MIN_LABEL_SCALE;
         ch = CHR_PX * scale;

@@ -399,6 +399,58 @@ static void title_option(void **state)
     free(a); free(b); free(c); free(d);
 }
 
+/* map --slice NAME=VALUE: the figure of a 3-axis grid's plane is the figure
+ * of the 2-axis grid of that plane (the same file, byte for byte: caption,
+ * values, marks). */
+static void map_slice_is_the_plane(void **state)
+{
+    (void)state;
+    const char *grid = "map --speeds 10:100:30 --vary b=0.05:0.6:6 --spectrum ore-low-crosslevel --quiet";
+    char a[600], b[600];
+    snprintf(a, sizeof a, "%s --vary damping=0.05:0.5:4 --slice damping=0.35", grid);
+    snprintf(b, sizeof b, "%s --damping 0.35", grid);
+    char *sa = run_svg(a, "sa.svg"), *sb = run_svg(b, "sb.svg");
+    assert_true(strlen(sa) > 10000);
+    assert_string_equal(sa, sb);
+    free(sa); free(sb);
+    snprintf(a, sizeof a, "%s --vary damping=0.05:0.5:4 --slice speed=70", grid);
+    snprintf(b, sizeof b, "map --speeds 70:70:1 --vary b=0.05:0.6:6 --vary damping=0.05:0.5:4 "
+             "--spectrum ore-low-crosslevel --quiet");
+    sa = run_svg(a, "sc.svg");
+    sb = run_svg(b, "sd.svg");
+    assert_string_equal(sa, sb);
+    free(sa); free(sb);
+    /* two slices of a 4-axis grid */
+    snprintf(a, sizeof a, "%s --vary damping=0.05:0.5:4 --vary mass=4000:6000:2 --slice damping=0.2,mass=6000", grid);
+    snprintf(b, sizeof b, "%s --damping 0.2 --mass 6000", grid);
+    sa = run_svg(a, "se.svg");
+    sb = run_svg(b, "sf.svg");
+    assert_string_equal(sa, sb);
+    free(sa); free(sb);
+}
+
+/* With speed on an axis the heat map marks the best design per speed (a
+ * white-edged line), not one best point; without, the best point (a ringed
+ * dot: a small white disc) and no line. */
+static void map_best_marks(void **state)
+{
+    (void)state;
+    static svg_box b[4000];
+    char *sv = run_svg("map --speeds 10:100:10 --vary b=0.05:0.6:8 --spectrum ore-low-crosslevel --quiet", "bs.svg");
+    int n = svg_paths(sv, "stroke:rgb(100%,100%,100%);stroke-opacity:1;", b, 4000), lines = 0;
+    for (int i = 0; i < n; i++) lines += b[i].npts >= 2 && b[i].x1 - b[i].x0 > 20;
+    assert_true(lines >= 1);
+    free(sv);
+    char *sd = run_svg("map --speeds 50:50:1 --vary b=0.05:0.6:8 --vary damping=0.1:0.5:5 --spectrum "
+                       "ore-low-crosslevel --quiet", "bd.svg");
+    n = svg_paths(sd, "stroke:rgb(100%,100%,100%);stroke-opacity:1;", b, 4000);
+    lines = 0;
+    for (int i = 0; i < n; i++) lines += b[i].npts >= 2 && b[i].x1 - b[i].x0 > 20;
+    assert_int_equal(lines, 0);
+    assert_non_null(strstr(sd, "fill:rgb(100%,100%,100%);fill-opacity:0.8"));   /* the min label's box */
+    free(sd);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -409,6 +461,8 @@ int main(void)
         cmocka_unit_test(resonance_vehicle_marked),
         cmocka_unit_test(bode_phase_unwrapped),
         cmocka_unit_test(title_option),
+        cmocka_unit_test(map_slice_is_the_plane),
+        cmocka_unit_test(map_best_marks),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

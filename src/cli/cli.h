@@ -47,11 +47,8 @@ enum { OPT_FIGSIZE = 1150, OPT_DPI, OPT_TITLE };
 size_t cli_plot_options_add(const struct option *own, struct option *opts, size_t k);
 /* Take one of them: -1 (taken, go on) or exit status 2 for a bad value. */
 int cli_plot_option(cli *c, int opt, const char *arg);
-#define CLI_FIGURE_HELP                                                                 \
-    "  --figsize W,H      figure size in inches (PDF/SVG: W*72 x H*72 pt; text 8-11 pt)\n" \
-    "                     [6.4,4.8; two stacked panels 6.4,6]\n"                          \
-    "  --dpi N            PNG resolution, pixels per inch (PNG: W*N x H*N px)  [150]\n"   \
-    "  --title TEXT       the figure's title instead of the command's (\"\": none)\n"
+/* Their --help block, which cli_common prints after the command's own text. */
+extern const char cli_figure_help[];
 
 /* Start a command: fills defaults, copies `own` options and the shared ones
  * into opts (capacity 64). */

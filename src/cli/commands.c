@@ -101,7 +101,6 @@ static const char resonance_help[] =
     "  --points N         number of points, both ends included   [1000]\n"
     "  --log              space the points logarithmically (eta-min > 0)\n"
     "  --plot FILE        the paper's Fig. 4 (|eq. 6|, logarithmic axis): .png .svg .pdf\n"
-    CLI_FIGURE_HELP
     "\n"
     "Example:  skytrain resonance --ratios 0,1/3,1 --eta-max 5 --points 501\n\n";
 

@@ -111,7 +111,12 @@ int cli_common(cli *c, int opt, const char *arg, char **argv)
         return -1;
     case 'o': c->output = arg; return -1;
     case OPT_FIGSIZE: case OPT_DPI: case OPT_TITLE: return cli_plot_option(c, opt, arg);
-    case 'h': fputs(c->help, stdout); fputs(cli_model_help, stdout); return EXIT_OK;
+    case 'h':
+        fputs(c->help, stdout);
+        for (const struct option *o = c->opts; o && o->name; o++)   /* a command that draws figures */
+            if (o->val == OPT_FIGSIZE) { fputs(cli_figure_help, stdout); fputc('\n', stdout); break; }
+        fputs(cli_model_help, stdout);
+        return EXIT_OK;
     case ':':
         return cli_error(c, EXIT_USAGE, "option '%s' needs a value (see skytrain %s --help)",
                          argv[optind - 1], c->cmd);

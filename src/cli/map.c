@@ -35,7 +35,6 @@ static const char map_help[] =
     "                     .png .svg .pdf\n"
     "  --slice N=V[,N=V]  three or four swept axes: the plane of the figure, each named\n"
     "                     axis (speed or a --vary name) at its grid value V\n"
-    CLI_FIGURE_HELP
     "  --quiet            no progress bar (it is drawn only when stderr is a terminal)\n"
     "  (and --band --periodic --periodic-only --axle-spacing --bogie-spacing --weighting\n"
     "   --quantity and the Welch options exactly as for skytrain rms)\n"

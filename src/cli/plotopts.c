@@ -10,6 +10,14 @@
 #include <string.h>
 #include "cli.h"
 
+const char cli_figure_help[] =
+    "Figure options (with --plot FILE; paper: --figsize and --dpi for its figures):\n"
+    "  --figsize W,H      figure size in inches: a PNG of W*dpi x H*dpi pixels, a PDF or\n"
+    "                     SVG page of W*72 x H*72 pt; text 8 to 11 pt at that size\n"
+    "                     (2.5 <= W <= 50, 2 <= H <= 50)  [6.4,4.8; stacked panels 3 in each]\n"
+    "  --dpi N            PNG pixels per inch, a whole number (at least 30)   [150]\n"
+    "  --title TEXT       the title instead of the command's ('': none; a caption stays)\n";
+
 static const struct option figure_opts[] = {
     {"figsize", required_argument, NULL, OPT_FIGSIZE},
     {"dpi", required_argument, NULL, OPT_DPI},
