@@ -130,6 +130,9 @@ int fig_time(const cli *c, const char *path, const char *title, const double *t,
 /* A phase in degrees over a sweep made continuous: each finite value moved by
  * whole turns to within 180 degrees of the finite one before it (unwrapped). */
 void fig_unwrap_deg(double *ph, size_t n);
+/* Tick spacing for such a phase axis: 90 degrees over more than a turn, 45
+ * over more than 135 degrees, else 0 (automatic: the range is narrow). */
+double fig_phase_tick(const double *ph, size_t n);
 
 /* map --slice NAME=VALUE[,NAME=VALUE]: grid dimensions (0: speed) fixed at
  * an index for the figure. */

@@ -294,7 +294,8 @@ int cmd_freqresp(int argc, char **argv)
         sky_plot_series sm = {fz, mag, npts, NULL}, sp = {fz, ph, npts, NULL};
         sky_plot_panel pan[2] = {
             {"frequency f [Hz]", ylab, title, logsp, 1, NAN, NAN, NAN, NAN, &sm, 1, 0, 0},
-            {"frequency f [Hz]", "phase [deg]", NULL, logsp, 0, NAN, NAN, NAN, NAN, &sp, 1, 0, 90},
+            {"frequency f [Hz]", "phase [deg]", NULL, logsp, 0, NAN, NAN, NAN, NAN, &sp, 1, 0,
+             fig_phase_tick(ph, npts)},
         };
         rc = cli_plot(&c, c.plot, pan, 2);
     }

@@ -15,6 +15,14 @@ void fig_unwrap_deg(double *ph, size_t n)
     }
 }
 
+double fig_phase_tick(const double *ph, size_t n)
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < n; k++)
+        if (isfinite(ph[k])) { lo = fmin(lo, ph[k]); hi = fmax(hi, ph[k]); }
+    return hi - lo > 360 ? 90 : hi - lo > 135 ? 45 : 0;
+}
+
 int fig_resonance(const cli *c, const char *path, const double *ratios, size_t nr, const double *eta,
                   size_t n, int logx)
 {

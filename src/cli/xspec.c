@@ -316,7 +316,8 @@ int cmd_tfestimate(int argc, char **argv)
         sky_plot_series sp[2] = {{fx, p1, n, "H1 estimate"}, {fx, pm, n, ml}};
         sky_plot_panel pan[2] = {
             {xl, yl, title, 1, 1, NAN, NAN, NAN, NAN, sm, model ? 2 : 1, 0, 0},
-            {xl, "phase [deg]", NULL, 1, 0, NAN, NAN, NAN, NAN, sp, model ? 2 : 1, 0, 90},
+            {xl, "phase [deg]", NULL, 1, 0, NAN, NAN, NAN, NAN, sp, model ? 2 : 1, 0,
+             fmax(fig_phase_tick(p1, n), model ? fig_phase_tick(pm, n) : 0)},
         };
         rc = cli_plot(&c, c.plot, pan, 2);
         free(buf);
