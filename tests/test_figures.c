@@ -68,6 +68,7 @@ static void check_png(const char *path, unsigned want_w, unsigned want_h, unsign
 }
 
 static char p_csv[300], sim_csv[300];
+static char *run_svg(const char *args, const char *name);
 
 /* Inputs for the commands that read files: a profile and a simulated ride. */
 static void make_inputs(void)
@@ -161,6 +162,10 @@ static void dpi_sets_the_pixels(void **state)
     snprintf(args, sizeof args, "resonance --points 200 --plot %s --figsize 7.1,3 --dpi 96 -o /dev/null", out);
     free(tu_run_ok(args));
     check_png(out, 682, 288, 2);      /* 7.1 * 96 = 681.6 */
+    /* an SVG page of W*72 x H*72 pt, whatever --dpi says */
+    char *svg = run_svg("resonance --points 200 --figsize 3.5,2.6 --dpi 300", "page.svg");
+    assert_non_null(strstr(svg, "width=\"252pt\" height=\"187pt\" viewBox=\"0 0 252 187\""));
+    free(svg);
 }
 
 /* The decompressed content streams of a PDF, concatenated (caller frees). */
