@@ -271,6 +271,7 @@ typedef struct panel_plan {
     heading head;
     double head0;          /* the first panel's heading height [px] (the top of the page) */
     int head_done;         /* head planned already (heat map: on the whole page width) */
+    int no_legend;         /* the same legend as the panel above's: not repeated */
     int legend_out;        /* every corner of the frame would cover data: the legend goes */
                            /* 1: right of the frame, 2: below the x label               */
     double legend_room;    /* the room it takes there [px] */
@@ -822,6 +823,26 @@ static void plan_heading(heading *h, const char *t, const char *cap, const char 
 /* The legend's estimated size in px, rows and columns (see draw_legend). */
 typedef struct legend_est { size_t n, nrow, ncol, maxcp; double w, h; } legend_est;
 
+/* Frame to a legend below it: under the x label, or the tick labels alone. */
+static double legend_below_px(const heading *h)
+{
+    return h->no_xlabel ? 2.0 * CHR_PX : LEGEND_BELOW_PX;
+}
+
+/* Do panels a and b have the same legend (the same labels in order)? */
+static int same_legend(const sky_plot_panel *a, const sky_plot_panel *b)
+{
+    size_t i = 0, j = 0;
+    for (;;) {
+        while (i < a->nseries && !(a->series[i].label && *a->series[i].label)) i++;
+        while (j < b->nseries && !(b->series[j].label && *b->series[j].label)) j++;
+        if (i == a->nseries || j == b->nseries) return i == a->nseries && j == b->nseries;
+        if (strcmp(a->series[i].label, b->series[j].label) != 0 || i != j) return 0;
+        i++;
+        j++;
+    }
+}
+
 static void legend_estimate(const sky_plot_panel *p, double vp_h, double W, int outside, legend_est *le)
 {
     memset(le, 0, sizeof *le);
@@ -917,7 +938,8 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
         legend_est le;
         panel_rows(H, i, np, &pp->head, pp->head0, &top, &bot);
         legend_estimate(pp->p, bot - top, W, 0, &le);
-        if (le.n == 0) continue;
+        if (i > 0 && le.n > 0 && same_legend(pp->p, plans[i - 1].p)) pp->no_legend = 1;
+        if (le.n == 0 || pp->no_legend) continue;
         legend_best_corner(pp, &le, W - left - MARGIN_RIGHT - 16, bot - top, &hits);
         if (hits > 0) {
             /* right of the frame if that leaves it 2/3 of the page width, else
@@ -935,7 +957,7 @@ static void plan_layout(panel_plan *plans, size_t np, double W, double H, fig_la
                         ((le.h > 0.5 * (bot - top) || le.w > 0.5 * (W - left)) && lb.h + 4 <= 0.45 * H / (double)np)) &&
                        bot - top - (lb.h + 4) >= 3 * CHR_PX) {
                 pp->legend_out = 2;
-                pp->legend_room = LEGEND_BELOW_PX + lb.h + 10 - MARGIN_BOTTOM;
+                pp->legend_room = legend_below_px(&pp->head) + lb.h + 10 - pp->head.bottom;
                 plan_rows(pp, H, i, np, &top, &bot);
                 plan_axis(&pp->ty, &pp->y, pp->p->ytick, bot - top, 0);
             }
@@ -1218,7 +1240,7 @@ static void draw_legend(plot_ctx *c, const panel_plan *pp, double vp_w_px, doubl
     legend_est le;
     legend_estimate(p, vp_h_px, c->width, pp->legend_out, &le);
     size_t nleg = le.n, textbytes = 0;
-    if (nleg == 0) return;
+    if (nleg == 0 || pp->no_legend) return;
     for (size_t k = 0; k < p->nseries; k++)
         if (p->series[k].label && *p->series[k].label) textbytes += escaped_size(p->series[k].label);
     size_t per = sizeof(PLINT) * 4 + sizeof(PLFLT) + sizeof(char *);
@@ -1257,7 +1279,7 @@ static void draw_legend(plot_ctx *c, const panel_plan *pp, double vp_w_px, doubl
     } else if (pp->legend_out == 2) {    /* below the x label, centred on the page */
         pos = PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT;
         ox = (0.5 * c->width - c->layout.left) / vp_w_px - 0.5;
-        oy = LEGEND_BELOW_PX / vp_h_px;
+        oy = legend_below_px(&pp->head) / vp_h_px;
     } else {
         double hits;
         int best = legend_best_corner(pp, &le, vp_w_px, vp_h_px, &hits);

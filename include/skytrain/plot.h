@@ -36,7 +36,16 @@ typedef struct sky_plot_panel {
     double xtick, ytick;  /* major tick spacing on linear axes; 0: automatic */
 } sky_plot_panel;
 /* A title is wrapped at spaces onto as many lines as the page width needs;
- * the text after a newline in it is a caption: smaller lines under it. */
+ * the text after a newline in it is a caption: smaller lines under it (the
+ * heading takes at most about a third of the page: a caption too long for
+ * that ends in an ellipsis).  The legend goes in the corner of the frame
+ * where it covers no data; where every corner would cover some, right of
+ * the frame, or below it when that would take more than a third of the
+ * width (inside after all, where it covers least, on a page too small for
+ * either).  A panel whose legend is the one of the panel above (the same
+ * labels) shows none; stacked panels with the same x label show it under
+ * the lowest only.  A y label longer than its frame is high goes above the
+ * frame. */
 
 /* ------------------------------------------------------------ page size
  *
