@@ -913,6 +913,26 @@ static void test_legend_avoids_data(void **state)
     assert_true(box.x1 < 0.5 * (frame.x0 + frame.x1) && box.x0 > frame.x0);
 }
 
+/* Stacked panels with the same legend show it once; different ones each. */
+static void test_legend_not_repeated(void **state)
+{
+    (void)state;
+    fill_data();
+    sky_plot_series a[2] = {{fx, fy1, N, "one"}, {fx, fy2, N, "two"}}, b[2] = {{fx, fy2, N, "one"}, {fx, fy1, N, "three"}};
+    sky_plot_panel p[2] = {simple_panel(a, 2), simple_panel(a, 2)};
+    p[0].logx = p[1].logx = 1;
+    char *svg = write_svg("legend-once.svg", p, 2);
+    svg_paths box = svg_scan(svg, "stroke:rgb(66.666667%,66.666667%,66.666667%)");
+    free(svg);
+    assert_int_equal(box.n, 1);
+    p[1] = simple_panel(b, 2);
+    p[1].logx = 1;
+    svg = write_svg("legend-twice.svg", p, 2);
+    box = svg_scan(svg, "stroke:rgb(66.666667%,66.666667%,66.666667%)");
+    free(svg);
+    assert_int_equal(box.n, 2);
+}
+
 /* A target that is not a regular file (sky_atomic_* writes it in place):
  * a link to /dev/null, and a FIFO whose reader gets the whole figure. */
 static void test_target_not_regular_file(void **state)
@@ -1711,6 +1731,7 @@ int main(void)
         cmocka_unit_test(test_map_contour_labels_inside),
         cmocka_unit_test(test_map_best_per_column),
         cmocka_unit_test(test_page_size),
+        cmocka_unit_test(test_legend_not_repeated),
         cmocka_unit_test(test_map_twice),
     };
     return cmocka_run_group_tests(tests, setup_dir, teardown_dir);
