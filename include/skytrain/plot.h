@@ -51,7 +51,8 @@ typedef struct sky_plot_panel {
  *
  * Every figure is drawn on a page of width_in x height_in inches: a PNG of
  * width_in*dpi x height_in*dpi pixels (rounded), a PDF or SVG page of
- * width_in*72 x height_in*72 pt.  Text is set at 8 to 11 pt of that page
+ * width_in*72 x height_in*72 pt (both rounded to whole units: PLplot's page
+ * is in whole device units).  Text is set at 8 to 11 pt of that page
  * (tick labels 9 pt, axis labels 9.7 pt, titles 10.4 pt, legends and notes
  * 8.3 pt), lines and margins in proportion, so that a figure placed at its
  * size reads like the document around it; a title too long for the width
