@@ -11,9 +11,22 @@
 
 static char g_dir[64];
 
+/* Most tests read the figures at a page of 1000 x 700 (px at 72 dpi, pt):
+ * their bands and distances are in those units.  Tests of the page itself
+ * set their own and restore this one. */
+/* The library's design unit is CHR_PT / (CHR_PX * 4/3) pt (src/plot.c:
+ * 9 pt characters, 5.6 mm = 15.87 units, cairo's font 4/3 of PLplot's
+ * character height): a page of 1000 x 700 units is 5.906 x 4.134 in; the
+ * PNG at 169.3 dpi is 1000 x 700 px, and SVG/PDF coordinates are U units
+ * per design unit. */
+#define DU_PER_PT (5.6 * 72.0 / 25.4 * 4.0 / 3.0 / 9.0)
+#define U(px) ((px) / DU_PER_PT)
+static const sky_plot_page legacy_page = {1000.0 / 72 / DU_PER_PT, 700.0 / 72 / DU_PER_PT, 72 * DU_PER_PT};
+
 static int setup_dir(void **state)
 {
     (void)state;
+    if (sky_plot_set_page(&legacy_page, NULL)) return -1;
     strcpy(g_dir, "/tmp/skytrain-plot-test.XXXXXX");
     if (!mkdtemp(g_dir)) return -1;
     umask(022);
@@ -192,15 +205,15 @@ static int svg_runs(const char *svg, svg_run *out, int max)
             if (r.n == 0) { r.x0 = x; r.y = y; }
             else if (fabs(y - r.y) > 0.5) flat = 0;
             r.xl = x;
-            r.x1 = x + 13;
+            r.x1 = x + U(13);
             size_t len = strlen(r.glyphs);
             snprintf(r.glyphs + len, sizeof r.glyphs - len, "%.*s,", (int)(q - id), id);
             r.n++;
         }
         if (r.n == 0 || !flat) continue;
         svg_run *prev = nr > 0 ? &out[nr - 1] : NULL;
-        if (prev && r.y < prev->y - 3 && r.y > prev->y - 20 && r.x0 > prev->xl &&
-            r.x0 < prev->xl + 20) {
+        if (prev && r.y < prev->y - U(3) && r.y > prev->y - U(20) && r.x0 > prev->xl &&
+            r.x0 < prev->xl + U(20)) {
             size_t len = strlen(prev->glyphs);
             snprintf(prev->glyphs + len, sizeof prev->glyphs - len, "^%s", r.glyphs);
             prev->n += r.n;
@@ -232,8 +245,8 @@ static int tick_runs(const char *svg, int yaxis, svg_run *out, int max)
     int na = svg_runs(svg, all, 2000), n = 0;
     for (int i = 0; i < na && n < max; i++) {
         const svg_run *r = &all[i];
-        int hit = yaxis ? r->xl < f.x0 - 5 && r->y > f.y0 - 20 && r->y < f.y1 + 20
-                        : r->y > f.y1 + 15 && r->y < f.y1 + 40;
+        int hit = yaxis ? r->xl < f.x0 - U(5) && r->y > f.y0 - U(20) && r->y < f.y1 + U(20)
+                        : r->y > f.y1 + U(15) && r->y < f.y1 + U(40);
         if (hit) out[n++] = *r;
     }
     for (int i = 1; i < n; i++)          /* insertion sort */
@@ -409,7 +422,7 @@ static void test_figures_in_sequence(void **state)
     assert_int_equal(before, after);
     assert_png(a);
     assert_png(b);
-    assert_int_equal(png_height(a), 900);   /* two stacked panels, 450 each */
+    assert_int_equal(png_height(a), 700);   /* the page: the whole figure, however many panels */
     assert_int_equal(png_height(b), 700);
     size_t n = 0;
     unsigned char *t = slurp(c, &n);
@@ -486,7 +499,7 @@ static void test_nan_and_nonpositive_render(void **state)
     sky_error e;
     assert_int_equal(sky_plot_write(path, p, 3, &e), SKY_OK);
     assert_png(path);
-    assert_int_equal(png_height(path), 1350);
+    assert_int_equal(png_height(path), 700);   /* the page holds all three panels */
     assert_int_equal(sky_plot_write(out_path("gaps.svg"), p, 3, &e), SKY_OK);
     assert_no_temporaries();
 }
@@ -609,9 +622,11 @@ static void test_awkward_data_renders(void **state)
     p[3].title = "title with ## hashes #u and a long tail ……………………………………………………………";
     const char *path = out_path("awkward.png");
     sky_error e;
+    sky_plot_set_page(NULL, NULL);            /* the default page: 3 in per panel */
     assert_int_equal(sky_plot_write(path, p, 4, &e), SKY_OK);
-    assert_png(path);
+    assert_int_equal(png_height(path), 4 * 3 * 150);
     assert_int_equal(sky_plot_write(out_path("awkward.pdf"), p, 4, &e), SKY_OK);
+    sky_plot_set_page(&legacy_page, NULL);
     assert_no_temporaries();
 }
 
@@ -884,7 +899,38 @@ static void test_legend_avoids_data(void **state)
     svg_paths box = svg_scan(svg, "stroke:rgb(66.666667%,66.666667%,66.666667%)");
     free(svg);
     assert_true(box.n >= 1);
-    assert_true(box.x1 < 0.5 * (frame.x0 + frame.x1));
+    /* every corner holds data here: the legend goes right of the frame */
+    assert_true(box.x0 > frame.x1);
+
+    /* with the bottom left free it goes there, inside */
+    for (int i = 0; i < M; i++) y2[i] = 0.9 - 0.3 * x[i];
+    for (int i = 0; i < M; i++) y[i] = x[i] < 0.5 ? 0.5 + 0.9 * x[i] : 0.95;
+    svg = write_svg("legend2.svg", &p, 1);
+    frame = svg_scan(svg, FRAME_STROKE);
+    box = svg_scan(svg, "stroke:rgb(66.666667%,66.666667%,66.666667%)");
+    free(svg);
+    assert_true(box.n >= 1);
+    assert_true(box.x1 < 0.5 * (frame.x0 + frame.x1) && box.x0 > frame.x0);
+}
+
+/* Stacked panels with the same legend show it once; different ones each. */
+static void test_legend_not_repeated(void **state)
+{
+    (void)state;
+    fill_data();
+    sky_plot_series a[2] = {{fx, fy1, N, "one"}, {fx, fy2, N, "two"}}, b[2] = {{fx, fy2, N, "one"}, {fx, fy1, N, "three"}};
+    sky_plot_panel p[2] = {simple_panel(a, 2), simple_panel(a, 2)};
+    p[0].logx = p[1].logx = 1;
+    char *svg = write_svg("legend-once.svg", p, 2);
+    svg_paths box = svg_scan(svg, "stroke:rgb(66.666667%,66.666667%,66.666667%)");
+    free(svg);
+    assert_int_equal(box.n, 1);
+    p[1] = simple_panel(b, 2);
+    p[1].logx = 1;
+    svg = write_svg("legend-twice.svg", p, 2);
+    box = svg_scan(svg, "stroke:rgb(66.666667%,66.666667%,66.666667%)");
+    free(svg);
+    assert_int_equal(box.n, 2);
 }
 
 /* A target that is not a regular file (sky_atomic_* writes it in place):
@@ -969,13 +1015,18 @@ static void test_many_panels(void **state)
     }
     const char *path = out_path("many.png");
     sky_error e;
+    /* a page of 4.134 in cannot hold 12 panels: refused, nothing written */
+    assert_int_equal(sky_plot_write(path, p, 12, &e), SKY_EINVAL);
+    assert_non_null(strstr(e.msg, "taller"));
+    assert_false(file_exists(path));
+    sky_plot_set_page(NULL, NULL);            /* the default page grows by 3 in per panel */
     int rc = sky_plot_write(path, p, 12, &e);
     if (rc) fail_msg("%d %s", rc, e.msg);
-    assert_png(path);
-    assert_int_equal(png_height(path), 12 * 450);
+    assert_int_equal(png_height(path), 12 * 3 * 150);
     assert_int_equal(sky_plot_write(out_path("many.pdf"), p, 24, &e), SKY_OK);
     assert_int_equal(sky_plot_write(out_path("toomany.png"), p, 25, &e), SKY_EINVAL);
     assert_false(file_exists(out_path("toomany.png")));
+    sky_plot_set_page(&legacy_page, NULL);
 }
 
 /* The target is a directory: the rename fails -> SKY_EIO, temporary gone. */
@@ -1199,7 +1250,7 @@ static sky_plot_map sample_map(void)
             map_z[i * MAP_NY + j] = 0.2 + 0.3 * pow((map_x[i] - x0) / 40, 2)
                                     + 2.0 * pow(map_y[j] - y0, 2);
     sky_plot_map m = {map_x, MAP_NX, map_y, MAP_NY, map_z, "speed v [km/h]", "offset b [m]",
-                      "RMS acceleration [m/s²]", "comfort", 0, 6, 1, NULL};
+                      "RMS acceleration [m/s²]", "comfort", 0, 6, 1, NULL, NULL, 0};
     return m;
 }
 
@@ -1286,7 +1337,7 @@ static void test_map_png_svg_written(void **state)
     assert_non_null(strstr(svg, "</svg>"));
     /* the axes span the cells: half a spacing beyond the first and last coordinate */
     svg_box a = plot_area(svg, NULL);
-    assert_true(a.x1 - a.x0 > 500 && a.y1 - a.y0 > 400);
+    assert_true(a.x1 - a.x0 > U(500) && a.y1 - a.y0 > U(400));
     free(svg);
     const char *pdf = out_path("map.pdf");
     assert_int_equal(sky_plot_map_write(pdf, &m, &e), SKY_OK);
@@ -1412,7 +1463,7 @@ static void assert_marker_at(const char *svg, double xv, double yv, double xlo, 
     int n = svg_fills(svg, WHITE_FILL, w, 64), found = -1;
     for (int i = 0; i < n; i++) {
         double bw = w[i].x1 - w[i].x0, bh = w[i].y1 - w[i].y0;
-        if (bw > 6 && bw < 16 && bh > 6 && bh < 16) { assert_int_equal(found, -1); found = i; }
+        if (bw > U(6) && bw < U(16) && bh > U(6) && bh < U(16)) { assert_int_equal(found, -1); found = i; }
     }
     assert_true(found >= 0);
     double mx = 0.5 * (w[found].x0 + w[found].x1), my = 0.5 * (w[found].y0 + w[found].y1);
@@ -1458,6 +1509,157 @@ static void test_map_min_marker(void **state)
     int n = svg_fills(svg, WHITE_FILL, w, 64);
     for (int i = 0; i < n; i++) assert_true(w[i].x1 - w[i].x0 > 16 || w[i].y1 - w[i].y0 > 16);
     free(svg);
+}
+
+#define LABEL_BOX_FILL "fill:rgb(100%,100%,100%);fill-opacity:0.8"   /* the min label's box (alpha 0.82) */
+
+/* The min label's box lies wholly inside the frame wherever the minimum is:
+ * at each corner of the grid and in its middle, on a wide page and on the
+ * smallest (2.5 x 2 in), whose frame is too narrow for the label on either
+ * side of the marker. */
+static void test_map_min_label_inside(void **state)
+{
+    (void)state;
+    const int corner[5][2] = {{0, 0}, {MAP_NX - 1, 0}, {0, MAP_NY - 1}, {MAP_NX - 1, MAP_NY - 1}, {MAP_NX / 2, MAP_NY / 2}};
+    for (int q = 0; q < 10; q++) {
+        sky_plot_map m = sample_map();
+        map_z[corner[q % 5][0] * MAP_NY + corner[q % 5][1]] = 0.01;
+        m.zname = "a_w";
+        if (q >= 5) {
+            sky_plot_page small = {2.5, 2.0, 150};
+            assert_int_equal(sky_plot_set_page(&small, NULL), SKY_OK);
+        }
+        char name[32];
+        snprintf(name, sizeof name, "corner%d.svg", q);
+        char *svg = write_map_svg(name, &m);
+        sky_plot_set_page(&legacy_page, NULL);
+        svg_box a = plot_area(svg, NULL), b[8];
+        int n = svg_fills(svg, LABEL_BOX_FILL, b, 8);
+        assert_int_equal(n, 1);
+        if (b[0].x0 < a.x0 - 0.01 || b[0].x1 > a.x1 + 0.01 || b[0].y0 < a.y0 - 0.01 || b[0].y1 > a.y1 + 0.01)
+            fail_msg("case %d: the label box %g..%g x %g..%g leaves the frame %g..%g x %g..%g", q, b[0].x0,
+                     b[0].x1, b[0].y0, b[0].y1, a.x0, a.x1, a.y0, a.y1);
+        free(svg);
+    }
+}
+
+/* Contour labels are whole inside the frame: no glyph run that starts in
+ * the plot area reaches out of it (cut at the frame), also with contours
+ * close along the top edge. */
+static void test_map_contour_labels_inside(void **state)
+{
+    (void)state;
+    for (int q = 0; q < 2; q++) {
+        sky_plot_map m = sample_map();
+        if (q == 1)   /* levels nearly parallel to the top edge, crowded there */
+            for (int i = 0; i < MAP_NX; i++)
+                for (int j = 0; j < MAP_NY; j++) map_z[i * MAP_NY + j] = exp(0.5 * j) + 0.01 * i;
+        m.ncontours = 12;
+        char *svg = write_map_svg(q ? "cl1.svg" : "cl0.svg", &m);
+        svg_box a = plot_area(svg, NULL);
+        static svg_run r[2000];
+        int n = svg_runs(svg, r, 2000), inside = 0;
+        for (int i = 0; i < n; i++) {
+            if (!(r[i].x0 > a.x0 && r[i].x0 < a.x1 && r[i].y > a.y0 && r[i].y < a.y1)) continue;
+            inside++;
+            /* the glyphs: about 0.72 of 8.3 pt above the baseline, the last one's advance after it */
+            if (r[i].y - 6 < a.y0 || r[i].xl + 5 > a.x1)
+                fail_msg("case %d: text %s at %g..%g, baseline %g, is cut at the frame %g..%g x %g..%g", q,
+                         r[i].glyphs, r[i].x0, r[i].xl, r[i].y, a.x0, a.x1, a.y0, a.y1);
+        }
+        assert_true(inside >= 3);          /* contour labels and the min label were found */
+        free(svg);
+    }
+}
+
+/* best_per 'x': the best y of each column, joined by a white-edged line
+ * (here y = map_y[MAP_JMIN] in every column: a horizontal line from the
+ * first column to the last); a best point on the grid's edge adds the note
+ * line above the frame, which is then lower. */
+static void test_map_best_per_column(void **state)
+{
+    (void)state;
+    sky_plot_map m = sample_map();
+    m.mark_min = 0;
+    m.best_per = 'x';
+    char *svg = write_map_svg("best.svg", &m);
+    svg_box a = plot_area(svg, NULL);
+    double xlo = map_x[0] - 2.5, xhi = map_x[MAP_NX - 1] + 2.5;
+    double ylo = map_y[0] - 0.025, yhi = map_y[MAP_NY - 1] + 0.025;
+    double ex0 = a.x0 + (map_x[0] - xlo) / (xhi - xlo) * (a.x1 - a.x0);
+    double ex1 = a.x0 + (map_x[MAP_NX - 1] - xlo) / (xhi - xlo) * (a.x1 - a.x0);
+    double ey = a.y1 - (map_y[MAP_JMIN] - ylo) / (yhi - ylo) * (a.y1 - a.y0);
+    static svg_box w[4000];
+    int n = svg_fills(svg, "stroke:rgb(100%,100%,100%)", w, 4000), found = 0;
+    /* (svg_fills matches any style: here the white strokes) */
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < n; i++)
+        if (fabs(w[i].y0 - ey) < 0.5 && fabs(w[i].y1 - ey) < 0.5) { found++; lo = fmin(lo, w[i].x0); hi = fmax(hi, w[i].x1); }
+    assert_true(found >= 1);
+    assert_close(lo, ex0, 0, 0.5);
+    assert_close(hi, ex1, 0, 0.5);
+    free(svg);
+    double h_inner = a.y1 - a.y0;
+    /* the best of every column on the bottom row: the note */
+    for (int i = 0; i < MAP_NX; i++)
+        for (int j = 0; j < MAP_NY; j++) map_z[i * MAP_NY + j] = 1 + j + 0.1 * i;
+    svg = write_map_svg("best-edge.svg", &m);
+    a = plot_area(svg, NULL);
+    assert_true(a.y1 - a.y0 < h_inner - 5);
+    free(svg);
+    /* bad best_per */
+    m.best_per = 'z';
+    sky_error e;
+    assert_int_equal(sky_plot_map_write(out_path("bad-best.png"), &m, &e), SKY_EINVAL);
+    assert_non_null(strstr(e.msg, "best_per"));
+}
+
+/* sky_plot_set_page: the PNG is width*dpi x height*dpi pixels, a PDF page
+ * width*72 x height*72 pt (MediaBox, rounded to whole points: PLplot's page
+ * is in whole device units); the defaults are 6.4 x 4.8 in (stacked panels
+ * 3 in each) at 150 dpi; bad values are refused and change nothing. */
+static void test_page_size(void **state)
+{
+    (void)state;
+    fill_data();
+    sky_plot_series s[1] = {{fx, fy1, N, "a"}};
+    sky_plot_panel p[2] = {simple_panel(s, 1), simple_panel(s, 1)};
+    sky_error e;
+    sky_plot_page pg = {3.5, 2.6, 300};
+    assert_int_equal(sky_plot_set_page(&pg, &e), SKY_OK);
+    const char *png = out_path("page.png"), *pdf = out_path("page.pdf");
+    assert_int_equal(sky_plot_write(png, p, 1, &e), SKY_OK);
+    size_t n = 0;
+    unsigned char *b = slurp(png, &n);
+    unsigned w = (unsigned)b[16] << 24 | (unsigned)b[17] << 16 | (unsigned)b[18] << 8 | b[19];
+    free(b);
+    assert_int_equal(w, 1050);
+    assert_int_equal(png_height(png), 780);
+    assert_int_equal(sky_plot_write(pdf, p, 2, &e), SKY_OK);   /* the page holds both panels */
+    b = slurp(pdf, &n);
+    assert_non_null(memmem(b, n, "/MediaBox [ 0 0 252 187 ]", 25));
+    free(b);
+    /* the defaults */
+    assert_int_equal(sky_plot_set_page(NULL, &e), SKY_OK);
+    sky_plot_page d1 = sky_plot_get_page(1), d2 = sky_plot_get_page(2);
+    assert_true(d1.width_in == 6.4 && d1.height_in == 4.8 && d1.dpi == 150);
+    assert_true(d2.width_in == 6.4 && d2.height_in == 6.0);
+    assert_int_equal(sky_plot_write(png, p, 2, &e), SKY_OK);
+    assert_int_equal(png_height(png), 900);
+    assert_int_equal(sky_plot_write(pdf, p, 1, &e), SKY_OK);
+    b = slurp(pdf, &n);
+    assert_non_null(memmem(b, n, "/MediaBox [ 0 0 461 346 ]", 25));
+    free(b);
+    /* refused: nothing changes */
+    const sky_plot_page bad[] = {{2.4, 3, 150}, {6, 1.9, 150}, {51, 3, 150}, {6, 3, 29}, {6, 3, NAN},
+                                 {NAN, 3, 150}, {6, INFINITY, 150}, {0, 3, 150}, {40, 40, 600}, {-6, 3, 150}};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(sky_plot_set_page(&bad[i], &e), SKY_EINVAL);
+        assert_true(strlen(e.msg) > 10);
+        sky_plot_page now = sky_plot_get_page(1);
+        assert_true(now.width_in == 6.4 && now.height_in == 4.8 && now.dpi == 150);
+    }
+    assert_int_equal(sky_plot_set_page(&legacy_page, &e), SKY_OK);
 }
 
 static void test_map_twice(void **state)
@@ -1525,6 +1727,11 @@ int main(void)
         cmocka_unit_test(test_map_nan_cells),
         cmocka_unit_test(test_map_logz),
         cmocka_unit_test(test_map_min_marker),
+        cmocka_unit_test(test_map_min_label_inside),
+        cmocka_unit_test(test_map_contour_labels_inside),
+        cmocka_unit_test(test_map_best_per_column),
+        cmocka_unit_test(test_page_size),
+        cmocka_unit_test(test_legend_not_repeated),
         cmocka_unit_test(test_map_twice),
     };
     return cmocka_run_group_tests(tests, setup_dir, teardown_dir);

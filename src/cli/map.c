@@ -47,8 +47,12 @@ static const char map_help[] =
     "  --threads N        worker threads (results are the same for any N)  [all cores]\n"
     "  --format csv|npy   npy: a NumPy .npy array of float64, shape (points, columns),\n"
     "                     the columns of the CSV in order (docs/comfort-maps.md)  [csv]\n"
-    "  --plot FILE        two swept axes: heat map of rms_acc_wd with contours and the best\n"
-    "                     point marked; one swept axis: curves.  .png .svg .pdf\n"
+    "  --plot FILE        two swept axes: heat map of rms_acc_wd with contours, the best\n"
+    "                     design per speed (speed an axis; else the best point) marked and\n"
+    "                     the fixed parameters in the caption; one swept axis: curves.\n"
+    "                     .png .svg .pdf\n"
+    "  --slice N=V[,N=V]  three or four swept axes: the plane of the figure, each named\n"
+    "                     axis (speed or a --vary name) at its grid value V\n"
     "  --quiet            no progress bar (it is drawn only when stderr is a terminal)\n"
     "  (and --band --periodic --periodic-only --axle-spacing --bogie-spacing --weighting\n"
     "   --quantity and the Welch options exactly as for skytrain rms)\n"
@@ -60,7 +64,7 @@ static const char map_help[] =
     "              --best --limit phi=0.0017,y=0.005 -o map.csv\n\n";
 
 enum { OPT_VARY = OPT_FIRST_OWN + 120, OPT_THREADS, OPT_FORMAT, OPT_QUIET, OPT_MAPSPEEDS, OPT_OUTPUTS, OPT_BEST,
-       OPT_LIMIT };
+       OPT_LIMIT, OPT_SLICE };
 
 static const char *param_unit_suffix(int i)
 {
@@ -307,8 +311,10 @@ int cmd_map(int argc, char **argv)
         {"vary", required_argument, NULL, OPT_VARY}, {"threads", required_argument, NULL, OPT_THREADS},
         {"format", required_argument, NULL, OPT_FORMAT}, {"quiet", no_argument, NULL, OPT_QUIET},
         {"plot", required_argument, NULL, OPT_PLOT}, {"outputs", required_argument, NULL, OPT_OUTPUTS},
-        {"best", no_argument, NULL, OPT_BEST}, {"limit", required_argument, NULL, OPT_LIMIT}, {0, 0, 0, 0}};
+        {"best", no_argument, NULL, OPT_BEST}, {"limit", required_argument, NULL, OPT_LIMIT},
+        {"slice", required_argument, NULL, OPT_SLICE}, {0, 0, 0, 0}};
     cli_init(&c, "map", map_help, own, opts);
+    const char *slice = NULL;
     const char *speeds = NULL;
     const char *vary[SKY_MAP_MAX_AXES];
     size_t nvary = 0, threads = 0;
@@ -337,6 +343,7 @@ int cmd_map(int argc, char **argv)
         case OPT_BEST: want_best = 1; continue;
         case OPT_LIMIT: limit_arg = optarg; continue;
         case OPT_PLOT: c.plot = optarg; continue;
+        case OPT_SLICE: slice = optarg; continue;
         }
         if ((rc = cli_excitation_option(&c, opt, optarg, &x)) >= 0) { if (rc) return rc; continue; }
         if ((rc = cli_common(&c, opt, optarg, argv)) >= 0) return rc;
@@ -405,15 +412,10 @@ int cmd_map(int argc, char **argv)
     if (c.plot) spec.outputs |= SKY_MAP_ACC | SKY_MAP_ACC_WD;
     if (!spec.outputs) spec.outputs = SKY_MAP_ACC;   /* periodic_amp alone: the cheapest integral beside it */
     if (sky_map_plan_create(&spec, &plan, &e)) { rc = cli_lib_error(&c, &e); goto out; }
-    size_t total = sky_map_plan_size(plan), shape[1 + SKY_MAP_MAX_AXES];
-    size_t ndim = sky_map_plan_shape(plan, shape);
-    /* swept axes (more than one value) for the figure */
-    size_t swept[1 + SKY_MAP_MAX_AXES], nsw = 0;
-    for (size_t d = 0; d < ndim; d++) if (shape[d] > 1) swept[nsw++] = d;
-    if (c.plot && (nsw < 1 || nsw > 2)) {
-        rc = cli_error(&c, EXIT_USAGE, "--plot needs one or two swept axes (this grid has %zu)", nsw);
-        goto out;
-    }
+    size_t total = sky_map_plan_size(plan);
+    fig_slice sl;   /* the plane of the figure */
+    if (slice && !c.plot) { rc = cli_error(&c, EXIT_USAGE, "--slice picks the plane of --plot FILE: give both"); goto out; }
+    if (c.plot && (rc = fig_map_slice(&c, slice, plan, &spec, &sr, &sl))) goto out;
     if (c.plot && total > 4000000) {
         rc = cli_error(&c, EXIT_USAGE, "--plot: %zu points are too many for a figure (at most 4e6)", total);
         goto out;
@@ -488,7 +490,13 @@ int cmd_map(int argc, char **argv)
         rc = cli_commit_output(&c, f);
         f = NULL;
     }
-    if (!rc && c.plot) rc = fig_map(&c, c.plot, plan, &spec, &sr, swept, nsw, keep);
+    if (!rc && c.plot) {
+        char src[300];
+        snprintf(src, sizeof src, "%s%s%s", x.spec ? "spectrum " : x.psdfile ? "PSD " : x.proffile ? "profile " : "",
+                 x.spec ? x.spec : x.psdfile ? x.psdfile : x.proffile ? x.proffile : "the paper's harmonic only",
+                 x.periodic == SKY_PERIODIC_ADD ? " + the paper's harmonic" : "");
+        rc = fig_map(&c, c.plot, plan, &spec, &sr, &sl, src, keep);
+    }
     if (!rc && keep_anyway) {
         rc = sky_atomic_commit(f, &e) ? cli_lib_error(&c, &e) : 0;
         f = NULL;
