@@ -189,7 +189,7 @@ sky_map_model sky_map_model_cabin(void)
  * sky_response_init, in the same order) */
 typedef struct coef {
     double w0sq, c1, c1sq, ratio, kappa;
-    double n0, n1sq, n2;      /* |N_yc|² = (n0 + n2 x)² + n1sq x, x = ω²  */
+    double n0, n1, n1sq, n2;  /* |N_yc|² = (n0 + n2 x)² + n1sq x, x = ω²; n1sq = n1² */
     double kbsq;              /* |N_phi|² = kbsq x² + c1sq x              */
     double omega0;
 } coef;
@@ -211,10 +211,14 @@ static void point_coef(const sky_params *p, coef *c)
     double b = p->b;
     c->n0 = b * c->w0sq;
     c->n2 = -b * c->ratio;
-    double n1 = c->c1 * (b + p->lc);
-    c->n1sq = n1 * n1;
+    c->n1 = c->c1 * (b + p->lc);
+    c->n1sq = c->n1 * c->n1;
     double kb = c->kappa * b;
     c->kbsq = kb * kb;
+    /* at speed 0 every node is ω = 0, where c1² and n1² enter only times ω²:
+     * zero, also when they overflow (soak seed 2, case 2363: g = 1e308 made
+     * c1² inf, and inf × 0 a NaN where rms prints the static answer) */
+    if (!(p->speed > 0)) c->c1sq = c->n1sq = 0.0;
 }
 
 /* D = 0 with the resonance inside the band: sky_rms_eval's +INFINITY case
@@ -1422,11 +1426,14 @@ static void careful_direct(const double *om, const double *const *W, size_t n, c
     for (size_t k = 0; k < n; k++) {
         double x = om[k] * om[k], sc = fmax(c->w0sq, x);
         if (!(sc > 0)) sc = 1;
+        /* c1²/s and n1²/s as (c1/√s)², (n1/√s)²: c1² itself may overflow
+         * (D = 2.5 at g = 1e308, soak seed 2) */
+        double rs = sqrt(sc), c1s = c->c1 / rs, n1s = c->n1 / rs;
         double xs = x / sc, ts = c->n0 / sc + c->n2 * xs, us = c->w0sq / sc - xs;
-        double dens = us * us + (c->c1sq / sc) * xs;
-        double r = (ts * ts + (c->n1sq / sc) * xs) / dens;
+        double dens = us * us + (c1s * c1s) * xs;
+        double r = (ts * ts + (n1s * n1s) * xs) / dens;
         for (int j = 0; j < nr; j++) sum[j] += W[j][k] * r;
-        if (nphi) sum[nr] += W[nr][k] * (c->kbsq * xs + c->c1sq / sc) * xs / dens;
+        if (nphi) sum[nr] += W[nr][k] * (c->kbsq * xs + c1s * c1s) * xs / dens;
     }
 }
 
@@ -1435,7 +1442,8 @@ static void careful_direct(const double *om, const double *const *W, size_t n, c
 static int plain_range(const coef *c, const double *om, size_t n)
 {
     double lo = 1e-140, hi = 1e140, x0 = om[0] * om[0], x1 = om[n - 1] * om[n - 1];
-    return c->w0sq > lo && c->w0sq < hi && (x0 == 0 || (x0 > lo && x0 < hi)) && x1 < hi && (x1 == 0 || x1 > lo);
+    return c->w0sq > lo && c->w0sq < hi && c->c1sq < hi && c->n1sq < hi && (x0 == 0 || (x0 > lo && x0 < hi)) &&
+           x1 < hi && (x1 == 0 || x1 > lo);
 }
 
 static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)

@@ -1206,6 +1206,32 @@ static void map_undamped_wide_band(void **state)
     }
 }
 
+/* The soak's seed 2, case 2363: g = 1e308 with D = 2.52, where
+ * c1² = (2 D ω0)² overflows: at speed 0 map printed nan (inf × ω² = 0) and
+ * at 10 km/h too, where rms prints numbers.  Now map equals rms to 1e-9 (as
+ * tests/test_map.c allows) at both speeds, b swept and fixed. */
+static void map_damping_squares(void **state)
+{
+    (void)state;
+    const char *rest = "--spectrum ore-low-crosslevel --lc 2.71768 --damping 2.52008 --gravity 1e308";
+    char cmd[400], *m;
+    snprintf(cmd, sizeof cmd, "map --speeds 0,10 --vary b=0.05:0.1:3 %s --threads 1 --outputs "
+             "rms_acc,rms_phi,rms_y,rms_acc_wd,wz", rest);
+    assert_int_equal(tu_run(cmd, &m, NULL), 0);
+    for (int r = 0; r < 6; r++) {
+        char *ref;
+        snprintf(cmd, sizeof cmd, "rms --speeds %g --b %.17g %s", tu_csv_field(m, r, 0), tu_csv_field(m, r, 1), rest);
+        assert_int_equal(tu_run(cmd, &ref, NULL), 0);
+        for (int k = 1; k <= 5; k++) {
+            double a = tu_csv_field(m, r, k + 1), b = tu_csv_field(ref, 0, k);
+            assert_true(isfinite(a));
+            assert_close(a, b, 1e-9, 0);
+        }
+        free(ref);
+    }
+    free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1237,6 +1263,7 @@ int main(void)
         cmocka_unit_test(tiny_data_refused),
         cmocka_unit_test(map_nan_refused),
         cmocka_unit_test(map_undamped_wide_band),
+        cmocka_unit_test(map_damping_squares),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
