@@ -402,7 +402,12 @@ static double pole_distance(const grid_ctx *g, double n)
 static double panel_width(const grid_ctx *g, double n)
 {
     double h = n * (LOG_RATIO - 1);
-    if (g->La + g->Lb > 0) h = fmin(h, 1.0 / (g->La + g->Lb));
+    /* the axle/bogie filter's oscillation, period 1/(La + Lb) in n: panels
+     * no wider, over its first 4096 periods; beyond, the widths grow again
+     * and the bisection refines where the integrand still matters (a band
+     * reaching n = 1e100 would otherwise need ~1e101 panels: soak seed 5,
+     * case 2297, where rms integrates adaptively) */
+    if (g->La + g->Lb > 0 && n * (g->La + g->Lb) < 4096) h = fmin(h, 1.0 / (g->La + g->Lb));
     double d = pole_distance(g, n);
     if (isfinite(d)) h = fmin(h, C_RES * d / (1 + C_RES / 2));
     return fmax(h, 1e-7 * n);
@@ -555,7 +560,12 @@ static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, con
                 panel_rule(g, pa[i].a, m, qa, tmp, mb, NULL);
                 panel_rule(g, m, pa[i].b, qb, tmp, mb, NULL);
                 double e = 0;
-                if (ee > END_TOL && (pa[i].b - pa[i].a) > 1e-9 * pa[i].b) { e = INFINITY; kinks++; }
+                /* an end mismatch (a jump in G) matters only on a panel that
+                 * holds a share of some total */
+                int counts = 0;
+                for (int f = 0; f < g->nfun; f++)
+                    counts |= !isfinite(T[f]) || (T[f] != 0 && fabs(q[f]) > 1e-3 * rtol * fabs(T[f]));
+                if (ee > END_TOL && (pa[i].b - pa[i].a) > 1e-9 * pa[i].b && counts) { e = INFINITY; kinks++; }
                 for (int f = 0; f < g->nfun; f++) {
                     double ef = fabs(q[f] - (qa[f] + qb[f]));
                     if (!isfinite(ef)) ef = INFINITY;

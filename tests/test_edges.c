@@ -1232,6 +1232,27 @@ static void map_damping_squares(void **state)
     free(m);
 }
 
+/* The soak's seed 5, case 2297: speed 0 over a band of 200 decades.  map's
+ * grid held the axle/bogie filter's period over the whole band and marked
+ * every G-jump test as a kink, however small the panel's share (exit 1,
+ * more than 100000 panels); rms integrates it.  Now map equals rms to
+ * 1e-9. */
+static void map_static_wide_band(void **state)
+{
+    (void)state;
+    const char *rest = "--spectrum iso8608-h --band 1e-100:1e100 --speeds 0 --periodic --weighting wd --lc 0.984365 "
+                       "--b 0.0283519 --damping 1.04259 --gravity 10.6113";
+    char cmd[400], *m, *r;
+    snprintf(cmd, sizeof cmd, "map %s --outputs rms_y", rest);
+    assert_int_equal(tu_run(cmd, &m, NULL), 0);
+    snprintf(cmd, sizeof cmd, "rms %s", rest);
+    assert_int_equal(tu_run(cmd, &r, NULL), 0);
+    assert_true(tu_csv_field(r, 0, 3) > 0);
+    assert_close(tu_csv_field(m, 0, 1), tu_csv_field(r, 0, 3), 1e-9, 0);
+    free(m);
+    free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1264,6 +1285,7 @@ int main(void)
         cmocka_unit_test(map_nan_refused),
         cmocka_unit_test(map_undamped_wide_band),
         cmocka_unit_test(map_damping_squares),
+        cmocka_unit_test(map_static_wide_band),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
