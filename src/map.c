@@ -40,7 +40,8 @@ enum {
     NDIM = 1 + SKY_MAP_MAX_AXES,
     MAX_PANELS = 100000,
     MAX_PROBES = 16,
-    MAX_SWEEPS = 60
+    MAX_SWEEPS = 60,
+    FALLBACK_MAX = 4096   /* points per speed integrated one by one when its grid fails */
 };
 /* Output channels, in this order inside the plan: the acceleration family
  * (ratio |H_a|²), the displacement (same numerator, no ω⁴), the angle. */
@@ -104,6 +105,9 @@ typedef struct speed_grid {
     size_t off;        /* into the node arrays                        */
     size_t n;          /* real nodes                                  */
     size_t npad;       /* padded to LANES (zero weights)              */
+    int fb_mark;       /* its grid could not be built (build_grid) ...  */
+    sky_map_result *fb; /* ... so its points' results come from
+                           sky_rms_eval (rms_fallback); else NULL */
 } speed_grid;
 
 struct sky_map_plan {
@@ -139,6 +143,7 @@ struct sky_map_plan {
 static void plan_free(sky_map_plan *P)
 {
     if (!P) return;
+    for (size_t i = 0; P->sg && i < P->shape[0]; i++) sky_free(P->sg[i].fb);
     for (int d = 0; d < NDIM; d++) sky_free(P->values[d]);
     sky_free(P->sg);
     sky_free(P->om);
@@ -850,6 +855,16 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
             continue;
         }
         rc = build_panels(g, rtol, &pan[s], &npan[s], mb, err);
+        if (rc == SKY_EQUAD && P->builtin_model && P->total / ns <= FALLBACK_MAX) {
+            /* no grid within MAX_PANELS (a band of thousands of axle-filter
+             * periods where the integrand is large, soak seed 9, case 617):
+             * this speed's points are integrated one by one as skytrain rms
+             * does (rms_fallback), the same numbers by construction */
+            sky_error_clear(err);
+            rc = SKY_OK;
+            npan[s] = 0;
+            P->sg[s].fb_mark = 1;   /* filled by rms_fallback */
+        }
     }
     if (rc) goto out;
     /* nodes */
@@ -913,6 +928,54 @@ out:
     sky_free(g);
     sky_free(mb);
     return rc;
+}
+
+static double line_closed(const sky_map_plan *P, const sky_params *p, double *var);
+static void decode(const sky_map_plan *P, size_t f, size_t *c);
+static void params_of(const sky_map_plan *P, const size_t *c, sky_params *p);
+
+/* The speeds build_grid marked (no grid within MAX_PANELS): every point of
+ * such a speed by sky_rms_eval on the plan's input, while the caller's
+ * spectrum is still there; sky_map_execute hands these results out.  A
+ * point rms refuses fails the plan with rms's error. */
+static int rms_fallback(sky_map_plan *P, sky_error *err)
+{
+    size_t ns = P->shape[0], pps = ns ? P->total / ns : 0;
+    for (size_t s = 0; s < ns; s++) {
+        if (!P->sg || !P->sg[s].fb_mark) continue;
+        P->sg[s].fb = sky_malloc(pps * sizeof *P->sg[s].fb);
+        if (!P->sg[s].fb) return sky_fail(err, SKY_ENOMEM, "out of memory for the plan");
+        for (size_t j = 0; j < pps; j++) {
+            size_t c[NDIM] = {0};
+            decode(P, s * pps + j, c);
+            sky_params p;
+            params_of(P, c, &p);
+            sky_rms r;
+            sky_error e;
+            int rc = sky_rms_eval(&p, &P->in, &r, &e);
+            if (rc) return sky_fail(err, rc, "grid point %zu: %s", s * pps + j, e.msg);
+            sky_map_result *o = &P->sg[s].fb[j];
+            o->acc = r.acc;
+            o->acc_wd = r.acc_wd;
+            o->wz = r.wz;
+            o->acc_w = r.acc_w;
+            o->phi = r.phi;
+            o->yc = r.yc;
+            double tmp[NCH] = {0};
+            o->periodic = P->in.periodic != SKY_PERIODIC_NONE ? line_closed(P, &p, tmp) : NAN;
+        }
+    }
+    return SKY_OK;
+}
+
+/* Results of the speeds rms_fallback integrated, into a computed block. */
+static void apply_fallback(const sky_map_plan *P, size_t first, size_t count, sky_map_result *out)
+{
+    size_t pps = P->total / P->shape[0];
+    for (size_t i = 0; i < count; i++) {
+        const speed_grid *g = &P->sg[(first + i) / pps];
+        if (g->fb) out[i] = g->fb[(first + i) % pps];
+    }
 }
 
 int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *err)
@@ -1003,7 +1066,7 @@ int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *er
     for (int c = 0; c < NCH; c++) if (outs & ch_mask[c]) P->ch[P->nch++] = c;
     P->has_phi = (outs & SKY_MAP_PHI) != 0;
     P->nr = P->nch - P->has_phi;
-    if ((rc = build_grid(P, rtol, err))) { plan_free(P); return rc; }
+    if ((rc = build_grid(P, rtol, err)) || (rc = rms_fallback(P, err))) { plan_free(P); return rc; }
     P->in.spectrum = NULL;   /* the plan keeps no pointer to the caller's data */
     *out = P;
     return SKY_OK;
@@ -1708,11 +1771,13 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
     int nt = nthreads(P);
     if (P->path == SKY_MAP_STRUCTURED) {
         execute_structured(P, first, count, out);
+        apply_fallback(P, first, count, out);
         return check_block(P, first, count, out, err);
     }
     if (P->path == SKY_MAP_DIRECT) {
         OMP(omp parallel for num_threads(nt) schedule(dynamic, 16))
         for (size_t i = 0; i < count; i++) point_direct(P, first + i, &out[i]);
+        apply_fallback(P, first, count, out);
         return check_block(P, first, count, out, err);
     }
     int frc = SKY_OK;
@@ -1734,6 +1799,7 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
         }
     }
     if (frc) return sky_fail(err, frc, "grid point %zu: %s", fidx, ferr.msg);
+    apply_fallback(P, first, count, out);
     return check_block(P, first, count, out, err);
 }
 

@@ -1253,6 +1253,50 @@ static void map_static_wide_band(void **state)
     free(r);
 }
 
+/* The soak's seed 9, case 617: a profile sampled every 0.13 mm at 2 km/h,
+ * J_C = 13.6 kg m², Wk: the acceleration integrand is large over thousands
+ * of the axle/bogie filter's periods, and map's grid needed more than
+ * 100000 panels (exit 1) where rms integrates.  Such a speed's points are
+ * now integrated as rms does: map equals rms (to 1e-9, as tests/test_map.c
+ * allows), for every output, at that speed and beside others. */
+static void map_grid_fallback(void **state)
+{
+    (void)state;
+    char prof[] = "/tmp/skytrain-edges-fine-XXXXXX.csv";
+    FILE *f = fdopen(mkstemps(prof, 4), "w");
+    fputs("x_m,left_mm,right_mm\n", f);
+    unsigned long long r = 617;
+    for (int k = 0; k < 3735; k++) {
+        double u[2];
+        for (int j = 0; j < 2; j++) {
+            r = r * 6364136223846793005ULL + 1442695040888963407ULL;
+            u[j] = (double)(r >> 11) / 9007199254740992.0;
+        }
+        fprintf(f, "%.10g,%.12g,%.12g\n", 0.0001299733179 * k, 0.3 + 0.2 * u[0] + 0.1 * sin(0.01 * k),
+                0.9 + 0.2 * u[1] + 0.1 * cos(0.013 * k));
+    }
+    fclose(f);
+    const char *rest = "--weighting wk --inertia 13.5682 --amplitude 5.68908e-05 --gravity 13.5826";
+    char cmd[600], *m;
+    snprintf(cmd, sizeof cmd, "map --profile %s --speeds 1,2.0763 --vary b=0.3,0.6 %s --threads 1 "
+             "--outputs rms_acc,rms_phi,rms_y,rms_acc_wd,wz,rms_acc_w", prof, rest);
+    assert_int_equal(tu_run(cmd, &m, NULL), 0);
+    for (int row = 0; row < 4; row++) {
+        char *ref;
+        snprintf(cmd, sizeof cmd, "rms --profile %s --speeds %.17g --b %.17g %s", prof, tu_csv_field(m, row, 0),
+                 tu_csv_field(m, row, 1), rest);
+        assert_int_equal(tu_run(cmd, &ref, NULL), 0);
+        for (int k = 1; k <= 6; k++) {
+            double a = tu_csv_field(m, row, k + 1), b = tu_csv_field(ref, 0, k);
+            assert_true(isfinite(a) && a > 0);
+            assert_close(a, b, 1e-9, 0);
+        }
+        free(ref);
+    }
+    free(m);
+    unlink(prof);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1286,6 +1330,7 @@ int main(void)
         cmocka_unit_test(map_undamped_wide_band),
         cmocka_unit_test(map_damping_squares),
         cmocka_unit_test(map_static_wide_band),
+        cmocka_unit_test(map_grid_fallback),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
