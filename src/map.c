@@ -1503,10 +1503,14 @@ static void careful_direct(const double *om, const double *const *W, size_t n, c
          * (D = 2.5 at g = 1e308, soak seed 2) */
         double rs = sqrt(sc), c1s = c->c1 / rs, n1s = c->n1 / rs;
         double xs = x / sc, ts = c->n0 / sc + c->n2 * xs, us = c->w0sq / sc - xs;
-        double dens = us * us + (c1s * c1s) * xs;
-        double r = (ts * ts + (n1s * n1s) * xs) / dens;
+        /* and over c1s² too when that overflows (D = 1e300, soak seed 1,
+         * case 15011): a ratio, so the same value */
+        double q = c1s > 1e150 ? 1.0 / c1s : 1.0;
+        double tq = ts * q, uq = us * q, cq = c1s * q, nq = n1s * q;
+        double dens = uq * uq + (cq * cq) * xs;
+        double r = (tq * tq + (nq * nq) * xs) / dens;
         for (int j = 0; j < nr; j++) sum[j] += W[j][k] * r;
-        if (nphi) sum[nr] += W[nr][k] * (c->kbsq * xs + c1s * c1s) * xs / dens;
+        if (nphi) sum[nr] += W[nr][k] * ((c->kbsq * q) * q * xs + cq * cq) * xs / dens;
     }
 }
 
@@ -1519,6 +1523,20 @@ static int plain_range(const coef *c, const double *om, size_t n)
            x1 < hi && (x1 == 0 || x1 > lo);
 }
 
+/* The spectrum part of a point's variances on the direct path (0 without
+ * integration). */
+static void direct_integral(const sky_map_plan *P, size_t ispeed, const sky_params *p, const coef *k, double *var)
+{
+    if (!P->integrate) return;
+    const double *om, *W[NCH];
+    size_t n;
+    channel_ptrs(P, ispeed, &om, W, &n);
+    if (n == 0 || plain_range(k, om, n)) kernel_direct(om, W, n, k, var, P->nr, P->has_phi);
+    else careful_direct(om, W, n, k, var, P->nr, P->has_phi);
+    double s = P->gunscale / (4 * p->a * p->a);
+    for (int j = 0; j < P->nch; j++) var[j] *= s;
+}
+
 static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)
 {
     size_t c[NDIM] = {0};   /* all set by decode; zeroed for gcc -O3's sake */
@@ -1529,17 +1547,7 @@ static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)
     point_coef(&p, &k);
     double var[NCH] = {0}, amp = NAN;
     int inf = diverges(P, &p, k.omega0);
-    if (!inf) {
-        if (P->integrate) {
-            const double *om, *W[NCH];
-            size_t n;
-            channel_ptrs(P, c[0], &om, W, &n);
-            if (n == 0 || plain_range(&k, om, n)) kernel_direct(om, W, n, &k, var, P->nr, P->has_phi);
-            else careful_direct(om, W, n, &k, var, P->nr, P->has_phi);
-            double s = P->gunscale / (4 * p.a * p.a);
-            for (int j = 0; j < P->nch; j++) var[j] *= s;
-        }
-    }
+    if (!inf) direct_integral(P, c[0], &p, &k, var);
     if (P->in.periodic != SKY_PERIODIC_NONE) {
         double tmp[NCH] = {0};
         amp = line_closed(P, &p, tmp);
@@ -1752,7 +1760,23 @@ static int check_block(const sky_map_plan *P, size_t first, size_t count, const 
         params_of(P, c, &p);
         coef k;
         class_coef(&p, &k);
-        if (p.damping > 0 || (P->builtin_model && !diverges(P, &p, k.omega0) && P->in.periodic == SKY_PERIODIC_NONE))
+        /* undamped with the periodic line: its inf is meant only when the
+         * line itself is one (at its resonance); else the inf is the
+         * integral's, which rms refuses too (soak seed 1, case 19523) */
+        int line_inf = 0;
+        if (p.damping == 0 && P->in.periodic != SKY_PERIODIC_NONE && P->builtin_model) {
+            double tmp[NCH] = {0}, iv[NCH] = {0};
+            (void)line_closed(P, &p, tmp);
+            for (int j = 0; j < P->nch; j++) line_inf |= isinf(tmp[j]) != 0;
+            if (line_inf && !diverges(P, &p, k.omega0) && !P->sg[c[0]].fb) {
+                coef pk;   /* the spectrum part alone, as rms integrates it first */
+                point_coef(&p, &pk);
+                direct_integral(P, c[0], &p, &pk, iv);
+                for (int j = 0; j < P->nch; j++) line_inf &= isfinite(iv[j]) != 0;
+            }
+        }
+        if (p.damping > 0 ||
+            (P->builtin_model && !diverges(P, &p, k.omega0) && (P->in.periodic == SKY_PERIODIC_NONE || !line_inf)))
             return sky_fail(err, SKY_ERANGE,
                             "grid point %zu: the RMS response's variance leaves the range of a double (the RMS "
                             "would exceed 1.3e154 in its unit): the excitation or the parameters are too large "

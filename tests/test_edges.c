@@ -1297,6 +1297,38 @@ static void map_grid_fallback(void **state)
     unlink(prof);
 }
 
+/* The soak's seed 1 at 20000 cases: D = 1e300 (case 15011: map nan, rms
+ * numbers; now map = rms to 1e-9) and D = 0 with the periodic line and
+ * b = 1e300 (case 19523: rms refuses the overflowing integrand, map printed
+ * inf; now both refuse, exit 2, one line). */
+static void map_soak_seed1(void **state)
+{
+    (void)state;
+    const char *rest = "--spectrum iso8608-a --speeds 1.00881 --periodic --weighting wk --inertia 79864 --b 0.0700856 "
+                       "--damping 1e300";
+    char cmd[400], *m, *r, *err;
+    snprintf(cmd, sizeof cmd, "map %s --outputs rms_acc,rms_phi,rms_y,rms_acc_wd,wz,rms_acc_w", rest);
+    assert_int_equal(tu_run(cmd, &m, NULL), 0);
+    snprintf(cmd, sizeof cmd, "rms %s", rest);
+    assert_int_equal(tu_run(cmd, &r, NULL), 0);
+    for (int k = 1; k <= 6; k++) {
+        assert_true(isfinite(tu_csv_field(m, 0, k)));
+        assert_close(tu_csv_field(m, 0, k), tu_csv_field(r, 0, k), 1e-9, 0);
+    }
+    free(m);
+    free(r);
+    for (int c = 0; c < 2; c++) {
+        snprintf(cmd, sizeof cmd, "%s --spectrum iso8608-a --band 1.48:2.978 --speeds 221.39 --periodic --lc 0.828079 "
+                 "--b 1e300 --damping 0", c ? "map" : "rms");
+        assert_int_equal(tu_run(cmd, &m, &err), 2);
+        assert_string_equal(m, "");
+        assert_non_null(strstr(err, "range of a double"));
+        assert_true(strchr(err, '\n') == err + strlen(err) - 1);
+        free(m);
+        free(err);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1331,6 +1363,7 @@ int main(void)
         cmocka_unit_test(map_damping_squares),
         cmocka_unit_test(map_static_wide_band),
         cmocka_unit_test(map_grid_fallback),
+        cmocka_unit_test(map_soak_seed1),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
