@@ -177,6 +177,15 @@ valgrind: check-deps
 include tests/fuzz/fuzz.mk
 
 # --------------------------------------------------------------- install
+# The objects that compile DATADIR in (sky_spectrum_datadir, the program's
+# search path) are rebuilt when PREFIX changes, so that `make install
+# PREFIX=X` after a plain `make` installs a library that names X's spectra.
+$(B)/obj/spectrum.o $(B)/obj/cli/random.o: $(B)/datadir.stamp
+$(B)/datadir.stamp: FORCE
+	@mkdir -p $(B); printf '%s\n' '$(DATADIR)' | cmp -s - $@ || printf '%s\n' '$(DATADIR)' > $@
+.PHONY: FORCE
+FORCE:
+
 install: all
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR)/skytrain \
 	           $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR) $(DESTDIR)$(DATADIR)/spectra

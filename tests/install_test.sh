@@ -66,6 +66,14 @@ cc -std=c11 -Wall -Wextra -Werror $(pkg-config --cflags skytrain) -o "$dir/prog-
 "$prefix/bin/skytrain" --version >/dev/null
 [ -f "$prefix/share/man/man1/skytrain.1" ]
 [ -d "$prefix/share/skytrain/spectra" ]
+# the installed library names the installed spectra (sky_spectrum_datadir),
+# also when the tree was built for another PREFIX before `make install`
+printf '#include <stdio.h>\n#include <skytrain.h>\nint main(void) { puts(sky_spectrum_datadir()); return 0; }\n' \
+  > "$dir/datadir.c"
+cc -std=c11 $(pkg-config --cflags skytrain) -o "$dir/datadir" "$dir/datadir.c" $(pkg-config --libs skytrain) \
+   -Wl,-rpath,"$prefix/lib"
+got=$("$dir/datadir")
+[ "$got" = "$prefix/share/skytrain/spectra" ] || { echo "install test: sky_spectrum_datadir() is '$got'"; exit 1; }
 # the installed program finds its spectra from any directory, also when the
 # tree is moved (beside the program: BIN/../share/skytrain/spectra), and a
 # name it lacks lists every place it looked (issue 12)
