@@ -12,15 +12,15 @@ DATADIR    = $(PREFIX)/share/skytrain
 MANDIR     = $(PREFIX)/share/man/man1
 PCDIR      = $(LIBDIR)/pkgconfig
 
-DEPS_PC   := fftw3 lapacke openblas plplot cmocka inih
+DEPS_PC   := fftw3 lapacke openblas plplot cmocka inih muparser
 DEB_PKGS  := build-essential pkg-config libfftw3-dev liblapacke-dev libopenblas-dev \
              libplplot-dev plplot-driver-cairo fonts-dejavu-core libcmocka-dev libinih-dev \
-             clang libclang-rt-14-dev
+             libmuparser-dev clang libclang-rt-14-dev
 
 CSTD      := -std=c11
 WARN      := -Wall -Wextra -Werror
 OPT       ?= -O2
-LIB_PC    := fftw3 lapacke openblas plplot inih
+LIB_PC    := fftw3 lapacke openblas plplot inih muparser
 PC_CFLAGS  = $(shell pkg-config --cflags $(LIB_PC) 2>/dev/null)
 PC_LIBS    = $(shell pkg-config --libs $(LIB_PC) 2>/dev/null)
 CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
@@ -168,7 +168,8 @@ include tests/fuzz/fuzz.mk
 # --------------------------------------------------------------- install
 install: all
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR)/skytrain \
-	           $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR) $(DESTDIR)$(DATADIR)/spectra
+	           $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR) $(DESTDIR)$(DATADIR)/spectra \
+	           $(DESTDIR)$(DATADIR)/models
 	install -m 755 $(PROGRAM) $(DESTDIR)$(BINDIR)/skytrain
 	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/libskytrain.a
 	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/libskytrain.so.$(VERSION)
@@ -178,6 +179,7 @@ install: all
 	install -m 644 include/skytrain/*.h $(DESTDIR)$(INCDIR)/skytrain/
 	install -m 644 docs/skytrain.1 $(DESTDIR)$(MANDIR)/skytrain.1
 	cp -R spectra/. $(DESTDIR)$(DATADIR)/spectra/
+	cp -R models/. $(DESTDIR)$(DATADIR)/models/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCDIR@|$(INCDIR)|' \
 	    -e 's|@VERSION@|$(VERSION)|' -e 's|@REQUIRES@|$(LIB_PC)|' src/skytrain.pc.in \
 	    > $(DESTDIR)$(PCDIR)/skytrain.pc

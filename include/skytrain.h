@@ -23,5 +23,6 @@
 #include "skytrain/weighting.h"
 #include "skytrain/comfort.h"
 #include "skytrain/map.h"
+#include "skytrain/model.h"
 
 #endif

@@ -1,0 +1,120 @@
+/* skytrain — linear vehicle models from model files (docs/models.md).
+ *
+ * A model is a continuous-time state-space system
+ *     dx/dt = A x + B u,    y = C x + D u
+ * with n states, named inputs u (track quantities seen at positions along the
+ * vehicle, or their first or second time derivative), named outputs y with
+ * units, and named parameters from which the matrices are evaluated.  The
+ * matrices are column-major with leading dimension equal to their row count
+ * (element (i,j), zero-based, at [i + j*rows]): A is n×n, B n×ni, C no×n,
+ * D no×ni.  Expressions are evaluated by muparser (docs/models.md says why).
+ */
+#ifndef SKYTRAIN_MODEL_H
+#define SKYTRAIN_MODEL_H
+
+#include <complex.h>
+#include <stddef.h>
+#include "error.h"
+#include "eigen.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Limits of a model file: states, inputs, outputs, parameters. */
+enum { SKY_MODEL_MAX_STATES = 1000, SKY_MODEL_MAX_IO = 1000, SKY_MODEL_MAX_PARAMS = 10000 };
+
+/* The track quantity an input reads. */
+typedef enum sky_model_quantity {
+    SKY_MQ_CROSSLEVEL = 0,     /* Δz = z_L − z_R                  [m] */
+    SKY_MQ_ALIGNMENT = 1,      /* lateral position of the guideway [m] */
+    SKY_MQ_VERTICAL_LEFT = 2,  /* z_L                              [m] */
+    SKY_MQ_VERTICAL_RIGHT = 3  /* z_R                              [m] */
+} sky_model_quantity;
+#define SKY_MODEL_QUANTITY_COUNT 4
+/* "crosslevel", "alignment", "vertical-left", "vertical-right"; NULL if out of range. */
+const char *sky_model_quantity_name(int q);
+/* Index of a quantity name, or -1. */
+int sky_model_quantity_parse(const char *s);
+
+typedef struct sky_model sky_model;
+
+/* Read and evaluate a model file.  On success *m is a new model (destroy it
+ * with sky_model_destroy); on failure *m is NULL and err says "FILE:LINE: what
+ * is wrong" (SKY_EPARSE for the text, SKY_EPARAM for a value that is not
+ * finite or a negative position, SKY_EIO when the file cannot be read,
+ * SKY_ENOMEM). */
+int sky_model_load(const char *path, sky_model **m, sky_error *err);
+/* The same from text in memory; `name` stands for FILE in messages. */
+int sky_model_parse(const char *text, size_t len, const char *name, sky_model **m, sky_error *err);
+void sky_model_destroy(sky_model *m);
+
+/* The [model] name (may be ""), and the file name given to load/parse. */
+const char *sky_model_title(const sky_model *m);
+const char *sky_model_file(const sky_model *m);
+
+size_t sky_model_nstates(const sky_model *m);
+size_t sky_model_ninputs(const sky_model *m);
+size_t sky_model_noutputs(const sky_model *m);
+size_t sky_model_nparams(const sky_model *m);
+
+/* Names (NULL for an index out of range); the index of a name, or -1. */
+const char *sky_model_state_name(const sky_model *m, size_t i);
+const char *sky_model_input_name(const sky_model *m, size_t i);
+const char *sky_model_output_name(const sky_model *m, size_t i);
+const char *sky_model_output_unit(const sky_model *m, size_t i);
+const char *sky_model_param_name(const sky_model *m, size_t i);
+int sky_model_state_index(const sky_model *m, const char *name);
+int sky_model_input_index(const sky_model *m, const char *name);
+int sky_model_output_index(const sky_model *m, const char *name);
+int sky_model_param_index(const sky_model *m, const char *name);
+
+/* Input i: its quantity, derivative order (0, 1 or 2) and position x >= 0 [m]
+ * behind the first axle.  SKY_EINVAL for i out of range. */
+int sky_model_input(const sky_model *m, size_t i, sky_model_quantity *q, int *order, double *x);
+
+/* Parameter i: its value (SI), its expression as written (or, after
+ * sky_model_set, the value set, as text), and whether it is derived (its
+ * expression names other parameters).  NaN / NULL / -1 out of range. */
+double sky_model_param_value(const sky_model *m, size_t i);
+const char *sky_model_param_expr(const sky_model *m, size_t i);
+int sky_model_param_derived(const sky_model *m, size_t i);
+
+/* Set a free (not derived) parameter and re-evaluate every derived
+ * parameter, input position and matrix.  SKY_EINVAL for an unknown name or a
+ * derived parameter, SKY_EPARAM for a non-finite value or when a derived
+ * value, position or matrix entry becomes non-finite or a position negative
+ * (the message names the file line; the model then keeps its previous
+ * values). */
+int sky_model_set(sky_model *m, const char *name, double value, sky_error *err);
+
+/* The evaluated matrices (see the top of this file for the layout). */
+const double *sky_model_A(const sky_model *m);
+const double *sky_model_B(const sky_model *m);
+const double *sky_model_C(const sky_model *m);
+const double *sky_model_D(const sky_model *m);
+
+/* The transfer function of one input column to one output,
+ *     H(jω) = C_out (jωI − A)⁻¹ B_in + D_out,in
+ * at circular frequency omega [rad/s] (LAPACK zgesv, partial pivoting).  The
+ * input is the input signal itself: no delay e^(−jωx/v), no (jω)^k for its
+ * derivative order.  Where jωI − A is exactly singular (ω on an undamped
+ * eigenvalue) *H = CMPLX(+INFINITY, 0) and SKY_OK.  SKY_EINVAL for an index
+ * out of range or a non-finite omega, SKY_ENOMEM. */
+int sky_model_freqresp(const sky_model *m, size_t in, size_t out, double omega, double complex *H,
+                       sky_error *err);
+
+/* Eigen-analysis of A: modes[n] (sorted as sky_eig sorts them), the right
+ * eigenvectors into vecs (n×n column-major, column k for modes[k], unit
+ * Euclidean norm, largest component real; may be NULL) and, per mode,
+ * residual[k] = ‖A v − λ v‖∞ / (‖A‖₁ ‖v‖∞) (may be NULL).  Every residual is
+ * checked against SKY_MODEL_RESIDUAL_BOUND(n) = 64 n ε: beyond it SKY_ENOCONV.
+ * Other errors as sky_eig. */
+#define SKY_MODEL_RESIDUAL_BOUND(n) (64.0 * (double)(n) * 2.220446049250313e-16)
+int sky_model_modes(const sky_model *m, sky_mode *modes, double complex *vecs, double *residual,
+                    sky_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

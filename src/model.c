@@ -1,0 +1,365 @@
+/* skytrain — the model type: evaluation of its expressions (muparser),
+ * accessors, parameter changes, frequency response and modes.  The file
+ * parser is src/model_file.c. */
+#include <ctype.h>
+#include <float.h>
+#include <math.h>
+#include <lapacke.h>
+#include <muParserDLL.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "model_impl.h"
+
+static const char *const quantity_names[SKY_MODEL_QUANTITY_COUNT] = {"crosslevel", "alignment", "vertical-left",
+                                                               "vertical-right"};
+
+const char *sky_model_quantity_name(int q) { return q >= 0 && q < SKY_MODEL_QUANTITY_COUNT ? quantity_names[q] : NULL; }
+
+int sky_model_quantity_parse(const char *s)
+{
+    for (int q = 0; s && q < SKY_MODEL_QUANTITY_COUNT; q++)
+        if (strcmp(s, quantity_names[q]) == 0) return q;
+    return -1;
+}
+
+/* ------------------------------------------------------------ evaluation */
+
+static const char names_help[] = "names: the parameters, pi, and functions such as sqrt exp sin cos";
+
+/* A plain decimal number (digits, '.', exponent): read directly, as muparser
+ * would (both round correctly), without a parse. */
+static int plain_number(const char *s, double *v)
+{
+    for (const char *t = s; *t; t++)
+        if (!(isdigit((unsigned char)*t) || *t == '.' || *t == 'e' || *t == 'E' || *t == '+' || *t == '-'))
+            return 0;
+    if (!isdigit((unsigned char)*s) && *s != '.') return 0;
+    char *end;
+    *v = strtod(s, &end);
+    return *end == '\0';
+}
+
+/* Evaluate expr with the parser; `what` names it in messages ("A(2,1)",
+ * "parameter 'J_B'"); `limit` >= 0: only parameters with an index below it
+ * may be named (and *named says whether any was). */
+static int eval_expr(sky_model *m, const char *expr, int line, const char *what, long limit, int *named,
+                     double *out, sky_error *err)
+{
+    if (named) *named = 0;
+    double v;
+    if (plain_number(expr, &v)) {
+        *out = v;
+    } else {
+        muParserHandle_t h = m->parser;
+        mupSetExpr(h, expr);
+        int nv = mupGetExprVarNum(h);   /* parses the expression */
+        if (!mupError(h)) {
+            for (int k = 0; k < nv; k++) {
+                const muChar_t *vname;
+                muFloat_t *ptr;
+                mupGetExprVar(h, (unsigned)k, &vname, &ptr);
+                long idx = (long)(ptr - m->pval);
+                if (limit >= 0 && idx >= limit) {
+                    if (idx == limit)
+                        return sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s' names itself", m->file, line, what, expr);
+                    return sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s' uses '%s' before it is defined (line %d); "
+                                    "define it above", m->file, line, what, expr, vname, m->par[idx].line);
+                }
+            }
+            if (named) *named = nv > 0;
+            v = mupEval(h);
+        }
+        if (mupError(h)) {
+            const char *tok = mupGetErrorToken(h), *msg = mupGetErrorMsg(h);
+            int ident = tok && (isalpha((unsigned char)tok[0]) || tok[0] == '_');
+            if (ident) {
+                for (const char *t = tok; *t && ident; t++)
+                    ident = isalnum((unsigned char)*t) || *t == '_';
+            }
+            int rc;
+            if (ident)
+                rc = sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s': unknown name '%s' (%s)", m->file, line, what, expr,
+                              tok, names_help);
+            else
+                rc = sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s': %s", m->file, line, what, expr,
+                              msg ? msg : "malformed expression");
+            mupErrorReset(h);
+            return rc;
+        }
+        *out = v;
+    }
+    if (!isfinite(*out))
+        return sky_fail(err, SKY_EPARAM, "%s:%d: %s = '%s' is %g, not a finite number", m->file, line, what, expr, *out);
+    return 0;
+}
+
+static int make_parser(sky_model *m, sky_error *err)
+{
+    if (m->parser) return 0;
+    if (m->np && !(m->pval = sky_calloc(m->np, sizeof *m->pval)))
+        return sky_fail(err, SKY_ENOMEM, "%s: out of memory", m->file);
+    if (sky_fault_hit()) return sky_fail(err, SKY_ENOMEM, "%s: out of memory", m->file);
+    muParserHandle_t h = mupCreate(muBASETYPE_FLOAT);
+    if (!h) return sky_fail(err, SKY_ENOMEM, "%s: out of memory (expression parser)", m->file);
+    m->parser = h;
+    mupDefineConst(h, "pi", 3.14159265358979323846);
+    for (size_t i = 0; i < m->np; i++) {
+        mupDefineVar(h, m->par[i].name, &m->pval[i]);
+        if (mupError(h)) {
+            int rc = sky_fail(err, SKY_EPARSE, "%s:%d: '%s' cannot be a parameter name: %s", m->file,
+                              m->par[i].line, m->par[i].name, mupGetErrorMsg(h));
+            mupErrorReset(h);
+            return rc;
+        }
+    }
+    return 0;
+}
+
+int sky_model_eval(sky_model *m, sky_error *err)
+{
+    int rc = make_parser(m, err);
+    if (rc) return rc;
+    const size_t n = m->n, ni = m->ni, no = m->no;
+    const size_t rows[4] = {n, n, no, no}, cols[4] = {n, ni, n, ni};
+    double *save = m->np ? sky_malloc(m->np * sizeof *save) : NULL;
+    double *x = ni ? sky_calloc(ni, sizeof *x) : NULL;
+    double *mat[4] = {NULL, NULL, NULL, NULL};
+    for (int k = 0; k < 4; k++) {
+        size_t cnt = rows[k] * cols[k];
+        mat[k] = sky_calloc(cnt ? cnt : 1, sizeof(double));
+    }
+    if ((m->np && !save) || (ni && !x) || !mat[0] || !mat[1] || !mat[2] || !mat[3]) {
+        rc = sky_fail(err, SKY_ENOMEM, "%s: out of memory", m->file);
+        goto fail;
+    }
+    if (m->np) memcpy(save, m->pval, m->np * sizeof *save);
+    char what[160];
+    for (size_t i = 0; i < m->np; i++) {
+        snprintf(what, sizeof what, "parameter '%s'", m->par[i].name);
+        int named;
+        if ((rc = eval_expr(m, m->par[i].expr, m->par[i].line, what, (long)i, &named, &m->pval[i], err)))
+            goto fail;
+        m->par[i].derived = named;
+    }
+    for (size_t i = 0; i < ni; i++) {
+        snprintf(what, sizeof what, "input '%s': position", m->in[i].name);
+        if ((rc = eval_expr(m, m->in[i].xexpr, m->in[i].line, what, -1, NULL, &x[i], err))) goto fail;
+        if (x[i] < 0) {
+            rc = sky_fail(err, SKY_EPARAM, "%s:%d: input '%s' at %g m: a position is >= 0 m (behind the first axle)",
+                          m->file, m->in[i].line, m->in[i].name, x[i]);
+            goto fail;
+        }
+    }
+    static const char mn[4] = {'A', 'B', 'C', 'D'};
+    for (int k = 0; k < 4; k++) {
+        const sky_mmatrix *mx = &m->mat[k];
+        if (!mx->given || mx->zero) continue;
+        for (size_t r = 0; r < mx->rows; r++)
+            for (size_t c = 0; c < mx->cols; c++) {
+                size_t e = r * mx->cols + c;
+                snprintf(what, sizeof what, "%c(%zu,%zu)", mn[k], r + 1, c + 1);
+                if ((rc = eval_expr(m, mx->ent[e], mx->ent_line[e], what, -1, NULL, &mat[k][r + c * rows[k]], err)))
+                    goto fail;
+            }
+    }
+    sky_free(save);
+    sky_free(m->xpos);
+    m->xpos = x;
+    sky_free(m->A); sky_free(m->B); sky_free(m->C); sky_free(m->D);
+    m->A = mat[0]; m->B = mat[1]; m->C = mat[2]; m->D = mat[3];
+    return SKY_OK;
+fail:
+    if (save) memcpy(m->pval, save, m->np * sizeof *save);
+    sky_free(save);
+    sky_free(x);
+    for (int k = 0; k < 4; k++) sky_free(mat[k]);
+    return rc;
+}
+
+/* --------------------------------------------------------------- lifetime */
+
+void sky_model_free_parts(sky_model *m)
+{
+    if (!m) return;
+    for (size_t i = 0; i < m->np; i++) { sky_free(m->par[i].name); sky_free(m->par[i].expr); }
+    for (size_t i = 0; i < m->ni; i++) { sky_free(m->in[i].name); sky_free(m->in[i].xexpr); }
+    for (size_t i = 0; i < m->no; i++) { sky_free(m->out[i].name); sky_free(m->out[i].text); }
+    for (size_t i = 0; m->st && i < m->n; i++) { sky_free(m->st[i].name); sky_free(m->st[i].text); }
+    for (int k = 0; k < 4; k++) {
+        for (size_t e = 0; e < m->mat[k].nent; e++) sky_free(m->mat[k].ent[e]);
+        sky_free(m->mat[k].ent);
+        sky_free(m->mat[k].ent_line);
+    }
+    sky_free(m->par); sky_free(m->in); sky_free(m->out); sky_free(m->st);
+    sky_free(m->pval); sky_free(m->xpos);
+    sky_free(m->A); sky_free(m->B); sky_free(m->C); sky_free(m->D);
+    sky_free(m->file); sky_free(m->title);
+    if (m->parser) mupRelease(m->parser);
+}
+
+void sky_model_destroy(sky_model *m)
+{
+    if (!m) return;
+    sky_model_free_parts(m);
+    sky_free(m);
+}
+
+/* -------------------------------------------------------------- accessors */
+
+const char *sky_model_title(const sky_model *m) { return m ? m->title : NULL; }
+const char *sky_model_file(const sky_model *m) { return m ? m->file : NULL; }
+size_t sky_model_nstates(const sky_model *m) { return m ? m->n : 0; }
+size_t sky_model_ninputs(const sky_model *m) { return m ? m->ni : 0; }
+size_t sky_model_noutputs(const sky_model *m) { return m ? m->no : 0; }
+size_t sky_model_nparams(const sky_model *m) { return m ? m->np : 0; }
+
+const char *sky_model_state_name(const sky_model *m, size_t i) { return m && i < m->n ? m->st[i].name : NULL; }
+const char *sky_model_input_name(const sky_model *m, size_t i) { return m && i < m->ni ? m->in[i].name : NULL; }
+const char *sky_model_output_name(const sky_model *m, size_t i) { return m && i < m->no ? m->out[i].name : NULL; }
+const char *sky_model_output_unit(const sky_model *m, size_t i) { return m && i < m->no ? m->out[i].text : NULL; }
+const char *sky_model_param_name(const sky_model *m, size_t i) { return m && i < m->np ? m->par[i].name : NULL; }
+
+#define INDEX_OF(arr, cnt)                                               \
+    do {                                                                 \
+        if (!m || !name) return -1;                                      \
+        for (size_t i = 0; i < (cnt); i++)                               \
+            if (strcmp((arr)[i].name, name) == 0) return (int)i;          \
+        return -1;                                                       \
+    } while (0)
+
+int sky_model_state_index(const sky_model *m, const char *name) { INDEX_OF(m->st, m->n); }
+int sky_model_input_index(const sky_model *m, const char *name) { INDEX_OF(m->in, m->ni); }
+int sky_model_output_index(const sky_model *m, const char *name) { INDEX_OF(m->out, m->no); }
+int sky_model_param_index(const sky_model *m, const char *name) { INDEX_OF(m->par, m->np); }
+
+int sky_model_input(const sky_model *m, size_t i, sky_model_quantity *q, int *order, double *x)
+{
+    if (!m || i >= m->ni) return SKY_EINVAL;
+    if (q) *q = (sky_model_quantity)m->in[i].quantity;
+    if (order) *order = m->in[i].order;
+    if (x) *x = m->xpos[i];
+    return SKY_OK;
+}
+
+double sky_model_param_value(const sky_model *m, size_t i) { return m && i < m->np ? m->pval[i] : NAN; }
+const char *sky_model_param_expr(const sky_model *m, size_t i) { return m && i < m->np ? m->par[i].expr : NULL; }
+int sky_model_param_derived(const sky_model *m, size_t i) { return m && i < m->np ? m->par[i].derived : -1; }
+
+const double *sky_model_A(const sky_model *m) { return m ? m->A : NULL; }
+const double *sky_model_B(const sky_model *m) { return m ? m->B : NULL; }
+const double *sky_model_C(const sky_model *m) { return m ? m->C : NULL; }
+const double *sky_model_D(const sky_model *m) { return m ? m->D : NULL; }
+
+int sky_model_set(sky_model *m, const char *name, double value, sky_error *err)
+{
+    sky_error_clear(err);
+    if (!m || !name) return sky_fail(err, SKY_EINVAL, "sky_model_set: NULL model or name");
+    int i = sky_model_param_index(m, name);
+    if (i < 0)
+        return sky_fail(err, SKY_EINVAL, "model %s has no parameter '%s'", m->file, name);
+    if (m->par[i].derived)
+        return sky_fail(err, SKY_EINVAL, "parameter '%s' of %s is derived (%s = %s, line %d); set the parameters "
+                        "it depends on", name, m->file, name, m->par[i].expr, m->par[i].line);
+    if (!isfinite(value))
+        return sky_fail(err, SKY_EPARAM, "parameter '%s' must be a finite number (got %g)", name, value);
+    char text[40];
+    snprintf(text, sizeof text, "%.17g", value);
+    char *nexpr = sky_strdup(text);
+    if (!nexpr) return sky_fail(err, SKY_ENOMEM, "out of memory");
+    char *old = m->par[i].expr;
+    m->par[i].expr = nexpr;
+    int rc = sky_model_eval(m, err);
+    if (rc) {
+        m->par[i].expr = old;
+        sky_free(nexpr);
+        /* say which value led there */
+        if (err) {
+            char msg[sizeof err->msg + 96];
+            snprintf(msg, sizeof msg, "with %.40s = %g: %s", name, value, err->msg);
+            size_t k = strlen(msg);
+            if (k >= sizeof err->msg) k = sizeof err->msg - 1;
+            memcpy(err->msg, msg, k);
+            err->msg[k] = '\0';
+        }
+        return rc;
+    }
+    sky_free(old);
+    return SKY_OK;
+}
+
+/* ----------------------------------------------------- frequency response */
+
+int sky_model_freqresp(const sky_model *m, size_t in, size_t out, double omega, double complex *H, sky_error *err)
+{
+    if (!m || !H) return sky_fail(err, SKY_EINVAL, "sky_model_freqresp: NULL model or result");
+    if (in >= m->ni) return sky_fail(err, SKY_EINVAL, "input index %zu out of range (%zu inputs)", in, m->ni);
+    if (out >= m->no) return sky_fail(err, SKY_EINVAL, "output index %zu out of range (%zu outputs)", out, m->no);
+    if (!isfinite(omega)) return sky_fail(err, SKY_EINVAL, "omega must be finite (got %g)", omega);
+    const size_t n = m->n;
+    double complex *M = sky_malloc(n * n * sizeof *M), *x = sky_malloc(n * sizeof *x);
+    lapack_int *ipiv = sky_malloc(n * sizeof *ipiv);
+    if (!M || !x || !ipiv) {
+        sky_free(M); sky_free(x); sky_free(ipiv);
+        return sky_fail(err, SKY_ENOMEM, "out of memory");
+    }
+    for (size_t j = 0; j < n; j++) {
+        for (size_t i = 0; i < n; i++) M[i + j * n] = -m->A[i + j * n];
+        M[j + j * n] += CMPLX(0.0, omega);
+        x[j] = m->B[j + in * n];
+    }
+    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, M, (lapack_int)n, ipiv, x,
+                                         (lapack_int)n);
+    int rc = SKY_OK;
+    if (info < 0) {
+        rc = sky_fail(err, SKY_ELAPACK, "zgesv: argument %d illegal", (int)-info);
+    } else if (info > 0) {
+        *H = CMPLX(INFINITY, 0.0);
+    } else {
+        double complex s = m->D[out + in * m->no];
+        for (size_t k = 0; k < n; k++) s += m->C[out + k * m->no] * x[k];
+        *H = s;
+    }
+    sky_free(M); sky_free(x); sky_free(ipiv);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ modes */
+
+int sky_model_modes(const sky_model *m, sky_mode *modes, double complex *vecs, double *residual, sky_error *err)
+{
+    if (!m || !modes) return sky_fail(err, SKY_EINVAL, "sky_model_modes: NULL model or result");
+    const size_t n = m->n;
+    double complex *V = vecs ? vecs : sky_malloc(n * n * sizeof *V);
+    if (!V) return sky_fail(err, SKY_ENOMEM, "out of memory");
+    int rc = sky_eig(n, m->A, n, modes, V, err);
+    if (rc) goto out;
+    double norm1 = 0;   /* ‖A‖₁: the largest column sum */
+    for (size_t j = 0; j < n; j++) {
+        double s = 0;
+        for (size_t i = 0; i < n; i++) s += fabs(m->A[i + j * n]);
+        if (s > norm1) norm1 = s;
+    }
+    const double bound = SKY_MODEL_RESIDUAL_BOUND(n);
+    for (size_t k = 0; k < n; k++) {
+        const double complex *v = V + k * n, lam = modes[k].lambda;
+        double rmax = 0, vmax = 0;
+        for (size_t i = 0; i < n; i++) {
+            double complex s = -lam * v[i];
+            for (size_t j = 0; j < n; j++) s += m->A[i + j * n] * v[j];
+            if (cabs(s) > rmax) rmax = cabs(s);
+            if (cabs(v[i]) > vmax) vmax = cabs(v[i]);
+        }
+        double r = (norm1 > 0 && vmax > 0) ? rmax / (norm1 * vmax) : rmax;
+        if (residual) residual[k] = r;
+        if (!(r <= bound)) {
+            rc = sky_fail(err, SKY_ENOCONV, "%s: eigenpair %zu (lambda = %g%+gi) has residual "
+                          "|A v - lambda v|/(|A| |v|) = %.3g, above the bound 64 n eps = %.3g", m->file, k + 1,
+                          creal(lam), cimag(lam), r, bound);
+            goto out;
+        }
+    }
+out:
+    if (!vecs) sky_free(V);
+    return rc;
+}

@@ -1,0 +1,54 @@
+/* skytrain — the model type's private layout, shared by src/model.c (the
+ * object, evaluation, frequency response, modes) and src/model_file.c (the
+ * model file parser). */
+#ifndef SKYTRAIN_MODEL_IMPL_H
+#define SKYTRAIN_MODEL_IMPL_H
+
+#include "internal.h"
+#include "skytrain/model.h"
+
+typedef struct sky_mparam {
+    char *name, *expr;   /* expr as written; after sky_model_set, the value as text */
+    int line;            /* file line (0: none)                                     */
+    int derived;         /* the expression names another parameter                  */
+} sky_mparam;
+
+typedef struct sky_minput {
+    char *name, *xexpr;  /* position expression [m] */
+    int quantity, order, line;
+} sky_minput;
+
+typedef struct sky_mnamed {
+    char *name, *text;   /* output: its unit; state: its description (may be "") */
+    int line;
+} sky_mnamed;
+
+/* One matrix of [ss] as written: rows × cols entries, row-major here, each
+ * with the line it is on; zero = the shorthand "M = 0" (any shape). */
+typedef struct sky_mmatrix {
+    int given, zero, line;
+    size_t rows, cols, nent;
+    char **ent;
+    int *ent_line;
+} sky_mmatrix;
+
+struct sky_model {
+    char *file, *title;
+    size_t n, ni, no, np;
+    sky_mparam *par;
+    sky_minput *in;
+    sky_mnamed *out, *st;
+    sky_mmatrix mat[4];          /* A, B, C, D                                  */
+    double *pval;                /* parameter values (the parser's variables)  */
+    double *xpos;                /* input positions [m]                         */
+    double *A, *B, *C, *D;       /* evaluated, column-major                     */
+    void *parser;                /* muparser handle, variables bound to pval    */
+};
+
+/* Evaluate every parameter (in file order), position and matrix entry into
+ * the model's arrays; on failure the arrays are left as they were. */
+int sky_model_eval(sky_model *m, sky_error *err);
+/* Free everything the model holds (NULL is a no-op). */
+void sky_model_free_parts(sky_model *m);
+
+#endif
