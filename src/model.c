@@ -264,7 +264,10 @@ int sky_model_set(sky_model *m, const char *name, double value, sky_error *err)
     if (!isfinite(value))
         return sky_fail(err, SKY_EPARAM, "parameter '%s' must be a finite number (got %g)", name, value);
     char text[40];
-    snprintf(text, sizeof text, "%.17g", value);
+    for (int digits = 15; digits <= 17; digits++) {   /* the shortest text that reads back as value */
+        snprintf(text, sizeof text, "%.*g", digits, value);
+        if (strtod(text, NULL) == value) break;
+    }
     char *nexpr = sky_strdup(text);
     if (!nexpr) return sky_fail(err, SKY_ENOMEM, "out of memory");
     char *old = m->par[i].expr;

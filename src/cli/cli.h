@@ -140,6 +140,12 @@ int cmd_weighting(int argc, char **argv);
 int cmd_comfort(int argc, char **argv);
 int cmd_csd(int argc, char **argv);          /* src/cli/xspec.c */
 int cmd_tfestimate(int argc, char **argv);
+/* --model FILE (src/cli/model.c): params, modes and freqresp hand over to
+ * these when cli_model_wanted finds --model among the arguments. */
+int cli_model_wanted(int argc, char **argv);
+int cli_model_params(int argc, char **argv);
+int cli_model_modes(int argc, char **argv);
+int cli_model_freqresp(int argc, char **argv);
 /* Own options of csd and tfestimate (src/cli/xspec.c). */
 enum { OPT_XS_X = OPT_FIRST_OWN + 160, OPT_XS_Y, OPT_XS_INPUT, OPT_XS_OUTPUT, OPT_XS_MODEL };
 

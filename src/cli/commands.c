@@ -19,11 +19,14 @@ static const char params_help[] =
     "\n"
     "  --json             one JSON object with keys J_B ratio omega0 f0 Omega f_exc eta\n"
     "                     y0 joint_acc acc_undamped acc_eq7 acc_damped (SI units)\n"
+    "  --model FILE       the parameters of a model file instead (docs/models.md;\n"
+    "                     skytrain params --model FILE --help)\n"
     "\n"
     "Example:  skytrain params --b 0.1 --lc 2.5\n\n";
 
 int cmd_params(int argc, char **argv)
 {
+    if (cli_model_wanted(argc, argv)) return cli_model_params(argc, argv);
     cli c;
     struct option opts[64];
     const struct option own[] = {{"json", no_argument, NULL, OPT_JSON}, {0, 0, 0, 0}};
@@ -189,6 +192,8 @@ static const char freqresp_help[] =
     "  --input y|beta     excitation                             [y]\n"
     "  --output acc|phi|yc  response (the output file is -o FILE)  [acc]\n"
     "  --plot FILE        Bode diagram (magnitude and phase): .png .svg .pdf\n"
+    "  --model FILE       a model file's --input NAME to --output NAME instead\n"
+    "                     (docs/models.md; skytrain freqresp --model FILE --help)\n"
     "\n"
     "Example:  skytrain freqresp --log --fmin 0.01 --fmax 100 --damping 0.05\n\n";
 
@@ -196,6 +201,7 @@ enum { OPT_FMIN = OPT_FIRST_OWN + 10, OPT_FMAX, OPT_INPUT, OPT_OUTPUT };
 
 int cmd_freqresp(int argc, char **argv)
 {
+    if (cli_model_wanted(argc, argv)) return cli_model_freqresp(argc, argv);
     cli c;
     struct option opts[64];
     const struct option own[] = {
@@ -309,6 +315,8 @@ static const char modes_help[] =
     "\n"
     "  --json             {\"modes\": [...], \"cabin_modes\": [...]}, objects with keys\n"
     "                     re im omega_n f_n zeta (zeta null for lambda = 0)\n"
+    "  --model FILE       the state matrix of a model file instead, with mode shapes\n"
+    "                     (docs/models.md; skytrain modes --model FILE --help)\n"
     "\n"
     "Example:  skytrain modes --damping 0.05 --json\n\n";
 
@@ -341,6 +349,7 @@ static void print_modes(FILE *o, const char *title, const sky_mode *m, size_t n,
 
 int cmd_modes(int argc, char **argv)
 {
+    if (cli_model_wanted(argc, argv)) return cli_model_modes(argc, argv);
     cli c;
     struct option opts[64];
     const struct option own[] = {{"json", no_argument, NULL, OPT_JSON}, {0, 0, 0, 0}};
