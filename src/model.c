@@ -54,11 +54,15 @@ static int eval_expr(sky_model *m, const char *expr, int line, const char *what,
         muParserHandle_t h = m->parser;
         mupSetExpr(h, expr);
         int nv = mupGetExprVarNum(h);   /* parses the expression */
-        if (!mupError(h)) {
+        int bad = mupError(h);          /* (reading the flag clears it) */
+        if (!bad) {
             for (int k = 0; k < nv; k++) {
                 const muChar_t *vname;
                 muFloat_t *ptr;
                 mupGetExprVar(h, (unsigned)k, &vname, &ptr);
+                if (!ptr)   /* muparser lists an undefined name with no variable */
+                    return sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s': unknown name '%s' (%s)", m->file, line, what,
+                                    expr, vname, names_help);
                 long idx = (long)(ptr - m->pval);
                 if (limit >= 0 && idx >= limit) {
                     if (idx == limit)
@@ -69,28 +73,22 @@ static int eval_expr(sky_model *m, const char *expr, int line, const char *what,
             }
             if (named) *named = nv > 0;
             v = mupEval(h);
+            bad = mupError(h);
         }
-        if (mupError(h)) {
-            const char *tok = mupGetErrorToken(h), *msg = mupGetErrorMsg(h);
-            int ident = tok && (isalpha((unsigned char)tok[0]) || tok[0] == '_');
-            if (ident) {
-                for (const char *t = tok; *t && ident; t++)
-                    ident = isalnum((unsigned char)*t) || *t == '_';
-            }
-            int rc;
-            if (ident)
-                rc = sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s': unknown name '%s' (%s)", m->file, line, what, expr,
-                              tok, names_help);
-            else
-                rc = sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s': %s", m->file, line, what, expr,
-                              msg ? msg : "malformed expression");
+        if (bad) {
+            /* muparser 2.3 returns the message and the token in one buffer:
+             * copy each before asking for the other */
+            char msg[256];
+            snprintf(msg, sizeof msg, "%s", mupGetErrorMsg(h));
             mupErrorReset(h);
-            return rc;
+            return sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s': malformed expression (muparser: %s)", m->file, line,
+                            what, expr, msg);
         }
         *out = v;
     }
     if (!isfinite(*out))
-        return sky_fail(err, SKY_EPARAM, "%s:%d: %s = '%s' is %g, not a finite number", m->file, line, what, expr, *out);
+        return sky_fail(err, SKY_EPARAM, "%s:%d: %s = '%s' is %s, not a finite number", m->file, line, what, expr,
+                        isnan(*out) ? "nan" : *out > 0 ? "inf" : "-inf");
     return 0;
 }
 
@@ -106,12 +104,9 @@ static int make_parser(sky_model *m, sky_error *err)
     mupDefineConst(h, "pi", 3.14159265358979323846);
     for (size_t i = 0; i < m->np; i++) {
         mupDefineVar(h, m->par[i].name, &m->pval[i]);
-        if (mupError(h)) {
-            int rc = sky_fail(err, SKY_EPARSE, "%s:%d: '%s' cannot be a parameter name: %s", m->file,
-                              m->par[i].line, m->par[i].name, mupGetErrorMsg(h));
-            mupErrorReset(h);
-            return rc;
-        }
+        if (mupError(h))
+            return sky_fail(err, SKY_EPARSE, "%s:%d: '%s' cannot be a parameter name: %s", m->file,
+                            m->par[i].line, m->par[i].name, mupGetErrorMsg(h));
     }
     return 0;
 }
