@@ -87,7 +87,8 @@ static int eval_expr(sky_model *m, const char *expr, int line, const char *what,
         *out = v;
     }
     if (!isfinite(*out))
-        return sky_fail(err, SKY_EPARAM, "%s:%d: %s = '%s' is %s, not a finite number", m->file, line, what, expr,
+        return sky_fail(err, SKY_EPARAM, "%s:%d: %s = '%s' is %s, not a finite number (check the values it uses)", m->file,
+                        line, what, expr,
                         isnan(*out) ? "nan" : *out > 0 ? "inf" : "-inf");
     return 0;
 }

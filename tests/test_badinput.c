@@ -369,6 +369,9 @@ typedef struct bcase {
 #define SPEC "spectrum show @IN@ --points 3 -o @OUTFILE@"
 #define INI "params --json --config @IN@ -o @OUTFILE@"
 #define ACC "comfort @IN@ --json -o @OUTFILE@"
+#define MODEL "freqresp --model @IN@ --input u --output y --points 3 -o @OUTFILE@"
+#define MODEL_HEAD "[parameters]\nk = 2\nj = 2*k\n[inputs]\nu = crosslevel at 0\n[outputs]\ny = m\n[ss]\n"
+#define MODEL_PLAIN MODEL_HEAD "A = -k\nB = 1\nC = 1\n"
 #define TRACK "track --spectrum ore-low-vertical --length 100 --dx 0.1"
 
 static const bcase cases[] = {
@@ -557,6 +560,40 @@ static const bcase cases[] = {
      "skytrain: params: @IN@:2: unknown section [other] (use [cabin] or none)", 0, 0, 0},
     {"ini-directory", NULL, NULL, NULL, "params --config @OUT@ -o @OUTFILE@", 2,
      "skytrain: params: config file '@OUT@' is not a regular file", 0, 0, 0},
+    /* ---- model files (--model, docs/models.md; more in tests/test_model_file.c) */
+    {"model-empty", ".model", "", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@: no [ss] section: the model needs A, B, C, D (docs/models.md)", 0, 0, 0},
+    {"model-crlf", ".model", "[parameters]\r\nk = 2\r\nj = 2*k\r\n[inputs]\r\nu = crosslevel at 0\r\n[outputs]\r\n"
+     "y = m\r\n[ss]\r\nA = -k\r\nB = 1\r\nC = 1\r\n", NULL, MODEL, 0, NULL, MODEL_PLAIN, 0, 0},
+    {"model-bom", ".model", "\xEF\xBB\xBF" MODEL_PLAIN, NULL, MODEL, 0, NULL, MODEL_PLAIN, 0, 0},
+    {"model-unknown-name", ".model", MODEL_HEAD "A = -k*foo\nB = 1\nC = 1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:9: A(1,1) = '-k*foo': unknown name 'foo' (names: the parameters, pi, and functions such "
+     "as sqrt exp sin cos)", 0, 0, 0},
+    {"model-used-before-defined", ".model", "[parameters]\nj = 2*k\nk = 2\n[ss]\nA = -1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:2: parameter 'j' = '2*k' uses 'k' before it is defined (line 3); define it above", 0, 0, 0},
+    {"model-row-length", ".model", MODEL_HEAD "A = 0, 1;\n  -k\nB = 1\nC = 1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:10: A: row 2 has 1 entries, row 1 has 2; every row needs the same number", 0, 0, 0},
+    {"model-shape", ".model", MODEL_HEAD "A = -k\nB = 1, 2\nC = 1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:10: B is 1×2; it must be 1×1 (states × inputs: 1 states, 1 inputs, 1 outputs)", 0, 0, 0},
+    {"model-no-C", ".model", MODEL_HEAD "A = -k\nB = 1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@: [ss] has no C; it must be 1×1 (outputs × states)", 0, 0, 0},
+    {"model-quantity", ".model", "[inputs]\nu = roll at 0\n[outputs]\ny = m\n[ss]\nA = -1\nB = 1\nC = 1\n", NULL, MODEL,
+     2, "skytrain: freqresp: @IN@:2: input 'u': 'roll' is not a track quantity (crosslevel, alignment, vertical-left or "
+     "vertical-right, then ' or '' for a derivative, then at X)", 0, 0, 0},
+    {"model-negative-position", ".model", "[parameters]\nj = 4\n[inputs]\nu = alignment'' at 1 - j\n[outputs]\ny = m\n"
+     "[ss]\nA = -1\nB = 1\nC = 1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:4: input 'u' at -3 m: a position is >= 0 m (behind the first axle)", 0, 0, 0},
+    {"model-inf", ".model", MODEL_HEAD "A = -k/0\nB = 1\nC = 1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:9: A(1,1) = '-k/0' is -inf, not a finite number (check the values it uses)", 0, 0, 0},
+    {"model-nan", ".model", MODEL_HEAD "A = sqrt(-k)\nB = 1\nC = 1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:9: A(1,1) = 'sqrt(-k)' is nan, not a finite number (check the values it uses)", 0, 0, 0},
+    {"model-malformed-expression", ".model", MODEL_HEAD "A = -k +\nB = 1\nC = 1\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:9: A(1,1) = '-k +': malformed expression (muparser: Unexpected end of expression at "
+     "position 5)", 0, 0, 0},
+    {"model-no-unit", ".model", "[inputs]\nu = crosslevel at 0\n[outputs]\ny =\n[ss]\nA = -1\nB = 1\nC = 1\n", NULL, MODEL,
+     2, "skytrain: freqresp: @IN@:4: output 'y' has no unit (NAME = UNIT, e.g. m/s^2, rad, m, N; - for none)", 0, 0, 0},
+    {"model-directory", NULL, NULL, NULL, "params --model @OUT@ -o @OUTFILE@", 2,
+     "skytrain: params: cannot read model file '@OUT@': Is a directory", 0, 0, 0},
 
     /* ---- recorded accelerations (comfort) */
     {"accel-empty", ".csv", "", NULL, ACC, 2, "skytrain: comfort: @IN@:1: empty file", 0, 0, 0},
