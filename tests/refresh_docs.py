@@ -9,12 +9,14 @@ next "$ " line or the end of the block, are replaced by what it printed.
 """
 import os, shutil, subprocess, tempfile
 
-DOCS = ["README.md", "docs/paper-reproduction.md", "docs/comfort.md", "docs/comfort-maps.md", "docs/spectra.md"]
+DOCS = ["README.md", "docs/paper-reproduction.md", "docs/comfort.md", "docs/comfort-maps.md", "docs/spectra.md",
+        "docs/models.md"]
 
 def main():
     top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     scratch = tempfile.mkdtemp(prefix="skytrain-docs-")
     shutil.copytree(os.path.join(top, "spectra"), os.path.join(scratch, "spectra"))
+    shutil.copytree(os.path.join(top, "models"), os.path.join(scratch, "models"))
     env = dict(os.environ, PATH=os.path.join(top, "build", "bin") + ":" + os.environ["PATH"])
     for doc in DOCS:
         path = os.path.join(top, doc)

@@ -98,6 +98,7 @@ static void doc_examples(void **state)
     assert_true(check_file("docs/comfort.md") >= 5);
     assert_true(check_file("docs/comfort-maps.md") >= 1);
     assert_true(check_file("docs/spectra.md") >= 8);
+    assert_true(check_file("docs/models.md") >= 6);
 }
 
 static int setup(void **state)
@@ -105,7 +106,7 @@ static int setup(void **state)
     (void)state;
     if (!mkdtemp(scratch)) return -1;
     char cmd[2048];
-    snprintf(cmd, sizeof cmd, "cp -R %s/spectra %s/", tu_top(), scratch);
+    snprintf(cmd, sizeof cmd, "cp -R %s/spectra %s/models %s/", tu_top(), tu_top(), scratch);
     return system(cmd);
 }
 
