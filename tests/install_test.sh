@@ -34,6 +34,9 @@ cc -std=c11 $(pkg-config --cflags skytrain) -o "$dir/probe-static" "$dir/probe.c
 "$prefix/bin/skytrain" --version >/dev/null
 [ -f "$prefix/share/man/man1/skytrain.1" ]
 [ -d "$prefix/share/skytrain/spectra" ]
+# the shipped models are installed and found by name from anywhere
+[ -f "$prefix/share/skytrain/models/meisinger-cabin.model" ]
+(cd "$dir" && "$prefix/bin/skytrain" params --model meisinger-cabin) | grep -q "^J_B  *30000 = inertia + mass\*lc^2$"
 make --no-print-directory -s uninstall PREFIX="$prefix" >/dev/null
 left=$(find "$prefix" -type f | wc -l)
 if [ "$left" -ne 0 ]; then echo "install test: uninstall left $left files"; find "$prefix" -type f; exit 1; fi
