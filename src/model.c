@@ -181,7 +181,7 @@ void sky_model_free_parts(sky_model *m)
     for (size_t i = 0; i < m->np; i++) { sky_free(m->par[i].name); sky_free(m->par[i].expr); }
     for (size_t i = 0; i < m->ni; i++) { sky_free(m->in[i].name); sky_free(m->in[i].xexpr); }
     for (size_t i = 0; i < m->no; i++) { sky_free(m->out[i].name); sky_free(m->out[i].text); }
-    for (size_t i = 0; m->st && i < m->n; i++) { sky_free(m->st[i].name); sky_free(m->st[i].text); }
+    for (size_t i = 0; m->st && i < m->nst; i++) { sky_free(m->st[i].name); sky_free(m->st[i].text); }
     for (int k = 0; k < 4; k++) {
         for (size_t e = 0; e < m->mat[k].nent; e++) sky_free(m->mat[k].ent[e]);
         sky_free(m->mat[k].ent);

@@ -278,7 +278,6 @@ static int parse_text(pstate *ps, char *text, size_t len)
     sky_model *m = ps->m;
     int sec = SEC_NONE, line = 0, seen_states = 0;
     int seen[7] = {0};
-    size_t nst = 0;
     /* the text of the matrix being read (continuation lines appended) */
     char *mtext = NULL;
     size_t mlen = 0, mcap = 0;
@@ -377,7 +376,7 @@ static int parse_text(pstate *ps, char *text, size_t len)
             if ((rc = add_named(ps, line, "an output", &m->out, &m->no, &ps->cap_out, key, val, 1))) goto out;
             break;
         case SEC_STATES:
-            if ((rc = add_named(ps, line, "a state", &m->st, &nst, &ps->cap_st, key, val, 0))) goto out;
+            if ((rc = add_named(ps, line, "a state", &m->st, &m->nst, &ps->cap_st, key, val, 0))) goto out;
             break;
         case SEC_SS: {
             int k = -1;
@@ -409,15 +408,15 @@ static int parse_text(pstate *ps, char *text, size_t len)
         { rc = sky_fail(ps->err, SKY_EPARSE, "%s: no [ss] section: the model needs A, B, C, D (docs/models.md)",
                         ps->file); goto out; }
     if ((rc = check_shapes(ps))) goto out;
-    if (seen_states && nst != m->n)
+    if (seen_states && m->nst != m->n)
         { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: [states] names %zu states, but A is %zu×%zu", ps->file,
-                        seen[SEC_STATES], nst, m->n, m->n); goto out; }
+                        seen[SEC_STATES], m->nst, m->n, m->n); goto out; }
     if (!seen_states) {
         /* x1 .. xn */
         for (size_t i = 0; i < m->n; i++) {
             char nm[32];
             snprintf(nm, sizeof nm, "x%zu", i + 1);
-            if ((rc = add_named(ps, 0, "a state", &m->st, &nst, &ps->cap_st, nm, "", 0))) goto out;
+            if ((rc = add_named(ps, 0, "a state", &m->st, &m->nst, &ps->cap_st, nm, "", 0))) goto out;
         }
     }
 out:

@@ -34,7 +34,7 @@ typedef struct sky_mmatrix {
 
 struct sky_model {
     char *file, *title;
-    size_t n, ni, no, np;
+    size_t n, ni, no, np, nst;  /* nst: entries of st (n once parsed) */
     sky_mparam *par;
     sky_minput *in;
     sky_mnamed *out, *st;
