@@ -161,6 +161,7 @@ static int add_named(pstate *ps, int line, const char *what, sky_mnamed **list, 
         return sky_fail(ps->err, SKY_EPARSE, "%s:%d: more than %d entries", ps->file, line, SKY_MODEL_MAX_STATES);
     if (grow((void **)list, cap, *n, sizeof **list)) return NOMEM(ps);
     sky_mnamed *e = &(*list)[*n];
+    memset(e, 0, sizeof *e);
     e->line = line;
     if (!(e->name = sky_strdup(name)) || !(e->text = sky_strdup(text))) {
         sky_free(e->name);

@@ -4,6 +4,7 @@
  * changes, malformed files with FILE:LINE messages, and the program's
  * params/modes/freqresp --model. */
 #include "testutil.h"
+#include "../src/internal.h"
 #include <complex.h>
 
 static sky_model *load(const char *rel)
@@ -443,6 +444,47 @@ static void good_forms(void **state)
     sky_model_destroy(m);
 }
 
+/* Allocation failures: the k-th request of load, set, freqresp and modes
+ * failed in turn (the sweep of tests/test_faults.c, for this module): every
+ * one gives SKY_ENOMEM with a message and frees what it took (valgrind and
+ * ASan check the latter), and the clean run still gives the same H. */
+static int run_all(double complex *H, sky_error *e)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/models/meisinger-cabin.model", tu_top());
+    sky_model *m;
+    int rc = sky_model_load(path, &m, e);
+    if (rc) return rc;
+    sky_mode md[2];
+    if (!(rc = sky_model_set(m, "mass", 6000, e)) && !(rc = sky_model_freqresp(m, 2, 2, 3.0, H, e)))
+        rc = sky_model_modes(m, md, NULL, NULL, e);
+    sky_model_destroy(m);
+    return rc;
+}
+
+static void alloc_failures(void **state)
+{
+    (void)state;
+    double complex ref, H;
+    sky_error e;
+    assert_int_equal(run_all(&ref, &e), SKY_OK);
+    long k = 1;
+    for (;; k++) {
+        sky_fault_arm(k);
+        int rc = run_all(&H, &e);
+        int fired = sky_fault_fired();
+        sky_fault_arm(0);
+        if (!fired) {
+            assert_int_equal(rc, SKY_OK);
+            assert_true(H == ref);
+            break;
+        }
+        if (rc != SKY_ENOMEM || e.code != SKY_ENOMEM || !e.msg[0])
+            fail_msg("request %ld failed: code %d (%s)", k, rc, e.msg);
+    }
+    assert_true(k > 50);   /* the path does allocate: names, entries, matrices */
+}
+
 /* ------------------------------------------------------------- program */
 
 static void cli_params(void **state)
@@ -552,7 +594,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(random_vs_numpy), cmocka_unit_test(cabin_params), cmocka_unit_test(cabin_modes),
         cmocka_unit_test(cabin_freqresp), cmocka_unit_test(cabin_geometry), cmocka_unit_test(set_rules),
-        cmocka_unit_test(bad_files), cmocka_unit_test(good_forms), cmocka_unit_test(cli_params),
+        cmocka_unit_test(bad_files), cmocka_unit_test(good_forms), cmocka_unit_test(alloc_failures), cmocka_unit_test(cli_params),
         cmocka_unit_test(cli_modes), cmocka_unit_test(cli_freqresp), cmocka_unit_test(cli_errors),
     };
     return cmocka_run_group_tests_name("model_file", tests, NULL, NULL);
