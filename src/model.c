@@ -112,20 +112,118 @@ static int make_parser(sky_model *m, sky_error *err)
     return 0;
 }
 
+/* The [mck] form into state space, x = [q; q']: with X = M⁻¹ [K, C, F],
+ *   A = [0 I; −X_K −X_C],  B = [0; X_F],
+ *   C = [Cq − Ca X_K, Cv − Ca X_C],  D = D + Ca X_F
+ * (the outputs' acceleration terms through q'' = M⁻¹ (F u − C q' − K q)).
+ * v[k] are the evaluated matrices; out[0..3] receive A, B, C, D. */
+static int mck_to_ss(const sky_model *m, double *const *v, double **out, sky_error *err)
+{
+    const size_t f = m->ndof, n = 2 * f, ni = m->ni, no = m->no, nr = 2 * f + ni;
+    double *Mc = sky_malloc(f * f * sizeof *Mc), *X = sky_malloc(f * nr * sizeof *X);
+    lapack_int *ipiv = sky_malloc(f * sizeof *ipiv);
+    int rc = SKY_OK;
+    if (!Mc || !X || !ipiv) { rc = sky_fail(err, SKY_ENOMEM, "%s: out of memory", m->file); goto out; }
+    memcpy(Mc, v[SKY_MAT_M], f * f * sizeof *Mc);
+    double anorm = 0;   /* ‖M‖₁, for the condition estimate */
+    for (size_t j = 0; j < f; j++) {
+        double cs = 0;
+        for (size_t i = 0; i < f; i++) cs += fabs(Mc[i + j * f]);
+        if (cs > anorm) anorm = cs;
+    }
+    memcpy(X, v[SKY_MAT_K], f * f * sizeof *X);
+    memcpy(X + f * f, v[SKY_MAT_CD], f * f * sizeof *X);
+    if (ni) memcpy(X + 2 * f * f, v[SKY_MAT_F], f * ni * sizeof *X);
+    lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, (lapack_int)f, (lapack_int)nr, Mc, (lapack_int)f, ipiv, X,
+                                         (lapack_int)f);
+    if (info < 0) { rc = sky_fail(err, SKY_ELAPACK, "dgesv: argument %d illegal", (int)-info); goto out; }
+    if (info > 0) {
+        rc = sky_fail(err, SKY_EPARAM, "%s:%d: the mass matrix M is singular (pivot %d is 0): every degree of "
+                      "freedom needs inertia", m->file, m->mat[SKY_MAT_M].line, (int)info);
+        goto out;
+    }
+    {
+        /* M⁻¹ from an M singular to working precision is noise: refuse it
+         * (reciprocal condition number below f ε, LAPACK dgecon on the LU) */
+        double rcond = 0, *work = sky_malloc(4 * f * sizeof *work);
+        lapack_int *iwork = sky_malloc(f * sizeof *iwork);
+        if (!work || !iwork) {
+            sky_free(work); sky_free(iwork);
+            rc = sky_fail(err, SKY_ENOMEM, "%s: out of memory", m->file);
+            goto out;
+        }
+        info = LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', (lapack_int)f, Mc, (lapack_int)f, anorm, &rcond, work, iwork);
+        sky_free(work); sky_free(iwork);
+        if (info == 0 && !(rcond >= (double)f * DBL_EPSILON)) {
+            rc = sky_fail(err, SKY_EPARAM, "%s:%d: the mass matrix M is singular to working precision (reciprocal "
+                          "condition number %.3g): every degree of freedom needs inertia", m->file,
+                          m->mat[SKY_MAT_M].line, rcond);
+            goto out;
+        }
+    }
+    const double *XK = X, *XC = X + f * f, *XF = X + 2 * f * f, *Ca = v[SKY_MAT_CA];
+    double *A = out[0], *B = out[1], *C = out[2], *D = out[3];
+    for (size_t i = 0; i < f; i++) {
+        A[i + (f + i) * n] = 1.0;
+        for (size_t j = 0; j < f; j++) {
+            A[(f + i) + j * n] = -XK[i + j * f];
+            A[(f + i) + (f + j) * n] = -XC[i + j * f];
+        }
+        for (size_t j = 0; j < ni; j++) B[(f + i) + j * n] = XF[i + j * f];
+    }
+    for (size_t o = 0; o < no; o++) {
+        for (size_t j = 0; j < f; j++) {
+            double sq = v[SKY_MAT_CQ][o + j * no], sv = v[SKY_MAT_CV][o + j * no];
+            for (size_t l = 0; l < f; l++) {
+                sq -= Ca[o + l * no] * XK[l + j * f];
+                sv -= Ca[o + l * no] * XC[l + j * f];
+            }
+            C[o + j * no] = sq;
+            C[o + (f + j) * no] = sv;
+        }
+        for (size_t j = 0; j < ni; j++) {
+            double sd = v[SKY_MAT_DM][o + j * no];
+            for (size_t l = 0; l < f; l++) sd += Ca[o + l * no] * XF[l + j * f];
+            D[o + j * no] = sd;
+        }
+    }
+    const size_t cnt[4] = {n * n, n * ni, no * n, no * ni};
+    for (int k = 0; k < 4; k++)
+        for (size_t e = 0; e < cnt[k]; e++)
+            if (!isfinite(out[k][e])) {
+                rc = sky_fail(err, SKY_EPARAM, "%s:%d: the mass matrix M is singular to working precision (its "
+                              "inverse gives non-finite state-space entries)", m->file, m->mat[SKY_MAT_M].line);
+                goto out;
+            }
+out:
+    sky_free(Mc); sky_free(X); sky_free(ipiv);
+    return rc;
+}
+
 int sky_model_eval(sky_model *m, sky_error *err)
 {
     int rc = make_parser(m, err);
     if (rc) return rc;
-    const size_t n = m->n, ni = m->ni, no = m->no;
-    const size_t rows[4] = {n, n, no, no}, cols[4] = {n, ni, n, ni};
+    const size_t n = m->n, ni = m->ni, no = m->no, f = m->ndof;
+    const int mck = f > 0;
+    /* the shapes of every matrix of the file's form, and of the result */
+    size_t rows[SKY_MAT_COUNT] = {n, n, no, no, f, f, f, f, no, no, no, no};
+    size_t cols[SKY_MAT_COUNT] = {n, ni, n, ni, f, f, f, ni, f, f, f, ni};
+    double *v[SKY_MAT_COUNT] = {NULL}, *res[4] = {NULL};
     double *save = m->np ? sky_malloc(m->np * sizeof *save) : NULL;
     double *x = ni ? sky_calloc(ni, sizeof *x) : NULL;
-    double *mat[4] = {NULL, NULL, NULL, NULL};
-    for (int k = 0; k < 4; k++) {
+    int bad = (m->np && !save) || (ni && !x);
+    for (int k = 0; k < SKY_MAT_COUNT && !bad; k++) {
+        if (mck != (k >= SKY_MAT_M)) continue;
         size_t cnt = rows[k] * cols[k];
-        mat[k] = sky_calloc(cnt ? cnt : 1, sizeof(double));
+        bad = !(v[k] = sky_calloc(cnt ? cnt : 1, sizeof(double)));
     }
-    if ((m->np && !save) || (ni && !x) || !mat[0] || !mat[1] || !mat[2] || !mat[3]) {
+    for (int k = 0; k < 4 && !bad; k++) {
+        if (!mck) { res[k] = v[k]; continue; }
+        size_t cnt = rows[k] * cols[k];
+        bad = !(res[k] = sky_calloc(cnt ? cnt : 1, sizeof(double)));
+    }
+    if (bad) {
         rc = sky_fail(err, SKY_ENOMEM, "%s: out of memory", m->file);
         goto fail;
     }
@@ -147,29 +245,32 @@ int sky_model_eval(sky_model *m, sky_error *err)
             goto fail;
         }
     }
-    static const char mn[4] = {'A', 'B', 'C', 'D'};
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < SKY_MAT_COUNT; k++) {
         const sky_mmatrix *mx = &m->mat[k];
-        if (!mx->given || mx->zero) continue;
+        if (!v[k] || !mx->given || mx->zero) continue;
         for (size_t r = 0; r < mx->rows; r++)
             for (size_t c = 0; c < mx->cols; c++) {
                 size_t e = r * mx->cols + c;
-                snprintf(what, sizeof what, "%c(%zu,%zu)", mn[k], r + 1, c + 1);
-                if ((rc = eval_expr(m, mx->ent[e], mx->ent_line[e], what, -1, NULL, &mat[k][r + c * rows[k]], err)))
+                snprintf(what, sizeof what, "%s(%zu,%zu)", sky_mat_names[k], r + 1, c + 1);
+                if ((rc = eval_expr(m, mx->ent[e], mx->ent_line[e], what, -1, NULL, &v[k][r + c * rows[k]], err)))
                     goto fail;
             }
     }
+    if (mck && (rc = mck_to_ss(m, v, res, err))) goto fail;
     sky_free(save);
     sky_free(m->xpos);
     m->xpos = x;
     sky_free(m->A); sky_free(m->B); sky_free(m->C); sky_free(m->D);
-    m->A = mat[0]; m->B = mat[1]; m->C = mat[2]; m->D = mat[3];
+    m->A = res[0]; m->B = res[1]; m->C = res[2]; m->D = res[3];
+    for (int k = SKY_MAT_M; k < SKY_MAT_COUNT; k++) sky_free(v[k]);
     return SKY_OK;
 fail:
     if (save) memcpy(m->pval, save, m->np * sizeof *save);
     sky_free(save);
     sky_free(x);
-    for (int k = 0; k < 4; k++) sky_free(mat[k]);
+    for (int k = 0; k < SKY_MAT_COUNT; k++) sky_free(v[k]);
+    if (mck)
+        for (int k = 0; k < 4; k++) sky_free(res[k]);
     return rc;
 }
 
@@ -182,12 +283,13 @@ void sky_model_free_parts(sky_model *m)
     for (size_t i = 0; i < m->ni; i++) { sky_free(m->in[i].name); sky_free(m->in[i].xexpr); }
     for (size_t i = 0; i < m->no; i++) { sky_free(m->out[i].name); sky_free(m->out[i].text); }
     for (size_t i = 0; m->st && i < m->nst; i++) { sky_free(m->st[i].name); sky_free(m->st[i].text); }
-    for (int k = 0; k < 4; k++) {
+    for (size_t i = 0; m->dof && i < m->ndof; i++) { sky_free(m->dof[i].name); sky_free(m->dof[i].text); }
+    for (int k = 0; k < SKY_MAT_COUNT; k++) {
         for (size_t e = 0; e < m->mat[k].nent; e++) sky_free(m->mat[k].ent[e]);
         sky_free(m->mat[k].ent);
         sky_free(m->mat[k].ent_line);
     }
-    sky_free(m->par); sky_free(m->in); sky_free(m->out); sky_free(m->st);
+    sky_free(m->par); sky_free(m->in); sky_free(m->out); sky_free(m->st); sky_free(m->dof);
     sky_free(m->pval); sky_free(m->xpos);
     sky_free(m->A); sky_free(m->B); sky_free(m->C); sky_free(m->D);
     sky_free(m->file); sky_free(m->title);

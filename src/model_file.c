@@ -8,9 +8,10 @@
 #include <string.h>
 #include "model_impl.h"
 
-enum { SEC_NONE, SEC_MODEL, SEC_PARAMS, SEC_INPUTS, SEC_OUTPUTS, SEC_STATES, SEC_SS };
-static const char *const sec_names[] = {"", "model", "parameters", "inputs", "outputs", "states", "ss"};
-static const char mat_names[4] = {'A', 'B', 'C', 'D'};
+enum { SEC_NONE, SEC_MODEL, SEC_PARAMS, SEC_INPUTS, SEC_OUTPUTS, SEC_STATES, SEC_SS, SEC_DOFS, SEC_MCK, NSEC };
+static const char *const sec_names[NSEC] = {"", "model", "parameters", "inputs", "outputs", "states", "ss", "dofs",
+                                            "mck"};
+const char *const sky_mat_names[SKY_MAT_COUNT] = {"A", "B", "C", "D", "M", "C", "K", "F", "Cq", "Cv", "Ca", "D"};
 
 /* The names muparser knows itself (functions and constants) and "pi": no
  * parameter may take them. */
@@ -174,7 +175,7 @@ static int add_named(pstate *ps, int line, const char *what, sky_mnamed **list, 
 
 /* Split the text of a matrix (lines joined by '\n', the first at line0) into
  * rows at ';' and entries at ',' (outside parentheses). */
-static int split_matrix(pstate *ps, sky_mmatrix *mx, char name, char *text, int line0)
+static int split_matrix(pstate *ps, sky_mmatrix *mx, const char *name, char *text, int line0)
 {
     size_t cap = 0, count = 0, rows = 0, cols = 0, rowlen = 0;
     int line = line0, depth = 0;
@@ -196,7 +197,7 @@ static int split_matrix(pstate *ps, sky_mmatrix *mx, char name, char *text, int 
             if (!*e) {
                 /* an empty row after a final ';', or an empty matrix */
                 if (last_of_row && rowlen == 0) { if (c == '\0') break; start = s + 1; start_line = line; continue; }
-                return sky_fail(ps->err, SKY_EPARSE, "%s:%d: %c: empty entry in row %zu (entries are separated by "
+                return sky_fail(ps->err, SKY_EPARSE, "%s:%d: %s: empty entry in row %zu (entries are separated by "
                                 "',', rows by ';')", ps->file, eline, name, rows + 1);
             }
             if (count == cap) {
@@ -216,7 +217,7 @@ static int split_matrix(pstate *ps, sky_mmatrix *mx, char name, char *text, int 
             if (last_of_row) {
                 if (rows == 0) cols = rowlen;
                 else if (rowlen != cols)
-                    return sky_fail(ps->err, SKY_EPARSE, "%s:%d: %c: row %zu has %zu entries, row 1 has %zu; every "
+                    return sky_fail(ps->err, SKY_EPARSE, "%s:%d: %s: row %zu has %zu entries, row 1 has %zu; every "
                                     "row needs the same number", ps->file, eline, name, rows + 1, rowlen, cols);
                 rows++;
                 rowlen = 0;
@@ -229,7 +230,7 @@ static int split_matrix(pstate *ps, sky_mmatrix *mx, char name, char *text, int 
         if (c == '\n') line++;
     }
     if (depth != 0)
-        return sky_fail(ps->err, SKY_EPARSE, "%s:%d: %c: unbalanced parentheses", ps->file, line0, name);
+        return sky_fail(ps->err, SKY_EPARSE, "%s:%d: %s: unbalanced parentheses", ps->file, line0, name);
     mx->rows = rows;
     mx->cols = cols;
     mx->given = 1;
@@ -238,10 +239,49 @@ static int split_matrix(pstate *ps, sky_mmatrix *mx, char name, char *text, int 
     return 0;
 }
 
-/* Shapes: A square; B n×ni, C no×n, D no×ni (D absent: zero). */
-static int check_shapes(pstate *ps)
+static int check_one(pstate *ps, int k, size_t r, size_t c, const char *why, int required)
 {
     sky_model *m = ps->m;
+    sky_mmatrix *x = &m->mat[k];
+    const char *sec = k >= SKY_MAT_M ? "[mck]" : "[ss]";
+    if (!x->given) {
+        if (!required || r * c == 0) return 0;
+        return sky_fail(ps->err, SKY_EPARSE, "%s: %s has no %s; it must be %zu×%zu (%s)", ps->file, sec,
+                        sky_mat_names[k], r, c, why);
+    }
+    if (x->zero || (x->rows == r && x->cols == c)) return 0;
+    return sky_fail(ps->err, SKY_EPARSE, "%s:%d: %s is %zu×%zu; it must be %zu×%zu (%s: %zu %s, %zu inputs, "
+                    "%zu outputs)", ps->file, x->line, sky_mat_names[k], x->rows, x->cols, r, c, why,
+                    k >= SKY_MAT_M ? m->ndof : m->n, k >= SKY_MAT_M ? "degrees of freedom" : "states", m->ni, m->no);
+}
+
+/* Shapes.  [ss]: A square (n×n), B n×ni, C no×n, D no×ni (D absent: zero).
+ * [mck]: M, C, K ndof×ndof (M required), F ndof×ni, Cq Cv Ca no×ndof, D
+ * no×ni (the others absent: zero). */
+static int check_shapes(pstate *ps, int mck)
+{
+    sky_model *m = ps->m;
+    int rc;
+    if (mck) {
+        if (m->ndof == 0)
+            return sky_fail(ps->err, SKY_EPARSE, "%s: [mck] needs the degrees of freedom in [dofs] (NAME = UNIT)",
+                            ps->file);
+        if (!m->mat[SKY_MAT_M].given || m->mat[SKY_MAT_M].zero)
+            return sky_fail(ps->err, SKY_EPARSE, "%s: [mck] needs the mass matrix M (%zu×%zu, not 0)", ps->file,
+                            m->ndof, m->ndof);
+        const size_t f = m->ndof;
+        static const char *const what[8] = {"mass", "damping", "stiffness", "dofs × inputs", "outputs × dofs",
+                                            "outputs × dofs", "outputs × dofs", "outputs × inputs"};
+        const size_t rr[8] = {f, f, f, f, m->no, m->no, m->no, m->no};
+        const size_t cc[8] = {f, f, f, m->ni, f, f, f, m->ni};
+        for (int k = 0; k < 8; k++)
+            if ((rc = check_one(ps, SKY_MAT_M + k, rr[k], cc[k], what[k], k == 0))) return rc;
+        if (2 * f > SKY_MODEL_MAX_STATES)
+            return sky_fail(ps->err, SKY_EPARSE, "%s: %zu degrees of freedom give %zu states; at most %d", ps->file, f,
+                            2 * f, SKY_MODEL_MAX_STATES);
+        m->n = 2 * f;
+        return 0;
+    }
     sky_mmatrix *A = &m->mat[0];
     if (!A->given || A->rows == 0)
         return sky_fail(ps->err, SKY_EPARSE, "%s: no state matrix: [ss] needs A = a11, a12, ...; a21, ...", ps->file);
@@ -255,22 +295,9 @@ static int check_shapes(pstate *ps)
         return sky_fail(ps->err, SKY_EPARSE, "%s:%d: A has %zu states; at most %d", ps->file, A->line, A->rows,
                         SKY_MODEL_MAX_STATES);
     m->n = A->rows;
-    const size_t want[4][2] = {{m->n, m->n}, {m->n, m->ni}, {m->no, m->n}, {m->no, m->ni}};
-    static const char *const why[4] = {"", "states × inputs", "outputs × states", "outputs × inputs"};
-    for (int k = 1; k < 4; k++) {
-        sky_mmatrix *x = &m->mat[k];
-        size_t r = want[k][0], c = want[k][1];
-        if (!x->given) {
-            if (k == 3 || r * c == 0) continue;
-            return sky_fail(ps->err, SKY_EPARSE, "%s: [ss] has no %c; it must be %zu×%zu (%s)", ps->file,
-                            mat_names[k], r, c, why[k]);
-        }
-        if (x->zero || (x->rows == r && x->cols == c)) continue;
-        return sky_fail(ps->err, SKY_EPARSE, "%s:%d: %c is %zu×%zu; it must be %zu×%zu (%s: %zu states, %zu inputs, "
-                        "%zu outputs)", ps->file, x->line, mat_names[k], x->rows, x->cols, r, c, why[k], m->n,
-                        m->ni, m->no);
-    }
-    return 0;
+    if ((rc = check_one(ps, SKY_MAT_B, m->n, m->ni, "states × inputs", 1))) return rc;
+    if ((rc = check_one(ps, SKY_MAT_C, m->no, m->n, "outputs × states", 1))) return rc;
+    return check_one(ps, SKY_MAT_D, m->no, m->ni, "outputs × inputs", 0);
 }
 
 /* Parse the whole text into m (structure only). */
@@ -278,7 +305,7 @@ static int parse_text(pstate *ps, char *text, size_t len)
 {
     sky_model *m = ps->m;
     int sec = SEC_NONE, line = 0, seen_states = 0;
-    int seen[7] = {0};
+    int seen[NSEC] = {0};
     /* the text of the matrix being read (continuation lines appended) */
     char *mtext = NULL;
     size_t mlen = 0, mcap = 0;
@@ -306,15 +333,15 @@ static int parse_text(pstate *ps, char *text, size_t len)
             char *t = s;
             while (*t == ' ' || *t == '\t') t++;
             if (*t == ';') *t = '\0';
-            if (sec != SEC_SS)
+            if (sec != SEC_SS && sec != SEC_MCK)
                 for (char *u = s; *u; u++)
                     if (*u == ';' && u > s && (u[-1] == ' ' || u[-1] == '\t')) { *u = '\0'; break; }
         }
-        int continuation = s && sec == SEC_SS && mkey >= 0 && (*s == ' ' || *s == '\t') && *trim(s);
+        int continuation = s && (sec == SEC_SS || sec == SEC_MCK) && mkey >= 0 && (*s == ' ' || *s == '\t') && *trim(s);
         if (mkey >= 0 && (at_end || !continuation)) {
             if (s && !*trim(s)) continue;   /* blank line inside: keep going */
             if (!mtext) { mtext = sky_strdup(""); if (!mtext) { rc = NOMEM(ps); goto out; } }
-            if ((rc = split_matrix(ps, &m->mat[mkey], mat_names[mkey], mtext, mline))) goto out;
+            if ((rc = split_matrix(ps, &m->mat[mkey], sky_mat_names[mkey], mtext, mline))) goto out;
             mkey = -1;
             mlen = 0;
             if (mtext) mtext[0] = '\0';
@@ -343,11 +370,12 @@ static int parse_text(pstate *ps, char *text, size_t len)
             *close = '\0';
             char *name = trim(s + 1);
             sec = -1;
-            for (int k = 1; k < 7; k++)
+            for (int k = 1; k < NSEC; k++)
                 if (strcmp(name, sec_names[k]) == 0) sec = k;
             if (sec < 0)
                 { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: unknown section [%s]; the sections are [model], "
-                                "[parameters], [inputs], [outputs], [states] and [ss]", ps->file, line, name); goto out; }
+                                "[parameters], [inputs], [outputs], [states], [ss], [dofs] and [mck]", ps->file, line,
+                                name); goto out; }
             if (seen[sec])
                 { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: section [%s] given twice (first at line %d)", ps->file,
                                 line, name, seen[sec]); goto out; }
@@ -379,15 +407,21 @@ static int parse_text(pstate *ps, char *text, size_t len)
         case SEC_STATES:
             if ((rc = add_named(ps, line, "a state", &m->st, &m->nst, &ps->cap_st, key, val, 0))) goto out;
             break;
-        case SEC_SS: {
-            int k = -1;
-            for (int j = 0; j < 4; j++)
-                if (key[0] == mat_names[j] && key[1] == '\0') k = j;
+        case SEC_DOFS:
+            if ((rc = add_named(ps, line, "a degree of freedom", &m->dof, &m->ndof, &m->ndof_cap, key, val, 0)))
+                goto out;
+            break;
+        case SEC_SS:
+        case SEC_MCK: {
+            int k = -1, k0 = sec == SEC_SS ? SKY_MAT_A : SKY_MAT_M, k1 = sec == SEC_SS ? SKY_MAT_M : SKY_MAT_COUNT;
+            for (int j = k0; j < k1; j++)
+                if (strcmp(key, sky_mat_names[j]) == 0) k = j;
             if (k < 0)
-                { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: [ss] holds A, B, C and D, not '%s'", ps->file, line, key); goto out; }
+                { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: %s, not '%s'", ps->file, line, sec == SEC_SS ?
+                                "[ss] holds A, B, C and D" : "[mck] holds M, C, K, F, Cq, Cv, Ca and D", key); goto out; }
             if (m->mat[k].given || (mkey == k))
-                { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: %c given twice (first at line %d)", ps->file, line,
-                                mat_names[k], m->mat[k].line); goto out; }
+                { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: %s given twice (first at line %d)", ps->file, line,
+                                sky_mat_names[k], m->mat[k].line); goto out; }
             m->mat[k].given = 1;
             m->mat[k].line = line;
             mkey = k;
@@ -405,14 +439,35 @@ static int parse_text(pstate *ps, char *text, size_t len)
         }
         }
     }
-    if (!seen[SEC_SS])
-        { rc = sky_fail(ps->err, SKY_EPARSE, "%s: no [ss] section: the model needs A, B, C, D (docs/models.md)",
-                        ps->file); goto out; }
-    if ((rc = check_shapes(ps))) goto out;
+    if (seen[SEC_SS] && seen[SEC_MCK])
+        { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: [mck] and [ss] (line %d) both given; a model is written in one "
+                        "form", ps->file, seen[SEC_MCK], seen[SEC_SS]); goto out; }
+    if (!seen[SEC_SS] && !seen[SEC_MCK])
+        { rc = sky_fail(ps->err, SKY_EPARSE, "%s: no [ss] section: the model needs A, B, C, D (or M, C, K in [mck]; "
+                        "docs/models.md)", ps->file); goto out; }
+    if (seen[SEC_MCK] && seen_states)
+        { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: [states] with [mck]: the states are the [dofs] and their "
+                        "rates; drop [states]", ps->file, seen[SEC_STATES]); goto out; }
+    if (seen[SEC_DOFS] && !seen[SEC_MCK])
+        { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: [dofs] belongs to the [mck] form; with [ss] name the states in "
+                        "[states]", ps->file, seen[SEC_DOFS]); goto out; }
+    if ((rc = check_shapes(ps, seen[SEC_MCK] != 0))) goto out;
     if (seen_states && m->nst != m->n)
         { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: [states] names %zu states, but A is %zu×%zu", ps->file,
                         seen[SEC_STATES], m->nst, m->n, m->n); goto out; }
-    if (!seen_states) {
+    if (seen[SEC_MCK]) {
+        /* x = [q; q']: NAME, then NAME_d for the rates */
+        for (size_t i = 0; i < 2 * m->ndof; i++) {
+            const sky_mnamed *d = &m->dof[i % m->ndof];
+            char nm[160], unit[160];
+            snprintf(nm, sizeof nm, "%s%s", d->name, i < m->ndof ? "" : "_d");
+            snprintf(unit, sizeof unit, "%s%s", d->text, i < m->ndof || !*d->text ? "" : "/s");
+            if (m->nst && find_name(&m->st[0].name, m->nst, sizeof m->st[0], nm) >= 0)
+                { rc = sky_fail(ps->err, SKY_EPARSE, "%s:%d: the rate of '%s' is the state '%s', which is a degree "
+                                "of freedom too; rename one", ps->file, d->line, d->name, nm); goto out; }
+            if ((rc = add_named(ps, d->line, "a state", &m->st, &m->nst, &ps->cap_st, nm, unit, 0))) goto out;
+        }
+    } else if (!seen_states) {
         /* x1 .. xn */
         for (size_t i = 0; i < m->n; i++) {
             char nm[32];

@@ -32,13 +32,19 @@ typedef struct sky_mmatrix {
     int *ent_line;
 } sky_mmatrix;
 
+/* The matrices a file may give: [ss] A B C D, [mck] M C K F Cq Cv Ca D. */
+enum { SKY_MAT_A, SKY_MAT_B, SKY_MAT_C, SKY_MAT_D, SKY_MAT_M, SKY_MAT_CD, SKY_MAT_K, SKY_MAT_F, SKY_MAT_CQ,
+       SKY_MAT_CV, SKY_MAT_CA, SKY_MAT_DM, SKY_MAT_COUNT };
+extern const char *const sky_mat_names[SKY_MAT_COUNT];
+
 struct sky_model {
     char *file, *title;
     size_t n, ni, no, np, nst;  /* nst: entries of st (n once parsed) */
+    size_t ndof, ndof_cap;       /* [mck] form: degrees of freedom (0: [ss])   */
     sky_mparam *par;
     sky_minput *in;
-    sky_mnamed *out, *st;
-    sky_mmatrix mat[4];          /* A, B, C, D                                  */
+    sky_mnamed *out, *st, *dof;
+    sky_mmatrix mat[SKY_MAT_COUNT];
     double *pval;                /* parameter values (the parser's variables)  */
     double *xpos;                /* input positions [m]                         */
     double *A, *B, *C, *D;       /* evaluated, column-major                     */

@@ -562,7 +562,12 @@ static const bcase cases[] = {
      "skytrain: params: config file '@OUT@' is not a regular file", 0, 0, 0},
     /* ---- model files (--model, docs/models.md; more in tests/test_model_file.c) */
     {"model-empty", ".model", "", NULL, MODEL, 2,
-     "skytrain: freqresp: @IN@: no [ss] section: the model needs A, B, C, D (docs/models.md)", 0, 0, 0},
+     "skytrain: freqresp: @IN@: no [ss] section: the model needs A, B, C, D (or M, C, K in [mck]; docs/models.md)", 0,
+     0, 0},
+    {"model-mck-singular-mass", ".model", "[inputs]\nu = crosslevel at 0\n[outputs]\ny = m\n[dofs]\nq = m\np = rad\n[mck]\n"
+     "M = 1, 1; 1, 1\nK = 1, 0; 0, 1\nF = 1; 0\nCq = 1, 0\n", NULL, MODEL, 2,
+     "skytrain: freqresp: @IN@:9: the mass matrix M is singular (pivot 2 is 0): every degree of freedom needs inertia",
+     0, 0, 0},
     {"model-crlf", ".model", "[parameters]\r\nk = 2\r\nj = 2*k\r\n[inputs]\r\nu = crosslevel at 0\r\n[outputs]\r\n"
      "y = m\r\n[ss]\r\nA = -k\r\nB = 1\r\nC = 1\r\n", NULL, MODEL, 0, NULL, MODEL_PLAIN, 0, 0},
     {"model-bom", ".model", "\xEF\xBB\xBF" MODEL_PLAIN, NULL, MODEL, 0, NULL, MODEL_PLAIN, 0, 0},

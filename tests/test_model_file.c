@@ -28,25 +28,16 @@ static double param(const sky_model *m, const char *name)
 
 /* ------------------------------------------------ random model vs numpy */
 
-static void random_vs_numpy(void **state)
+/* A model against its numpy reference: H at every listed omega and input and
+ * output, the eigenvalues, the residuals (n states; the file has 2 inputs, 3
+ * outputs, 12 frequencies). */
+static void check_oracle(sky_model *m, const char *ref, int n)
 {
-    (void)state;
-    sky_model *m = load("tests/data/model_random.model");
-    tu_table t = tu_load("model_random_ref.txt");
-    assert_int_equal(sky_model_nstates(m), 6);
-    assert_int_equal(sky_model_ninputs(m), 2);
-    assert_int_equal(sky_model_noutputs(m), 3);
-    assert_string_equal(sky_model_output_unit(m, 1), "m/s");
-    sky_model_quantity q;
-    int order;
-    double x;
-    assert_int_equal(sky_model_input(m, 1, &q, &order, &x), SKY_OK);
-    assert_int_equal(q, SKY_MQ_VERTICAL_LEFT);
-    assert_int_equal(order, 2);
-    assert_true(x == 3.5);
+    tu_table t = tu_load(ref);
+    assert_int_equal(sky_model_nstates(m), (size_t)n);
     double condV = NAN, normA = NAN;
     size_t nH = 0, nE = 0;
-    double complex ev[6];
+    double complex ev[16];
     for (size_t l = 0; l < t.nlines; l++) {
         char kind[16], name[64];
         if (sscanf(t.line[l], "%15s", kind) != 1) continue;
@@ -81,40 +72,76 @@ static void random_vs_numpy(void **state)
         }
     }
     assert_int_equal(nH, 2 * 3 * 12);
-    assert_int_equal(nE, 6);
-    sky_mode md[6];
-    double complex V[36];
-    double res[6];
+    assert_int_equal(nE, (size_t)n);
+    sky_mode md[16];
+    double complex V[256];
+    double res[16];
     assert_int_equal(sky_model_modes(m, md, V, res, NULL), SKY_OK);
     /* Bauer-Fike: an eigenvalue moves by <= condV |dA| with |dA| ~ n eps |A|
      * for either solver; 64 times that */
-    double tol = 64 * 6 * condV * EPS * normA;
-    for (int k = 0; k < 6; k++) {
+    double tol = 64 * n * condV * EPS * normA;
+    for (int k = 0; k < n; k++) {
         double best = INFINITY;
-        for (int j = 0; j < 6; j++)
+        for (int j = 0; j < n; j++)
             if (cabs(md[k].lambda - ev[j]) < best) best = cabs(md[k].lambda - ev[j]);
         if (!(best <= tol)) fail_msg("eigenvalue %d = %g%+gi: nearest numpy one %.3g away (> %.3g)", k, creal(md[k].lambda),
                                      cimag(md[k].lambda), best, tol);
         assert_close(md[k].omega_n, cabs(md[k].lambda), 4 * EPS, 0);
         assert_close(md[k].zeta, -creal(md[k].lambda) / cabs(md[k].lambda), 4 * EPS, 0);
-        assert_true(res[k] <= SKY_MODEL_RESIDUAL_BOUND(6));
+        assert_true(res[k] <= SKY_MODEL_RESIDUAL_BOUND(n));
         /* the residual as reported: |A v - lambda v|_inf / (|A|_1 |v|_inf), here recomputed */
         const double *A = sky_model_A(m);
         double rmax = 0, vmax = 0, n1 = 0;
-        for (int j = 0; j < 6; j++) {
+        for (int j = 0; j < n; j++) {
             double s = 0;
-            for (int i = 0; i < 6; i++) s += fabs(A[i + 6 * j]);
+            for (int i = 0; i < n; i++) s += fabs(A[i + n * j]);
             if (s > n1) n1 = s;
         }
-        for (int i = 0; i < 6; i++) {
-            double complex s = -md[k].lambda * V[i + 6 * k];
-            for (int j = 0; j < 6; j++) s += A[i + 6 * j] * V[j + 6 * k];
+        for (int i = 0; i < n; i++) {
+            double complex s = -md[k].lambda * V[i + n * k];
+            for (int j = 0; j < n; j++) s += A[i + n * j] * V[j + n * k];
             if (cabs(s) > rmax) rmax = cabs(s);
-            if (cabs(V[i + 6 * k]) > vmax) vmax = cabs(V[i + 6 * k]);
+            if (cabs(V[i + n * k]) > vmax) vmax = cabs(V[i + n * k]);
         }
         assert_close(res[k], rmax / (n1 * vmax), 1e-6, 1e-300);
     }
     tu_table_free(&t);
+}
+
+static void random_vs_numpy(void **state)
+{
+    (void)state;
+    sky_model *m = load("tests/data/model_random.model");
+    assert_int_equal(sky_model_ninputs(m), 2);
+    assert_int_equal(sky_model_noutputs(m), 3);
+    assert_string_equal(sky_model_output_unit(m, 1), "m/s");
+    sky_model_quantity q;
+    int order;
+    double x;
+    assert_int_equal(sky_model_input(m, 1, &q, &order, &x), SKY_OK);
+    assert_int_equal(q, SKY_MQ_VERTICAL_LEFT);
+    assert_int_equal(order, 2);
+    assert_true(x == 3.5);
+    check_oracle(m, "model_random_ref.txt", 6);
+    sky_model_destroy(m);
+}
+
+/* The [mck] form: its state space against numpy's second-order response
+ * (no state space there) and the quadratic eigenvalues of the pencil. */
+static void mck_vs_numpy(void **state)
+{
+    (void)state;
+    sky_model *m = load("tests/data/model_mck.model");
+    assert_int_equal(sky_model_ninputs(m), 2);
+    assert_int_equal(sky_model_noutputs(m), 3);
+    check_oracle(m, "model_mck_ref.txt", 6);
+    /* x = [q; q']: the states are the degrees of freedom, then their rates */
+    static const char *const names[6] = {"z", "phi", "theta", "z_d", "phi_d", "theta_d"};
+    for (int i = 0; i < 6; i++) assert_string_equal(sky_model_state_name(m, (size_t)i), names[i]);
+    /* A = [0 I; ...] exactly */
+    const double *A = sky_model_A(m);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 6; j++) assert_true(A[i + 6 * j] == (j == i + 3 ? 1.0 : 0.0));
     sky_model_destroy(m);
 }
 
@@ -388,7 +415,27 @@ static void bad_files(void **state)
                "t.model:5: [states] names 2 states, but A is 1×1");
     expect_bad(WITH("[ss]\nA = -1\nA = -2\n"), SKY_EPARSE, "t.model:7: A given twice (first at line 6)");
     expect_bad(WITH("[ss]\nA = 1,,2\n"), SKY_EPARSE, "t.model:6: A: empty entry in row 1");
-    expect_bad(WITH(""), SKY_EPARSE, "t.model: no [ss] section");
+    expect_bad(WITH(""), SKY_EPARSE, "t.model: no [ss] section: the model needs A, B, C, D (or M, C, K in [mck]");
+    /* the [mck] form */
+    expect_bad(WITH("[dofs]\nq = m\np = rad\n[mck]\nM = 1, 1; 1, 1\nK = k, 0; 0, k\n"), SKY_EPARAM,
+               "t.model:9: the mass matrix M is singular (pivot 2 is 0)");
+    expect_bad(WITH("[dofs]\nq = m\np = rad\n[mck]\nM = 1, 1; 1, 1 + 1e-15\n"), SKY_EPARAM,
+               "t.model:9: the mass matrix M is singular to working precision (reciprocal condition number");
+    expect_bad(WITH("[inputs]\nu = alignment at 0\n[dofs]\nq = m\n[mck]\nM = 1\nF = 1, 2\n"), SKY_EPARSE,
+               "t.model:11: F is 1×2; it must be 1×1 (dofs × inputs");
+    expect_bad(WITH("[outputs]\ny = m\n[dofs]\nq = m\n[mck]\nM = 1\nCa = 1, 2\n"), SKY_EPARSE,
+               "t.model:11: Ca is 1×2; it must be 1×1 (outputs × dofs");
+    expect_bad(WITH("[mck]\nM = 1\n"), SKY_EPARSE, "t.model: [mck] needs the degrees of freedom in [dofs]");
+    expect_bad(WITH("[dofs]\nq = m\n[mck]\nK = 1\n"), SKY_EPARSE, "t.model: [mck] needs the mass matrix M (1×1");
+    expect_bad(WITH("[dofs]\nq = m\n[mck]\nM = 1\n[ss]\nA = -1\n"), SKY_EPARSE,
+               "t.model:7: [mck] and [ss] (line 9) both given");
+    expect_bad(WITH("[dofs]\nq = m\n[states]\na = m\n[mck]\nM = 1\n"), SKY_EPARSE,
+               "t.model:7: [states] with [mck]");
+    expect_bad(WITH("[dofs]\nq = m\n[ss]\nA = -1\n"), SKY_EPARSE, "t.model:5: [dofs] belongs to the [mck] form");
+    expect_bad(WITH("[dofs]\nq = m\nq_d = m\n[mck]\nM = 1, 0; 0, 1\n"), SKY_EPARSE,
+               "t.model:6: the rate of 'q' is the state 'q_d', which is a degree of freedom too");
+    expect_bad(WITH("[dofs]\nq = m\n[mck]\nM = 1\nA = 1\n"), SKY_EPARSE,
+               "t.model:9: [mck] holds M, C, K, F, Cq, Cv, Ca and D, not 'A'");
     expect_bad("k = 1\n", SKY_EPARSE, "t.model:1: text before the first section");
     expect_bad(WITH("[ss]\nA = -1\nE = 1\n"), SKY_EPARSE, "t.model:7: [ss] holds A, B, C and D, not 'E'");
     static const char nul[] = "[model]\nname = t\0x\n";
@@ -592,7 +639,7 @@ static void cli_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(random_vs_numpy), cmocka_unit_test(cabin_params), cmocka_unit_test(cabin_modes),
+        cmocka_unit_test(random_vs_numpy), cmocka_unit_test(mck_vs_numpy), cmocka_unit_test(cabin_params), cmocka_unit_test(cabin_modes),
         cmocka_unit_test(cabin_freqresp), cmocka_unit_test(cabin_geometry), cmocka_unit_test(set_rules),
         cmocka_unit_test(bad_files), cmocka_unit_test(good_forms), cmocka_unit_test(alloc_failures), cmocka_unit_test(cli_params),
         cmocka_unit_test(cli_modes), cmocka_unit_test(cli_freqresp), cmocka_unit_test(cli_errors),

@@ -129,3 +129,95 @@ lines.append("normA %.17g" % np.linalg.norm(A, 2))
 with open(os.path.join(TOP, "tests/data/model_random_ref.txt"), "w") as f:
     f.write("\n".join(lines) + "\n")
 print("wrote tests/data/model_random.model, tests/data/model_random_ref.txt")
+
+# ---------------------------------------------------------------- the [mck] form
+# model_mck.model: 3 degrees of freedom, M q'' + C q' + K q = F u, y = Cq q + Cv q' + Ca q'' + D u,
+# with random symmetric positive definite M, K and a positive semidefinite C (so stable), 2 inputs,
+# 3 outputs.  model_mck_ref.txt:
+#   H IN OUT OMEGA RE IM COND SCALE   from the second-order form directly,
+#                                     (Cq + j w Cv - w^2 Ca) Z^-1 F + D, Z = K - w^2 M + j w C
+#                                     (no state space, no M^-1); COND = cond(j w I - A) cond(M),
+#                                     A the state matrix, SCALE = |Cq + j w Cv - w^2 Ca| |Z^-1 F| + |D|
+#   eig RE IM                         the quadratic eigenvalues: scipy.linalg.eigvals of the pencil
+#                                     [[0, I], [-K, -C]] - lambda [[I, 0], [0, M]] (no M^-1)
+#   condV X, normA X                  as above, for A = [[0, I], [-M^-1 K, -M^-1 C]]
+import scipy.linalg
+
+rng = np.random.default_rng(14)
+f, ni2, no2 = 3, 2, 3
+G = rng.standard_normal((f, f))
+M = G @ G.T + f * np.eye(f)
+G = rng.standard_normal((f, f))
+K = 50 * (G @ G.T + f * np.eye(f))
+G = rng.standard_normal((f, f))
+Cd = 0.5 * (G @ G.T)
+F = rng.standard_normal((f, ni2))
+Cq = rng.standard_normal((no2, f))
+Cv = rng.standard_normal((no2, f))
+Ca = rng.standard_normal((no2, f))
+D2 = rng.standard_normal((no2, ni2))
+# one stiffness entry pair as an expression of the parameters (k, mass above)
+K_expr = {(0, 1): ("-k/mass", -vals["k"] / vals["mass"]), (1, 0): ("-k/mass", -vals["k"] / vals["mass"])}
+for (i, j), (_, v) in K_expr.items():
+    K[i, j] = v
+assert np.all(np.linalg.eigvalsh(K) > 0)
+mck = f"""# A random 3-degree-of-freedom model in [mck] form for tests/test_model_file.c, written by
+# tests/oracle/gen_model.py (do not edit: rerun the script).
+[model]
+name = random mck test model (seed 14)
+
+[parameters]
+k = 2.5e3
+mass = 40
+
+[inputs]
+u1 = vertical-left at 0
+u2 = vertical-right' at 2
+
+[outputs]
+y1 = m
+y2 = m/s^2
+y3 = N
+
+[dofs]
+z = m
+phi = rad
+theta = rad
+
+[mck]
+M = {mat_text(M, {})}
+C = {mat_text(Cd, {})}
+K = {mat_text(K, K_expr)}
+F = {mat_text(F, {})}
+Cq = {mat_text(Cq, {})}
+Cv = {mat_text(Cv, {})}
+Ca = {mat_text(Ca, {})}
+D = {mat_text(D2, {})}
+"""
+with open(os.path.join(TOP, "tests/data/model_mck.model"), "w") as fh:
+    fh.write(mck)
+Minv = np.linalg.inv(M)
+A2 = np.block([[np.zeros((f, f)), np.eye(f)], [-Minv @ K, -Minv @ Cd]])
+lines = ["# reference values for tests/data/model_mck.model (tests/oracle/gen_model.py)"]
+for j in range(ni2):
+    for i in range(no2):
+        for w in omegas:
+            Z = K - w * w * M + 1j * w * Cd
+            z = np.linalg.solve(Z, F[:, j])
+            row = Cq[i, :] + 1j * w * Cv[i, :] - w * w * Ca[i, :]
+            H = row @ z + D2[i, j]
+            scale = np.linalg.norm(row) * np.linalg.norm(z) + abs(D2[i, j])
+            cond = np.linalg.cond(1j * w * np.eye(2 * f) - A2) * np.linalg.cond(M)
+            lines.append("H %d %d %.17g %.17g %.17g %.17g %.17g" % (j, i, w, H.real, H.imag, cond, scale))
+P = np.block([[np.zeros((f, f)), np.eye(f)], [-K, -Cd]])
+Q = np.block([[np.eye(f), np.zeros((f, f))], [np.zeros((f, f)), M]])
+ev2 = scipy.linalg.eigvals(P, Q)
+evA = np.linalg.eigvals(A2)
+assert max(min(abs(lam - evA)) for lam in ev2) < 1e-9 * np.linalg.norm(A2, 2)
+for lam in ev2:
+    lines.append("eig %.17g %.17g" % (lam.real, lam.imag))
+lines.append("condV %.17g" % np.linalg.cond(np.linalg.eig(A2)[1]))
+lines.append("normA %.17g" % np.linalg.norm(A2, 2))
+with open(os.path.join(TOP, "tests/data/model_mck_ref.txt"), "w") as fh:
+    fh.write("\n".join(lines) + "\n")
+print("wrote tests/data/model_mck.model, tests/data/model_mck_ref.txt")
