@@ -28,6 +28,9 @@
 #define LLVMFuzzerTestOneInput fuzz_parse_one
 #include "fuzz/fuzz_parse.c"
 #undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzz_model_one
+#include "fuzz/fuzz_model.c"
+#undef LLVMFuzzerTestOneInput
 
 typedef int (*fuzz_entry)(const uint8_t *, size_t);
 
@@ -93,6 +96,7 @@ static void spec(void **state) { (void)state; run_target("spec", fuzz_spec_one);
 static void config(void **state) { (void)state; run_target("config", fuzz_config_one); }
 static void accel(void **state) { (void)state; run_target("accel", fuzz_accel_one); }
 static void parse(void **state) { (void)state; run_target("parse", fuzz_parse_one); }
+static void model(void **state) { (void)state; run_target("model", fuzz_model_one); }
 
 int main(void)
 {
@@ -103,6 +107,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(profile), cmocka_unit_test(psd_csv), cmocka_unit_test(spec),
         cmocka_unit_test(config),  cmocka_unit_test(accel),   cmocka_unit_test(parse),
+        cmocka_unit_test(model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
