@@ -76,8 +76,8 @@ static int add_param(pstate *ps, int line, const char *name, const char *expr)
         if (strcmp(name, reserved[i]) == 0)
             return sky_fail(ps->err, SKY_EPARSE, "%s:%d: '%s' is a built-in name of the expressions; call the "
                             "parameter otherwise", ps->file, line, name);
-    int k = find_name(&m->par[0].name, m->np, sizeof m->par[0], name);
-    if (m->np && k >= 0)
+    int k = m->np ? find_name(&m->par[0].name, m->np, sizeof m->par[0], name) : -1;
+    if (k >= 0)
         return sky_fail(ps->err, SKY_EPARSE, "%s:%d: parameter '%s' defined twice (first at line %d); "
                         "give it once", ps->file, line, name, m->par[k].line);
     if (!*expr) return sky_fail(ps->err, SKY_EPARSE, "%s:%d: parameter '%s' has no value (NAME = EXPRESSION)",
