@@ -425,6 +425,98 @@ int sky_model_freqresp(const sky_model *m, size_t in, size_t out, double omega, 
     return rc;
 }
 
+int sky_model_freqresp_n(const sky_model *m, size_t in, size_t out, const double *omega, size_t count,
+                         double complex *H, sky_error *err)
+{
+    if (!m || (count && (!H || !omega))) return sky_fail(err, SKY_EINVAL, "sky_model_freqresp_n: NULL argument");
+    if (in >= m->ni) return sky_fail(err, SKY_EINVAL, "input index %zu out of range (%zu inputs)", in, m->ni);
+    if (out >= m->no) return sky_fail(err, SKY_EINVAL, "output index %zu out of range (%zu outputs)", out, m->no);
+    for (size_t k = 0; k < count; k++)
+        if (!isfinite(omega[k])) return sky_fail(err, SKY_EINVAL, "omega[%zu] must be finite (got %g)", k, omega[k]);
+    if (count == 0) return SKY_OK;
+    const size_t n = m->n;
+    const lapack_int ln = (lapack_int)n;
+    double *Hs = sky_malloc(n * n * sizeof *Hs), *Q = sky_malloc(n * n * sizeof *Q);
+    double *tau = sky_malloc((n > 1 ? n - 1 : 1) * sizeof *tau), *bt = sky_malloc(n * sizeof *bt);
+    double *ct = sky_malloc(n * sizeof *ct), *work = NULL;
+    double complex *W = sky_malloc(n * n * sizeof *W), *y = sky_malloc(n * sizeof *y);
+    int rc = SKY_OK;
+    if (!Hs || !Q || !tau || !bt || !ct || !W || !y) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
+    memcpy(Hs, m->A, n * n * sizeof *Hs);
+    /* workspace: the larger of dgehrd's and dorghr's optimal sizes */
+    double q1 = 0, q2 = 0;
+    lapack_int info = LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, ln, 1, ln, Hs, ln, tau, &q1, -1);
+    if (!info) info = LAPACKE_dorghr_work(LAPACK_COL_MAJOR, ln, 1, ln, Q, ln, tau, &q2, -1);
+    lapack_int lwork = (lapack_int)(q1 > q2 ? q1 : q2);
+    if (lwork < ln) lwork = ln;
+    if (info < 0) { rc = sky_fail(err, SKY_ELAPACK, "dgehrd/dorghr: argument %d illegal", (int)-info); goto out; }
+    if (!(work = sky_malloc((size_t)lwork * sizeof *work))) { rc = sky_fail(err, SKY_ENOMEM, "out of memory"); goto out; }
+    info = LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, ln, 1, ln, Hs, ln, tau, work, lwork);
+    if (!info) {
+        memcpy(Q, Hs, n * n * sizeof *Q);
+        info = LAPACKE_dorghr_work(LAPACK_COL_MAJOR, ln, 1, ln, Q, ln, tau, work, lwork);
+    }
+    if (info) { rc = sky_fail(err, SKY_ELAPACK, "dgehrd/dorghr: argument %d illegal", (int)-info); goto out; }
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = j + 2; i < n; i++) Hs[i + j * n] = 0.0;   /* the reflectors' storage */
+    /* b~ = Qᵀ b, c~ = c Q */
+    for (size_t i = 0; i < n; i++) {
+        double sb = 0, sc = 0;
+        for (size_t k = 0; k < n; k++) {
+            sb += Q[k + i * n] * m->B[k + in * n];
+            sc += m->C[out + k * m->no] * Q[k + i * n];
+        }
+        bt[i] = sb;
+        ct[i] = sc;
+    }
+    const double d = m->D[out + in * m->no];
+    for (size_t p = 0; p < count; p++) {
+        /* W = jωI − H (upper Hessenberg), y = b~ */
+        for (size_t j = 0; j < n; j++) {
+            size_t last = j + 1 < n ? j + 1 : n - 1;
+            for (size_t i = 0; i <= last; i++) W[i + j * n] = -Hs[i + j * n];
+            W[j + j * n] += CMPLX(0.0, omega[p]);
+            y[j] = bt[j];
+        }
+        int singular = 0;
+        /* elimination with partial pivoting: only row k+1 has an entry below
+         * the diagonal of column k */
+        for (size_t k = 0; k + 1 < n; k++) {
+            double complex *pk = &W[k + k * n], *qk = &W[(k + 1) + k * n];
+            if (cabs(*qk) > cabs(*pk)) {
+                for (size_t j = k; j < n; j++) {
+                    double complex t = W[k + j * n];
+                    W[k + j * n] = W[(k + 1) + j * n];
+                    W[(k + 1) + j * n] = t;
+                }
+                double complex t = y[k];
+                y[k] = y[k + 1];
+                y[k + 1] = t;
+            }
+            if (*pk == 0) { singular = 1; break; }
+            double complex l = *qk / *pk;
+            if (l != 0) {
+                for (size_t j = k + 1; j < n; j++) W[(k + 1) + j * n] -= l * W[k + j * n];
+                y[k + 1] -= l * y[k];
+            }
+        }
+        /* back substitution */
+        for (size_t k = n; !singular && k-- > 0;) {
+            double complex s = y[k];
+            for (size_t j = k + 1; j < n; j++) s -= W[k + j * n] * y[j];
+            if (W[k + k * n] == 0) { singular = 1; break; }
+            y[k] = s / W[k + k * n];
+        }
+        if (singular) { H[p] = CMPLX(INFINITY, 0.0); continue; }
+        double complex s = d;
+        for (size_t k = 0; k < n; k++) s += ct[k] * y[k];
+        H[p] = s;
+    }
+out:
+    sky_free(Hs); sky_free(Q); sky_free(tau); sky_free(bt); sky_free(ct); sky_free(work); sky_free(W); sky_free(y);
+    return rc;
+}
+
 /* ------------------------------------------------------------------ modes */
 
 int sky_model_modes(const sky_model *m, sky_mode *modes, double complex *vecs, double *residual, sky_error *err)

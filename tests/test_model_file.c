@@ -51,15 +51,18 @@ static void check_oracle(sky_model *m, const char *ref, int n)
             int in, out;
             double w, re, im, cond, scale;
             assert_int_equal(sscanf(t.line[l], "%*s %d %d %lf %lf %lf %lf %lf", &in, &out, &w, &re, &im, &cond, &scale), 7);
-            double complex H;
+            double complex H, Hn;
             assert_int_equal(sky_model_freqresp(m, (size_t)in, (size_t)out, w, &H, NULL), SKY_OK);
-            /* both solves backward stable: |dH| <= ~cond(jwI - A) eps SCALE each
-             * (SCALE = |C| |x| + |D| bounds |H| without cancellation), and the
-             * expression entries differ by an ulp at most: 64 cond eps SCALE */
+            /* the Hessenberg path, batch of one */
+            assert_int_equal(sky_model_freqresp_n(m, (size_t)in, (size_t)out, &w, 1, &Hn, NULL), SKY_OK);
+            /* every solve here backward stable: |dH| <= ~cond(jwI - A) eps SCALE
+             * each (SCALE = |C| |x| + |D| bounds |H| without cancellation; the
+             * Hessenberg reduction is orthogonal), and the expression entries
+             * differ by an ulp at most: 64 cond eps SCALE */
             double tol = 64 * cond * EPS * scale;
-            if (!(cabs(H - CMPLX(re, im)) <= tol))
-                fail_msg("H(%d->%d, w=%g) = %.17g%+.17gi, numpy %.17g%+.17gi (|diff| %.3g > %.3g)", in, out, w,
-                         creal(H), cimag(H), re, im, cabs(H - CMPLX(re, im)), tol);
+            if (!(cabs(H - CMPLX(re, im)) <= tol) || !(cabs(Hn - CMPLX(re, im)) <= tol))
+                fail_msg("H(%d->%d, w=%g) = %.17g%+.17gi (Hessenberg %.17g%+.17gi), numpy %.17g%+.17gi (tol %.3g)", in,
+                         out, w, creal(H), cimag(H), creal(Hn), cimag(Hn), re, im, tol);
             nH++;
         } else if (!strcmp(kind, "eig")) {
             double re, im;
@@ -263,6 +266,23 @@ static void cabin_freqresp(void **state)
         for (int o = 0; o < 3; o++) {
             int oi = sky_model_output_index(m, outs[o]);
             assert_true(oi >= 0);
+            /* the batch (Hessenberg) path against the single-point zgesv one */
+            for (size_t ii = 0; ii < 12; ii++) {
+                enum { NW = sizeof w / sizeof w[0] };
+                double complex Hb[NW];
+                assert_int_equal(sky_model_freqresp_n(m, ii, (size_t)oi, w, NW, Hb, NULL), SKY_OK);
+                for (size_t k = 0; k < NW; k++) {
+                    double complex H1;
+                    assert_int_equal(sky_model_freqresp(m, ii, (size_t)oi, w[k], &H1, NULL), SKY_OK);
+                    double sc;
+                    cabin_ss_H(A, B, C, D, o, (int)(ii % 3), w[k], &sc);
+                    sc /= 4 * 2 * p.a;
+                    if (isinf(creal(H1))) assert_true(isinf(creal(Hb[k])));
+                    else if (!(cabs(Hb[k] - H1) <= REL * sc + 1e-300))
+                        fail_msg("set %zu input %zu %s w=%g: batch %.17g%+.17gi, single %.17g%+.17gi", s, ii, outs[o],
+                                 w[k], creal(Hb[k]), cimag(Hb[k]), creal(H1), cimag(H1));
+                }
+            }
             sky_response r;
             assert_int_equal(sky_response_init(&r, &d, SKY_IN_BETA, bout[o], NULL), SKY_OK);
             for (size_t k = 0; k < sizeof w / sizeof w[0]; k++) {
@@ -488,10 +508,18 @@ static void good_forms(void **state)
     if (sky_model_parse(t2, sizeof t2 - 1, "z.model", &m, &e)) fail_msg("%s", e.msg);
     assert_int_equal(sky_model_freqresp(m, 1, 0, 2.0, &H, NULL), SKY_OK);
     assert_true(isinf(creal(H)));
+    /* the batch path: the pole exactly (the Hessenberg form of this A is A
+     * itself, so the pivot is exactly 0), and 1/(4 - w^2) beside it */
+    double wz[2] = {2.0, 1.0};
+    double complex Hz[2];
+    assert_int_equal(sky_model_freqresp_n(m, 1, 0, wz, 2, Hz, NULL), SKY_OK);
+    assert_true(isinf(creal(Hz[0])));
+    assert_true(cabs(Hz[1] - 1.0 / 3.0) <= 4 * EPS);
+    assert_int_equal(sky_model_freqresp_n(m, 1, 0, (double[]){NAN}, 1, Hz, &e), SKY_EINVAL);
     sky_model_destroy(m);
 }
 
-/* Allocation failures: the k-th request of load, set, freqresp and modes
+/* Allocation failures: the k-th request of load, set, freqresp(_n) and modes
  * failed in turn (the sweep of tests/test_faults.c, for this module): every
  * one gives SKY_ENOMEM with a message and frees what it took (valgrind and
  * ASan check the latter), and the clean run still gives the same H. */
@@ -503,7 +531,10 @@ static int run_all(double complex *H, sky_error *e)
     int rc = sky_model_load(path, &m, e);
     if (rc) return rc;
     sky_mode md[2];
-    if (!(rc = sky_model_set(m, "mass", 6000, e)) && !(rc = sky_model_freqresp(m, 2, 2, 3.0, H, e)))
+    double w2[2] = {3.0, 5.0};
+    double complex H2[2];
+    if (!(rc = sky_model_set(m, "mass", 6000, e)) && !(rc = sky_model_freqresp(m, 2, 2, 3.0, H, e)) &&
+        !(rc = sky_model_freqresp_n(m, 2, 2, w2, 2, H2, e)))
         rc = sky_model_modes(m, md, NULL, NULL, e);
     sky_model_destroy(m);
     return rc;

@@ -104,6 +104,15 @@ const double *sky_model_D(const sky_model *m);
 int sky_model_freqresp(const sky_model *m, size_t in, size_t out, double omega, double complex *H,
                        sky_error *err);
 
+/* The same at count frequencies omega[k] into H[k], for many points: A is
+ * reduced once to upper Hessenberg form, A = Q H Qᵀ (LAPACK dgehrd, dorghr),
+ * and each point solves (jωI − H) y = Qᵀ B_in by Gaussian elimination with
+ * partial pivoting on the Hessenberg matrix, O(n²) instead of zgesv's O(n³).
+ * An exactly zero pivot gives CMPLX(+INFINITY, 0) as above.  Errors as
+ * sky_model_freqresp (SKY_EINVAL for a non-finite omega[k]). */
+int sky_model_freqresp_n(const sky_model *m, size_t in, size_t out, const double *omega, size_t count,
+                         double complex *H, sky_error *err);
+
 /* Eigen-analysis of A: modes[n] (sorted as sky_eig sorts them), the right
  * eigenvectors into vecs (n×n column-major, column k for modes[k], unit
  * Euclidean norm, largest component real; may be NULL) and, per mode,

@@ -59,8 +59,9 @@ static const char freqresp_model_help[] =
     "\n"
     "The transfer function of one model input to one model output,\n"
     "H(j omega) = C (j omega I - A)^-1 B + D for that input column and output row\n"
-    "(LAPACK zgesv).  The input is the input signal itself, as the model names it: no\n"
-    "delay for its position and no factor (j omega)^k for a derivative input.\n"
+    "(A reduced to Hessenberg form once, then O(n^2) per point).  The input is the\n"
+    "input signal itself, as the model names it: no delay for its position and no\n"
+    "factor (j omega)^k for a derivative input.\n"
     "CSV: f_hz, omega (rad/s), re, im, mag (output unit per input unit), phase_deg\n"
     "(principal value, -180..180); 'inf' where j omega is exactly an eigenvalue of A.\n"
     "\n"
@@ -409,27 +410,36 @@ int cli_model_freqresp(int argc, char **argv)
                       : cli_error(c, EXIT_USAGE, "--output NAME is required with --model (its outputs: %s)", list);
         goto out;
     }
-    if (!(fz = malloc(npts * sizeof *fz))) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
+    double *w = NULL;
+    double complex *H = NULL;
+    if (!(fz = malloc(npts * sizeof *fz)) || !(w = malloc(npts * sizeof *w)) || !(H = malloc(npts * sizeof *H))) {
+        free(w);
+        free(H);
+        rc = cli_error(c, EXIT_RUNTIME, "out of memory");
+        goto out;
+    }
     (logsp ? sky_logspace : sky_linspace)(fmin, fmax, npts, fz);
+    for (size_t k = 0; k < npts; k++) w[k] = 2.0 * PI * fz[k];
+    sky_error e;
+    if (sky_model_freqresp_n(m, (size_t)in, (size_t)out_i, w, npts, H, &e)) {
+        free(w);
+        free(H);
+        rc = cli_lib_error(c, &e);
+        goto out;
+    }
     sky_atomic_file *f;
-    if ((rc = cli_open_output(c, &f))) goto out;
+    if ((rc = cli_open_output(c, &f))) { free(w); free(H); goto out; }
     FILE *o = sky_atomic_stream(f);
     fputs("f_hz,omega,re,im,mag,phase_deg\n", o);
     for (size_t k = 0; k < npts; k++) {
-        double w = 2.0 * PI * fz[k];
-        double complex H;
-        sky_error e;
-        if (sky_model_freqresp(m, (size_t)in, (size_t)out_i, w, &H, &e)) {
-            sky_atomic_abort(f);
-            rc = cli_lib_error(c, &e);
-            goto out;
-        }
-        double re = creal(H) + 0.0, im = cimag(H) + 0.0, mag = cabs(H);
+        double re = creal(H[k]) + 0.0, im = cimag(H[k]) + 0.0, mag = cabs(H[k]);
         double ph = isfinite(mag) ? atan2(im, re) * 180.0 / PI : NAN;
-        double row[6] = {fz[k], w, re, im, mag, ph};
+        double row[6] = {fz[k], w[k], re, im, mag, ph};
         for (int i = 0; i < 6; i++) { if (i) fputc(',', o); cli_csv_num(o, row[i]); }
         fputc('\n', o);
     }
+    free(w);
+    free(H);
     rc = cli_commit_output(c, f);
 out:
     free(fz);
