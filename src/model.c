@@ -517,6 +517,39 @@ out:
     return rc;
 }
 
+int sky_model_freqresp_quantity(const sky_model *m, sky_model_quantity q, size_t out, double speed,
+                                const double *omega, size_t count, double complex *H, sky_error *err)
+{
+    if (!m || (count && (!H || !omega)))
+        return sky_fail(err, SKY_EINVAL, "sky_model_freqresp_quantity: NULL argument");
+    if (!(speed > 0) || !isfinite(speed))
+        return sky_fail(err, SKY_EINVAL, "the speed must be finite and > 0 m/s (got %g)", speed);
+    size_t nq = 0;
+    for (size_t i = 0; i < m->ni; i++) nq += m->in[i].quantity == (int)q;
+    if (!nq)
+        return sky_fail(err, SKY_EINVAL, "model %s has no input reading %s", m->file,
+                        sky_model_quantity_name((int)q) ? sky_model_quantity_name((int)q) : "that quantity");
+    if (count == 0) return SKY_OK;
+    double complex *Hi = sky_malloc(count * sizeof *Hi);
+    if (!Hi) return sky_fail(err, SKY_ENOMEM, "out of memory");
+    for (size_t k = 0; k < count; k++) H[k] = 0;
+    int rc = SKY_OK;
+    for (size_t i = 0; i < m->ni && !rc; i++) {
+        if (m->in[i].quantity != (int)q) continue;
+        if ((rc = sky_model_freqresp_n(m, i, out, omega, count, Hi, err))) break;
+        for (size_t k = 0; k < count; k++) {
+            if (isinf(creal(H[k]))) continue;
+            if (isinf(creal(Hi[k]))) { H[k] = CMPLX(INFINITY, 0.0); continue; }
+            double w = omega[k], ph = -w * m->xpos[i] / speed;
+            double complex f = CMPLX(cos(ph), sin(ph));
+            for (int d = 0; d < m->in[i].order; d++) f *= CMPLX(0.0, w);
+            H[k] += f * Hi[k];
+        }
+    }
+    sky_free(Hi);
+    return rc;
+}
+
 /* ------------------------------------------------------------------ modes */
 
 int sky_model_modes(const sky_model *m, sky_mode *modes, double complex *vecs, double *residual, sky_error *err)

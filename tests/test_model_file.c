@@ -328,6 +328,58 @@ static void cabin_freqresp(void **state)
     }
 }
 
+/* The whole vehicle from the crosslevel at speed v: the four axles' delays
+ * give the built-in model's planar filter, |H_cl| 2a = |H_beta| |cos(pi n La)
+ * cos(pi n Lb)|, n = omega/(2 pi v) (sky_geo_filter2), and the phase of the
+ * axle average, e^(-j omega (La + Lb)/(2v)) times the sign of the cosines. */
+static void cabin_quantity(void **state)
+{
+    (void)state;
+    static const char *const outs[3] = {"phi", "yc", "acc"};
+    static const sky_output bout[3] = {SKY_OUT_PHI, SKY_OUT_YC, SKY_OUT_ACC};
+    const double speeds[3] = {20 / 3.6, 50 / 3.6, 120 / 3.6};
+    double w[40];
+    for (int k = 0; k < 40; k++) w[k] = 0.05 * pow(1.25, k);   /* 0.05 .. 300 rad/s */
+    for (size_t s = 0; s < NPSETS; s++) {
+        sky_model *m = cabin();
+        sky_params p = sky_params_default();
+        apply(m, &p, psets[s]);
+        sky_derived d;
+        assert_int_equal(sky_derive(&p, &d, NULL), SKY_OK);
+        for (int o = 0; o < 3; o++) {
+            sky_response r;
+            assert_int_equal(sky_response_init(&r, &d, SKY_IN_BETA, bout[o], NULL), SKY_OK);
+            for (int iv = 0; iv < 3; iv++) {
+                double v = speeds[iv];
+                double complex Hq[40];
+                assert_int_equal(sky_model_freqresp_quantity(m, SKY_MQ_CROSSLEVEL, (size_t)sky_model_output_index(m, outs[o]),
+                                                             v, w, 40, Hq, NULL), SKY_OK);
+                for (int k = 0; k < 40; k++) {
+                    double complex Hb = sky_response_eval(&r, w[k]);
+                    if (isinf(creal(Hb))) continue;
+                    double n = w[k] / (2 * M_PI * v);
+                    double g = cos(M_PI * n * 2) * cos(M_PI * n * 6);
+                    assert_close(g * g, sky_geo_filter2(n, 2, 6), 1e-12, 1e-15);
+                    double complex want = Hb / (2 * p.a) * g * cexp(CMPLX(0, -w[k] * 4 / v));
+                    /* the issue's 1e-10, relative to |H_beta|/(2a) (the largest
+                     * difference seen is 3.3e-14, at D = 1.7, 0.05 rad/s, where
+                     * the derivative terms cancel most) */
+                    double sc = cabs(Hb) / (2 * p.a) + 1e-300;
+                    if (!(cabs(Hq[k] - want) <= REL * sc))
+                        fail_msg("set %zu %s v=%g w=%g: %.17g%+.17gi, built-in x filter %.17g%+.17gi", s, outs[o], v,
+                                 w[k], creal(Hq[k]), cimag(Hq[k]), creal(want), cimag(want));
+                }
+            }
+        }
+        sky_error e;
+        double complex H;
+        assert_int_equal(sky_model_freqresp_quantity(m, SKY_MQ_ALIGNMENT, 0, 10, w, 1, &H, &e), SKY_EINVAL);
+        assert_non_null(strstr(e.msg, "has no input reading alignment"));
+        assert_int_equal(sky_model_freqresp_quantity(m, SKY_MQ_CROSSLEVEL, 0, 0, w, 1, &H, &e), SKY_EINVAL);
+        sky_model_destroy(m);
+    }
+}
+
 static void cabin_geometry(void **state)
 {
     (void)state;
@@ -671,7 +723,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(random_vs_numpy), cmocka_unit_test(mck_vs_numpy), cmocka_unit_test(cabin_params), cmocka_unit_test(cabin_modes),
-        cmocka_unit_test(cabin_freqresp), cmocka_unit_test(cabin_geometry), cmocka_unit_test(set_rules),
+        cmocka_unit_test(cabin_freqresp), cmocka_unit_test(cabin_quantity), cmocka_unit_test(cabin_geometry), cmocka_unit_test(set_rules),
         cmocka_unit_test(bad_files), cmocka_unit_test(good_forms), cmocka_unit_test(alloc_failures), cmocka_unit_test(cli_params),
         cmocka_unit_test(cli_modes), cmocka_unit_test(cli_freqresp), cmocka_unit_test(cli_errors),
     };

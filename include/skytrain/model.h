@@ -113,6 +113,17 @@ int sky_model_freqresp(const sky_model *m, size_t in, size_t out, double omega, 
 int sky_model_freqresp_n(const sky_model *m, size_t in, size_t out, const double *omega, size_t count,
                          double complex *H, sky_error *err);
 
+/* The vehicle's response to one track quantity q at speed v > 0 [m/s]:
+ *     H_q(jω) = Σ_i e^(−jω x_i/v) (jω)^k_i H_i(jω)
+ * over the inputs i that read q (position x_i, derivative order k_i, H_i as
+ * sky_model_freqresp_n), with q seen at the first axle (x = 0) as the
+ * reference: the axle and bogie filtering comes from the positions.  Inputs
+ * of other quantities are not excited.  +INFINITY where an H_i is.
+ * SKY_EINVAL when no input reads q, for v not finite and > 0, or as
+ * sky_model_freqresp_n. */
+int sky_model_freqresp_quantity(const sky_model *m, sky_model_quantity q, size_t out, double speed,
+                                const double *omega, size_t count, double complex *H, sky_error *err);
+
 /* Eigen-analysis of A: modes[n] (sorted as sky_eig sorts them), the right
  * eigenvectors into vecs (n×n column-major, column k for modes[k], unit
  * Euclidean norm, largest component real; may be NULL) and, per mode,
