@@ -688,6 +688,21 @@ static void cli_freqresp(void **state)
     char *c = tu_run_ok("freqresp --model meisinger-cabin --input cl1_d --output phi --points 2");
     assert_true(strcmp(a, c) != 0);
     free(a); free(b); free(c);
+    /* a track quantity as --input: the whole vehicle at the model's speed (--speed in km/h) */
+    char *q = tu_run_ok("freqresp --model meisinger-cabin --input crosslevel --output acc --speed 80 --fmin 0.5 "
+                        "--fmax 5 --points 4");
+    m = cabin();
+    assert_int_equal(sky_model_set(m, "speed", 80 / 3.6, NULL), SKY_OK);
+    double wq[4];
+    double complex Hq[4];
+    for (int r = 0; r < 4; r++) wq[r] = 2 * M_PI * (0.5 + 1.5 * r);
+    assert_int_equal(sky_model_freqresp_quantity(m, SKY_MQ_CROSSLEVEL, 2, 80 / 3.6, wq, 4, Hq, NULL), SKY_OK);
+    for (int r = 0; r < 4; r++) {
+        assert_close(tu_csv_field(q, r, 2), creal(Hq[r]), 1e-11, 1e-300);
+        assert_close(tu_csv_field(q, r, 3), cimag(Hq[r]), 1e-11, 1e-300);
+    }
+    sky_model_destroy(m);
+    free(q);
 }
 
 static void cli_errors(void **state)
@@ -710,6 +725,8 @@ static void cli_errors(void **state)
     tu_run_fails("freqresp --model meisinger-cabin --output acc", 2,
                  "--input NAME is required with --model (its inputs: cl1, cl1_d, cl1_dd, cl2");
     tu_run_fails("freqresp --model meisinger-cabin --input cl9 --output acc", 2, "--input cl9: model ");
+    snprintf(args, sizeof args, "freqresp --model %s/tests/data/model_random.model --input alignment --output y_disp", tu_top());
+    tu_run_fails(args, 2, "--input alignment: the response to a track quantity needs the vehicle speed");
     tu_run_fails("freqresp --model meisinger-cabin --input cl1 --output jerk", 2,
                  "no such output (its outputs: phi, yc, acc)");
     tu_run_fails("freqresp --model meisinger-cabin --input cl1 --output acc --log --fmin 0", 2, "--log needs --fmin > 0");

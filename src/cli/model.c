@@ -66,7 +66,11 @@ static const char freqresp_model_help[] =
     "(principal value, -180..180); 'inf' where j omega is exactly an eigenvalue of A.\n"
     "\n"
     MODEL_HELP_COMMON
-    "  --input NAME       the model input (required)\n"
+    "  --input NAME       the model input (required), or a track quantity\n"
+    "                     (crosslevel, alignment, vertical-left, vertical-right): the\n"
+    "                     whole vehicle, sum of e^(-j omega x/v) (j omega)^k H over the\n"
+    "                     inputs reading it, v the model parameter speed, the quantity\n"
+    "                     taken at x = 0\n"
     "  --output NAME      the model output (required; the output file is -o FILE)\n"
     "  --fmin F           first frequency, Hz                    [0.01]\n"
     "  --fmax F           last frequency, Hz                     [20]\n"
@@ -390,7 +394,21 @@ int cli_model_freqresp(int argc, char **argv)
     sky_model *m = r.m;
     char list[1024];
     int in = -1, out_i = -1;
-    if (!in_name || (in = sky_model_input_index(m, in_name)) < 0) {
+    /* a track quantity instead of an input: the whole vehicle, at the speed the
+     * model's parameter 'speed' holds */
+    int quantity = -1;
+    double speed = NAN;
+    if (in_name && sky_model_input_index(m, in_name) < 0 && (quantity = sky_model_quantity_parse(in_name)) >= 0) {
+        int si = sky_model_param_index(m, "speed");
+        if (si < 0) {
+            rc = cli_error(c, EXIT_USAGE, "--input %s: the response to a track quantity needs the vehicle speed, the "
+                           "model parameter 'speed' (m/s), which %s does not have", in_name, sky_model_file(m));
+            goto out;
+        }
+        speed = sky_model_param_value(m, (size_t)si);
+        in = 0;
+    }
+    if (quantity < 0 && (!in_name || (in = sky_model_input_index(m, in_name)) < 0)) {
         size_t k = 0;
         list[0] = '\0';
         for (size_t i = 0; i < sky_model_ninputs(m) && k + 40 < sizeof list; i++)
@@ -421,7 +439,8 @@ int cli_model_freqresp(int argc, char **argv)
     (logsp ? sky_logspace : sky_linspace)(fmin, fmax, npts, fz);
     for (size_t k = 0; k < npts; k++) w[k] = 2.0 * PI * fz[k];
     sky_error e;
-    if (sky_model_freqresp_n(m, (size_t)in, (size_t)out_i, w, npts, H, &e)) {
+    if (quantity >= 0 ? sky_model_freqresp_quantity(m, (sky_model_quantity)quantity, (size_t)out_i, speed, w, npts, H, &e)
+                      : sky_model_freqresp_n(m, (size_t)in, (size_t)out_i, w, npts, H, &e)) {
         free(w);
         free(H);
         rc = cli_lib_error(c, &e);
