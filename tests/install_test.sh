@@ -92,6 +92,9 @@ case "$msg" in
   *) echo "install test: the not-found message does not list the moved tree: $msg"; exit 1 ;;
 esac
 rm -rf "$moved" "$scratch"
+# the shipped models are installed and found by name from anywhere
+[ -f "$prefix/share/skytrain/models/meisinger-cabin.model" ]
+(cd "$dir" && "$prefix/bin/skytrain" params --model meisinger-cabin) | grep -q "^J_B  *30000 = inertia + mass\*lc^2$"
 
 # --- 4. uninstall
 make --no-print-directory -s uninstall PREFIX="$prefix" >/dev/null
