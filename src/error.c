@@ -31,6 +31,10 @@ int sky_fail(sky_error *err, int code, const char *fmt, ...)
         va_start(ap, fmt);
         vsnprintf(err->msg, sizeof err->msg, fmt, ap);
         va_end(ap);
+        /* a message is one line, whatever it quotes (a figure's title with
+         * its caption line, a field with a CR): line breaks become spaces */
+        for (char *c = err->msg; *c; c++)
+            if (*c == '\n' || *c == '\r') *c = ' ';
     }
     return code;
 }

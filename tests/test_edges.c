@@ -1329,6 +1329,25 @@ static void map_soak_seed1(void **state)
     }
 }
 
+/* The soak's seed 2, case 1508: a map figure with no finite point (D = 0,
+ * every point inf) fails naming its panel's title, which holds a caption
+ * line: the message came out on two lines.  sky_fail keeps every message on
+ * one line. */
+static void figure_error_one_line(void **state)
+{
+    (void)state;
+    char *out, *err;
+    assert_int_equal(tu_run("map --spectrum ore-high-crosslevel --speeds 1.075:3.65:10.79 --bogie-spacing 2.28726 "
+                            "--vary inertia=0.2381:5.135:3 --threads 1 --amplitude 0.0345916 --damping 0 "
+                            "--plot /tmp/skytrain-edges-oneline.svg", &out, &err), 2);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "no finite point to draw"));
+    assert_true(strchr(err, '\n') == err + strlen(err) - 1);
+    assert_int_equal(access("/tmp/skytrain-edges-oneline.svg", F_OK), -1);
+    free(out);
+    free(err);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1364,6 +1383,7 @@ int main(void)
         cmocka_unit_test(map_static_wide_band),
         cmocka_unit_test(map_grid_fallback),
         cmocka_unit_test(map_soak_seed1),
+        cmocka_unit_test(figure_error_one_line),
         cmocka_unit_test(atomic_remove_all),
         cmocka_unit_test(no_temporary_files),
         cmocka_unit_test(eq10_tiny_b),
