@@ -151,6 +151,8 @@ int fig_map(const cli *c, const char *path, const sky_map_plan *plan, const sky_
 
 /* Numbers: CSV writes inf/-inf/nan for non-finite values; JSON writes null. */
 void cli_csv_num(FILE *f, double v);
+/* s as a JSON string: quoted, with quotes, backslashes and control characters escaped. */
+void cli_json_str(FILE *o, const char *s);
 void cli_json_num(FILE *f, double v);
 
 /* The help text block for the shared model options. */

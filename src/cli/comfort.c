@@ -139,18 +139,6 @@ static const char comfort_help[] =
     "\n"
     "Example:  skytrain comfort ride.csv --plot ride-comfort.png\n\n";
 
-static void json_str(FILE *o, const char *s)
-{
-    fputc('"', o);
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\') { fputc('\\', o); fputc(ch, o); }
-        else if (ch < 0x20) fprintf(o, "\\u%04x", ch);
-        else fputc(ch, o);
-    }
-    fputc('"', o);
-}
-
 static void write_text(FILE *o, const char *path, const sky_comfort_report *r)
 {
     const sky_accel_info *in = &r->info;
@@ -188,7 +176,7 @@ static void write_json(FILE *o, const char *path, const sky_comfort_report *r)
 {
     const sky_accel_info *in = &r->info;
     fputs("{\"file\": ", o);
-    json_str(o, path);
+    cli_json_str(o, path);
     fprintf(o, ", \"samples\": %zu, \"fs_hz\": ", in->n);
     cli_json_num(o, in->fs);
     fputs(", \"t0_s\": ", o);
@@ -202,7 +190,7 @@ static void write_json(FILE *o, const char *path, const sky_comfort_report *r)
     for (int a = 0; a < 3; a++) {
         const char *n = sky_axis_name((sky_axis)a);
         fprintf(o, ", \"weighting_%s\": ", n);
-        if (in->has[a]) json_str(o, sky_weighting_name(sky_comfort_weighting((sky_axis)a)));
+        if (in->has[a]) cli_json_str(o, sky_weighting_name(sky_comfort_weighting((sky_axis)a)));
         else fputs("null", o);
         fprintf(o, ", \"rms_w_%s\": ", n);
         cli_json_num(o, r->rms[a]);

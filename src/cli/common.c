@@ -563,6 +563,19 @@ static void finite_num(FILE *f, double v, int digits)
     fputs(buf, f);
 }
 
+/* s as a JSON string, quoted and escaped. */
+void cli_json_str(FILE *o, const char *s)
+{
+    fputc('"', o);
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\') { fputc('\\', o); fputc(ch, o); }
+        else if (ch < 0x20) fprintf(o, "\\u%04x", ch);
+        else fputc(ch, o);
+    }
+    fputc('"', o);
+}
+
 void cli_csv_num(FILE *f, double v)
 {
     if (v == 0) v = 0.0;   /* no "-0" */

@@ -194,18 +194,6 @@ static int model_finish(model_run *r, int argc, char **argv)
     return 0;
 }
 
-static void json_str(FILE *o, const char *s)
-{
-    fputc('"', o);
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\') { fputc('\\', o); fputc(ch, o); }
-        else if (ch < 0x20) fprintf(o, "\\u%04x", ch);
-        else fputc(ch, o);
-    }
-    fputc('"', o);
-}
-
 /* ------------------------------------------------------------------ params */
 
 int cli_model_params(int argc, char **argv)
@@ -230,14 +218,14 @@ int cli_model_params(int argc, char **argv)
     FILE *o = sky_atomic_stream(f);
     size_t np = sky_model_nparams(m);
     if (c->json) {
-        fputs("{\"model\": ", o); json_str(o, sky_model_title(m));
-        fputs(", \"file\": ", o); json_str(o, sky_model_file(m));
+        fputs("{\"model\": ", o); cli_json_str(o, sky_model_title(m));
+        fputs(", \"file\": ", o); cli_json_str(o, sky_model_file(m));
         fprintf(o, ", \"states\": %zu, \"inputs\": %zu, \"outputs\": %zu, \"parameters\": [", sky_model_nstates(m),
                 sky_model_ninputs(m), sky_model_noutputs(m));
         for (size_t i = 0; i < np; i++) {
-            fputs(i ? ", {\"name\": " : "{\"name\": ", o); json_str(o, sky_model_param_name(m, i));
+            fputs(i ? ", {\"name\": " : "{\"name\": ", o); cli_json_str(o, sky_model_param_name(m, i));
             fputs(", \"value\": ", o); cli_json_num(o, sky_model_param_value(m, i));
-            fputs(", \"expression\": ", o); json_str(o, sky_model_param_expr(m, i));
+            fputs(", \"expression\": ", o); cli_json_str(o, sky_model_param_expr(m, i));
             fprintf(o, ", \"derived\": %s}", sky_model_param_derived(m, i) ? "true" : "false");
         }
         fputs("]}\n", o);
@@ -307,7 +295,7 @@ int cli_model_modes(int argc, char **argv)
             fputs(", \"shape\": {", o);
             for (size_t i = 0; i < n; i++) {
                 if (i) fputs(", ", o);
-                json_str(o, sky_model_state_name(m, i));
+                cli_json_str(o, sky_model_state_name(m, i));
                 fputs(": [", o); cli_json_num(o, creal(V[i + k * n]) + 0.0);
                 fputs(", ", o); cli_json_num(o, cimag(V[i + k * n]) + 0.0);
                 fputc(']', o);
