@@ -16,7 +16,7 @@
  *   - exit != 0: the status is 1 or 2, standard error is exactly one line
  *     starting "skytrain: ", and the -o directory is empty;
  *   - the same point from rms and map (one speed, the same options) agrees
- *     to 1e-9 relative in rms_acc, rms_acc_wd, wz (and rms_acc_w), as
+ *     to 1e-9 relative in rms_acc, rms_acc_wd, wz, rms_phi, rms_y (and rms_acc_w), as
  *     tests/test_map.c allows (both quadratures aim at 1e-12 relative), and
  *     either both succeed or both fail.
  *
@@ -589,12 +589,16 @@ static void gen_pair(cmdline *r, cmdline *m)
     if (chance(0.3)) band(r, 0.1);
     speeds(r, 0.05, 1, NULL);
     if (chance(0.2)) add(r, "--periodic");
-    if (chance(0.2)) { static const char *const w[] = {"wb", "wc", "wd", "wk"}; add(r, "--weighting"); add(r, "%s", PICK(w)); }
+    int weighted = chance(0.2);
+    if (weighted) { static const char *const w[] = {"wb", "wc", "wd", "wk"}; add(r, "--weighting"); add(r, "%s", PICK(w)); }
     model(r, 0.3, 0.05);
     *m = *r;
     snprintf(m->a[0], ARGLEN, "map");
     add(m, "--threads");
     add(m, "1");
+    /* every column rms prints, so that the two compute the same things */
+    add(m, "--outputs");
+    add(m, weighted ? "rms_acc,rms_acc_wd,wz,rms_acc_w,rms_phi,rms_y" : "rms_acc,rms_acc_wd,wz,rms_phi,rms_y");
 }
 
 /* The value of column name in a header + one-row CSV; NAN when absent. */
@@ -629,7 +633,7 @@ static int agree(const result *a, const result *b)
     if ((a->status == 0) != (b->status == 0))
         return bad("rms exits %d, map exits %d: rms: %.200s map: %.200s", a->status, b->status, a->err, b->err);
     if (a->status != 0) return 0;
-    static const char *const cols[] = {"rms_acc", "rms_acc_wd", "wz", "rms_acc_w"};
+    static const char *const cols[] = {"rms_acc", "rms_acc_wd", "wz", "rms_acc_w", "rms_phi", "rms_y"};
     for (size_t i = 0; i < sizeof cols / sizeof *cols; i++) {
         int fa, fb;
         double va = csv_value(a->out, cols[i], &fa), vb = csv_value(b->out, cols[i], &fb);
