@@ -5,7 +5,8 @@
  * Invariants: every success gives finite values within the documented
  * limits (count 1..max; list 1..max items; range: step > 0, from <= to,
  * count >= 1, values from sky_range_value non-decreasing from FROM to
- * exactly TO; axis: a known parameter, count 1..2^40, from/to finite and
+ * exactly TO; a list: 1..SKY_LIST_MAX finite values, strictly increasing;
+ * axis: a known parameter, count 1..2^40, from/to finite and
  * sky_map_axis_value exact at both ends); every failure a non-empty message
  * and code SKY_EPARSE or SKY_ERANGE (SKY_EINVAL never, the text is there). */
 #include "fuzz_common.h"
@@ -64,7 +65,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     case 4: {
         sky_range r;
         rc = sky_parse_range(s, &r, &e);
-        if (rc == SKY_OK) {
+        if (rc == SKY_OK && r.kind == SKY_RANGE_LIST) {
+            /* a value or a list: 1..SKY_LIST_MAX finite values, strictly
+             * increasing, from and to the first and the last, no step */
+            FUZZ_CHECK(r.count >= 1 && r.count <= SKY_LIST_MAX && r.step == 0);
+            FUZZ_CHECK(r.from == r.list[0] && r.to == r.list[r.count - 1]);
+            for (size_t k = 0; k < r.count; k++) {
+                FUZZ_CHECK(isfinite(r.list[k]) && sky_range_value(&r, k) == r.list[k]);
+                if (k) FUZZ_CHECK(r.list[k] > r.list[k - 1]);
+            }
+        } else if (rc == SKY_OK) {
+            FUZZ_CHECK(r.kind == SKY_RANGE_STEP);
             FUZZ_CHECK(isfinite(r.from) && isfinite(r.to) && isfinite(r.step));
             FUZZ_CHECK(r.step > 0 && r.from <= r.to && r.count >= 1);
             FUZZ_CHECK(sky_range_value(&r, r.count - 1) == r.to);
