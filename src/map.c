@@ -1749,6 +1749,13 @@ static int check_block(const sky_map_plan *P, size_t first, size_t count, const 
         /* NaN: 0 × ∞ on the way (a PSD that underflowed to 0 against a
          * response that overflowed, soak seed 1, case 1769), where
          * sky_rms_eval finds its integrand not finite and refuses */
+        for (int j = 0; j < 6; j++)
+            if ((P->outputs & bit[j]) && j != 2 && v[j] > 0 && v[j] < SKY_RMS_TINY)
+                return sky_fail(err, SKY_ERANGE,
+                                "grid point %zu: %s = %.3g %s is below %.3g, where its variance nears the end of "
+                                "double precision and loses digits: the parameters are beyond what is computed "
+                                "accurately", first + i, sky_map_output_name(bit[j]), v[j],
+                                sky_map_output_unit(bit[j]), SKY_RMS_TINY);
         if (nan)
             return sky_fail(err, SKY_ERANGE,
                             "grid point %zu: the RMS response is not a number: the response or the spectrum leaves "

@@ -287,6 +287,22 @@ double sky_wz(double integral)
     return isfinite(t) || !isfinite(integral) ? pow(t, 0.15) : pow(2e4, 0.15) * pow(integral, 0.15);
 }
 
+/* An RMS below SKY_RMS_TINY has a variance near the subnormal doubles,
+ * whose digits it loses (g = 1e308 made rms_phi 4.4e-158 rad, wrong from the
+ * 8th digit in map and the 10th here: the soak's seed 1, case 2237): refused,
+ * as map refuses it. */
+static int tiny_check(const double var[NOUT], sky_error *err)
+{
+    static const char *const name[NOUT] = {"rms_acc", "rms_phi", "rms_y", "rms_acc_wd", "wz", "rms_acc_w"};
+    static const char *const unit[NOUT] = {"m/s^2", "rad", "m", "m/s^2", "", "m/s^2"};
+    for (int c = 0; c < NOUT; c++)
+        if (c != 4 && var[c] > 0 && var[c] < SKY_RMS_TINY * SKY_RMS_TINY)
+            return sky_fail(err, SKY_ERANGE, "%s = %.3g %s is below %.3g, where its variance nears the end of "
+                            "double precision and loses digits: the parameters are beyond what is computed "
+                            "accurately", name[c], sqrt(var[c]), unit[c], SKY_RMS_TINY);
+    return SKY_OK;
+}
+
 static void finish(const double var[NOUT], sky_rms *out)
 {
     out->acc = sqrt(var[0]);
@@ -400,6 +416,7 @@ int sky_rms_eval(const sky_params *p, const sky_track_input *in, sky_rms *out, s
             return sky_fail(err, SKY_ERANGE,
                             "the RMS response's variance leaves the range of a double (the RMS would exceed "
                             "1.3e154 in its unit): the excitation or the parameters are too large for it");
+    if ((rc = tiny_check(var, err))) return rc;
     finish(var, out);
     return SKY_OK;
 }

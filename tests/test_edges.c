@@ -1049,16 +1049,29 @@ static void simulate_tiny_b(void **state)
 static void map_extreme_squares(void **state)
 {
     (void)state;
+    /* At g = DBL_MAX the pendulum is rigid: rms_phi (3.6e-157 rad) is below
+     * SKY_RMS_TINY, where its variance loses digits, so rms refuses the run
+     * (one line, exit 2).  map, asked for acc, acc_wd and wz only, gives them;
+     * they equal rms at g = 1e300 (the same rigid limit: they differ by
+     * O(omega/omega0) ~ 1e-150 relative) to 1e-9, on the direct path and with
+     * a swept b.  A speed of 1e-300 m/s with J_C = 1e300 as before: map = rms. */
+    char *a, *b, *err;
+    assert_int_equal(tu_run("rms --spectrum ore-low-crosslevel --speeds 20 --gravity 1.7976931348623157e308 --b 0.5",
+                            &a, &err), 2);
+    assert_string_equal(a, "");
+    assert_non_null(strstr(err, "rms_phi = "));
+    assert_non_null(strstr(err, "where its variance nears the end of double precision"));
+    free(a);
+    free(err);
     const char *cases[][2] = {
-        {"rms --spectrum ore-low-crosslevel --speeds 20:20:1 --gravity 1.7976931348623157e308 --b 0.5",
+        {"rms --spectrum ore-low-crosslevel --speeds 20 --gravity 1e300 --b 0.5",
          "map --spectrum ore-low-crosslevel --speeds 20:20:1 --gravity 1.7976931348623157e308 --vary b=0.1:0.5:3"},
-        {"rms --spectrum ore-low-crosslevel --speeds 20:20:1 --gravity 1.7976931348623157e308",
+        {"rms --spectrum ore-low-crosslevel --speeds 20 --gravity 1e300",
          "map --spectrum ore-low-crosslevel --speeds 20:20:1 --gravity 1.7976931348623157e308"},
         {"rms --spectrum ore-low-crosslevel --speeds 1e-300:1e-300:1 --inertia 1e300",
          "map --spectrum ore-low-crosslevel --speeds 1e-300:1e-300:1 --inertia 1e300"},
     };
     for (int i = 0; i < 3; i++) {
-        char *a, *b;
         assert_int_equal(tu_run(cases[i][0], &a, NULL), 0);
         assert_int_equal(tu_run(cases[i][1], &b, NULL), 0);
         int row = i == 0 ? 2 : 0, off = i == 0 ? 1 : 0;   /* the swept map has a b column */
@@ -1208,28 +1221,39 @@ static void map_undamped_wide_band(void **state)
 
 /* The soak's seed 2, case 2363: g = 1e308 with D = 2.52, where
  * c1² = (2 D ω0)² overflows: at speed 0 map printed nan (inf × ω² = 0) and
- * at 10 km/h too, where rms prints numbers.  Now map equals rms to 1e-9 (as
- * tests/test_map.c allows) at both speeds, b swept and fixed. */
+ * at 10 km/h too, where rms printed numbers. */
 static void map_damping_squares(void **state)
 {
     (void)state;
-    const char *rest = "--spectrum ore-low-crosslevel --lc 2.71768 --damping 2.52008 --gravity 1e308";
+    /* rms at g = 1e308 refuses (rms_phi, 3.2e-156 rad at 10 km/h, is below
+     * SKY_RMS_TINY); map gives acc, acc_wd, wz and rms_y, which equal rms at
+     * g = 1e300 (no overflow there; the same rigid limit to ~1e-150) to 1e-9,
+     * at speed 0 (the static answer) and 10 km/h, b swept. */
+    const char *rest = "--spectrum ore-low-crosslevel --lc 2.71768 --damping 2.52008";
     char cmd[400], *m;
-    snprintf(cmd, sizeof cmd, "map --speeds 0,10 --vary b=0.05:0.1:3 %s --threads 1 --outputs "
-             "rms_acc,rms_phi,rms_y,rms_acc_wd,wz", rest);
+    snprintf(cmd, sizeof cmd, "map --speeds 0,10 --vary b=0.05:0.1:3 %s --gravity 1e308 --threads 1 --outputs "
+             "rms_acc,rms_acc_wd,wz,rms_y", rest);
     assert_int_equal(tu_run(cmd, &m, NULL), 0);
     for (int r = 0; r < 6; r++) {
         char *ref;
-        snprintf(cmd, sizeof cmd, "rms --speeds %g --b %.17g %s", tu_csv_field(m, r, 0), tu_csv_field(m, r, 1), rest);
+        snprintf(cmd, sizeof cmd, "rms --speeds %g --b %.17g %s --gravity 1e300", tu_csv_field(m, r, 0),
+                 tu_csv_field(m, r, 1), rest);
         assert_int_equal(tu_run(cmd, &ref, NULL), 0);
-        for (int k = 1; k <= 5; k++) {
-            double a = tu_csv_field(m, r, k + 1), b = tu_csv_field(ref, 0, k);
+        const int rcol[4] = {1, 4, 5, 3};   /* rms: acc, acc_wd, wz, y */
+        for (int k = 0; k < 4; k++) {
+            double a = tu_csv_field(m, r, k + 2), b = tu_csv_field(ref, 0, rcol[k]);
             assert_true(isfinite(a));
             assert_close(a, b, 1e-9, 0);
         }
         free(ref);
     }
     free(m);
+    char *out, *err;
+    snprintf(cmd, sizeof cmd, "rms --speeds 10 --b 0.05 %s --gravity 1e308", rest);
+    assert_int_equal(tu_run(cmd, &out, &err), 2);
+    assert_non_null(strstr(err, "rms_phi = "));
+    free(out);
+    free(err);
 }
 
 /* The soak's seed 5, case 2297: speed 0 over a band of 200 decades.  map's

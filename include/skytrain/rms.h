@@ -66,6 +66,12 @@ typedef struct sky_rms {
 /* The lightest damping ratio sky_rms_eval integrates when the cabin
  * resonance n = ω0/(2π v) lies in the band (the RMS grows as D^-1/2). */
 #define SKY_RMS_MIN_DAMPING 1e-8
+/* The smallest nonzero RMS sky_rms_eval (and the comfort map) gives,
+ * 2^-508 ≈ 1.2e-153: below it the variance (2^-1016) comes within 6 binades
+ * of the subnormal doubles, where its terms lose digits (rms_phi at
+ * g = 1e306 was wrong from the 10th digit), and the output is refused
+ * (SKY_ERANGE) rather than printed wrong. */
+#define SKY_RMS_TINY 0x1p-508
 
 /* The RMS response at the speed in p.  An undamped cabin (D = 0) whose
  * resonance lies in the band (ends included) gives +INFINITY in every output
