@@ -42,6 +42,23 @@ int sky_fault_fired(void);
  * odd nodes x[1], x[3], …, x[9] with weights wg[0..4]. */
 extern const double sky_gk21_x[11], sky_gk21_wk[11], sky_gk21_wg[5];
 
+/* The integrand of sky_quad_adaptive: nout values at each of count points
+ * x[k] into out[k*nout .. k*nout+nout); SKY_OK or an error code (recorded in
+ * err), which ends the quadrature. */
+typedef int (*sky_quad_fn)(void *ctx, const double *x, size_t count, double *out, sky_error *err);
+
+/* Globally adaptive Gauss–Kronrod 10/21 of nout integrands at once over the
+ * sorted breakpoints brk[0..nbrk) (one initial panel per interval of
+ * positive width): the panel with the largest error relative to its
+ * output's running total is bisected (a heap) until every output's error
+ * estimate is within rtol of its total (or the total is 0), at most
+ * max_bisect times.  total[nout] is the sum over the panels in panel order.
+ * Errors: SKY_EDOMAIN (a total not finite: "the RMS integrand is not finite
+ * between n = ..."), SKY_EQUAD (max_bisect reached: "quadrature did not reach
+ * ..."), the integrand's own, SKY_ENOMEM.  rms.c and model_rms.c use it. */
+int sky_quad_adaptive(sky_quad_fn fn, void *ctx, size_t nout, const double *brk, size_t nbrk, double rtol,
+                      size_t max_bisect, double *total, sky_error *err);
+
 /* ------------------------------------------------------------ CSV lines
  * The line machinery of the CSV readers (profile.c, comfort.c, spectrum.c),
  * in csv.c.  A line holds at most SKY_CSV_LINE_MAX bytes (not counting its

@@ -100,154 +100,23 @@ static void eval_f(const integrand *f, double n, double out[NOUT])
     weights(f->w, f->v * n, out);
 }
 
-typedef struct panel {
-    double a, b;
-    double val[NOUT], err[NOUT];
-} panel;
-
-static void gk21(const integrand *f, panel *p)
+/* The NOUT densities at each node, for sky_quad_adaptive. */
+static int eval_nodes(void *ctx, const double *x, size_t count, double *out, sky_error *err)
 {
-    double c = 0.5 * (p->a + p->b), h = 0.5 * (p->b - p->a);
-    double fc[NOUT], k[NOUT], g[NOUT] = {0};
-    eval_f(f, c, fc);
-    for (int q = 0; q < NOUT; q++) k[q] = sky_gk21_wk[10] * fc[q];
-    for (int j = 0; j < 10; j++) {
-        double f1[NOUT], f2[NOUT];
-        eval_f(f, c - h * sky_gk21_x[j], f1);
-        eval_f(f, c + h * sky_gk21_x[j], f2);
-        for (int q = 0; q < NOUT; q++) {
-            k[q] += sky_gk21_wk[j] * (f1[q] + f2[q]);
-            if (j % 2 == 1) g[q] += sky_gk21_wg[j / 2] * (f1[q] + f2[q]);
-        }
-    }
-    for (int q = 0; q < NOUT; q++) {
-        p->val[q] = k[q] * h;
-        p->err[q] = fabs((k[q] - g[q]) * h);
-    }
+    (void)err;
+    for (size_t k = 0; k < count; k++) eval_f(ctx, x[k], out + k * NOUT);
+    return SKY_OK;
 }
 
 /* Bisections beyond the initial panels (one per breakpoint interval). */
 enum { MAX_PANELS = 40000 };
 
-/* A panel's error relative to the outputs' totals: what is bisected first. */
-static double panel_key(const panel *p, const double tv[NOUT])
-{
-    double e = 0;
-    for (int q = 0; q < NOUT; q++)
-        if (tv[q] != 0) e = fmax(e, p->err[q] / fabs(tv[q]));
-    return isnan(e) ? INFINITY : e;
-}
-
-/* Max-heap of panel indices by key. */
-static void heap_down(size_t *h, size_t n, const double *key, size_t i)
-{
-    for (;;) {
-        size_t l = 2 * i + 1, r = l + 1, m = i;
-        if (l < n && key[h[l]] > key[h[m]]) m = l;
-        if (r < n && key[h[r]] > key[h[m]]) m = r;
-        if (m == i) return;
-        size_t t = h[i]; h[i] = h[m]; h[m] = t;
-        i = m;
-    }
-}
-
-static void heap_up(size_t *h, const double *key, size_t i)
-{
-    while (i > 0) {
-        size_t up = (i - 1) / 2;
-        if (!(key[h[i]] > key[h[up]])) return;
-        size_t t = h[i]; h[i] = h[up]; h[up] = t;
-        i = up;
-    }
-}
-
-static void sums(const panel *P, size_t np, double tv[NOUT], double te[NOUT])
-{
-    for (int q = 0; q < NOUT; q++) tv[q] = te[q] = 0;
-    for (size_t i = 0; i < np; i++)
-        for (int q = 0; q < NOUT; q++) { tv[q] += P[i].val[q]; te[q] += P[i].err[q]; }
-}
-
-/* Globally adaptive: bisect the panel with the largest error relative to its
- * output's total (a heap, keyed when a panel is made; running totals) until
- * every output meets rtol.  Thousands of panels (a table's bins) cost
- * O(log np) a bisection.  The result is summed afresh in panel order. */
+/* Globally adaptive Gauss–Kronrod (sky_quad_adaptive) until every output
+ * meets rtol. */
 static int integrate(const integrand *f, const double *brk, size_t nbrk, double rtol, double total[NOUT],
                      sky_error *err)
 {
-    const size_t max_panels = nbrk + MAX_PANELS;
-    panel *P = sky_malloc(max_panels * sizeof *P);
-    size_t *heap = sky_malloc(max_panels * sizeof *heap);
-    double *key = sky_malloc(max_panels * sizeof *key);
-    if (!P || !heap || !key) {
-        sky_free(P); sky_free(heap); sky_free(key);
-        return sky_fail(err, SKY_ENOMEM, "out of memory for the quadrature");
-    }
-    size_t np = 0;
-    for (size_t i = 0; i + 1 < nbrk; i++) {
-        if (!(brk[i + 1] > brk[i])) continue;
-        P[np].a = brk[i];
-        P[np].b = brk[i + 1];
-        gk21(f, &P[np]);
-        np++;
-    }
-    double tv[NOUT], te[NOUT];
-    sums(P, np, tv, te);
-    for (size_t i = 0; i < np; i++) { key[i] = panel_key(&P[i], tv); heap[i] = i; }
-    for (size_t i = np / 2; i-- > 0;) heap_down(heap, np, key, i);
-    int rc = SKY_OK;
-    for (size_t it = 1;; it++) {
-        if (it % 4096 == 0) sums(P, np, tv, te);   /* no drift of the running sums */
-        int done = 1, finite = 1;   /* each output on its own: their sum may overflow when none does */
-        for (int q = 0; q < NOUT; q++) {
-            if (!(te[q] <= rtol * fabs(tv[q])) && tv[q] != 0) done = 0;
-            finite &= isfinite(tv[q]) != 0;
-        }
-        if (!finite) {   /* no inf is meant here (an undamped resonance never gets this far) */
-            size_t at = 0;
-            for (size_t i = 0, hit = 0; i < np && !hit; i++)
-                for (int q = 0; q < NOUT && !hit; q++)
-                    if (!isfinite(P[i].val[q])) { at = i; hit = 1; }
-            rc = sky_fail(err, SKY_EDOMAIN,
-                          "the RMS integrand is not finite between n = %g and %g cycles/m (wavelengths %g to %g m): "
-                          "the response or the spectrum leaves the range of a double there; narrow the band",
-                          P[at].a, P[at].b, 1 / P[at].b, 1 / P[at].a);
-            break;
-        }
-        if (done || np == 0) break;
-        if (np == max_panels) {
-            rc = sky_fail(err, SKY_EQUAD,
-                          "quadrature did not reach %.0e relative in %zu panels over n = %g to %g cycles/m "
-                          "(wavelengths %g to %g m); a narrower band may converge",
-                          rtol, max_panels, brk[0], brk[nbrk - 1], 1 / brk[nbrk - 1], 1 / brk[0]);
-            break;
-        }
-        size_t worst = heap[0];
-        double mid = 0.5 * (P[worst].a + P[worst].b);
-        if (!(mid > P[worst].a && mid < P[worst].b)) break;   /* cannot split further */
-        for (int q = 0; q < NOUT; q++) { tv[q] -= P[worst].val[q]; te[q] -= P[worst].err[q]; }
-        P[np].a = mid;
-        P[np].b = P[worst].b;
-        P[worst].b = mid;
-        gk21(f, &P[worst]);
-        gk21(f, &P[np]);
-        for (int q = 0; q < NOUT; q++) {
-            tv[q] += P[worst].val[q] + P[np].val[q];
-            te[q] += P[worst].err[q] + P[np].err[q];
-        }
-        key[worst] = panel_key(&P[worst], tv);
-        heap_down(heap, np, key, 0);
-        key[np] = panel_key(&P[np], tv);
-        heap[np] = np;
-        heap_up(heap, key, np);
-        np++;
-    }
-    double fe[NOUT];
-    sums(P, np, total, fe);
-    sky_free(P);
-    sky_free(heap);
-    sky_free(key);
-    return rc;
+    return sky_quad_adaptive(eval_nodes, (void *)f, NOUT, brk, nbrk, rtol, MAX_PANELS, total, err);
 }
 
 static int cmp_double(const void *a, const void *b)
