@@ -16,6 +16,7 @@
 #include <stddef.h>
 #include "error.h"
 #include "eigen.h"
+#include "spectrum.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -133,6 +134,53 @@ int sky_model_freqresp_quantity(const sky_model *m, sky_model_quantity q, size_t
 #define SKY_MODEL_RESIDUAL_BOUND(n) (64.0 * (double)(n) * 2.220446049250313e-16)
 int sky_model_modes(const sky_model *m, sky_mode *modes, double complex *vecs, double *residual,
                     sky_error *err);
+
+/* ---- RMS response to random track irregularities (src/model_rms.c) ----
+ *
+ * The excitation: one spectrum per track quantity the model reads, the
+ * quantities independent of each other (no coherence between them; in
+ * particular vertical-left and vertical-right are independent, each with its
+ * own spectrum, which may be the same one).  Within a quantity the inputs at
+ * x_i and x_j are fully correlated through the delay: the one track, seen
+ * at each position.  So output o has the variance
+ *     σ_o² = Σ_q ∫_band_q G_q(n) |H_q,o(n)|² dn,
+ *     H_q,o(n) = Σ_{i reads q} (jω)^k_i e^(−j2πn x_i) H_o,i(jω),  ω = 2π v n
+ * (sky_model_freqresp_quantity), and the Wd-weighted one (EN 12299, for an
+ * output in m/s²) has |Wd(v n)|² inside the integral. */
+typedef struct sky_model_excitation {
+    /* spectrum[q] excites quantity q (sky_model_quantity); NULL: none.  Its
+     * quantity must fit: crosslevel for SKY_MQ_CROSSLEVEL, alignment for
+     * SKY_MQ_ALIGNMENT, vertical for SKY_MQ_VERTICAL_LEFT/RIGHT; or a
+     * vertical one for SKY_MQ_CROSSLEVEL: two independent tracks of that
+     * spectrum, G_Δ = 2 G_v, as sky_quantity_gain. */
+    const sky_spectrum *spectrum[SKY_MODEL_QUANTITY_COUNT];
+    double nmin[SKY_MODEL_QUANTITY_COUNT];   /* band [cycles/m], inside the  */
+    double nmax[SKY_MODEL_QUANTITY_COUNT];   /* spectrum's domain            */
+} sky_model_excitation;
+
+/* Every spectrum[q] NULL and every band 0. */
+void sky_model_excitation_init(sky_model_excitation *x);
+
+/* The RMS of every output at speed v >= 0 [m/s] into rms[noutputs] (in the
+ * output's unit) and, if rms_wd is not NULL, the Wd-weighted RMS into
+ * rms_wd[noutputs] (meaningful for outputs in m/s²).  The integral of each
+ * quantity is adaptive Gauss–Kronrod 10/21 to 1e-12 relative for every
+ * output at once, with breakpoints at 8 per decade, at each mode's
+ * resonance n = Im λ/(2π v) and n (1 ± k max(ζ, 1e-3)), k = 1..3, and at
+ * the spectrum's kinks.  At v = 0 the excitation is static: ω = 0, the
+ * derivative inputs see nothing, and the delays e^(−j2πn x_i) remain (the
+ * variance over standing positions).  A mode with Re λ = 0, Im λ ≠ 0 whose
+ * resonance lies in a band (ends included) makes every output +INFINITY
+ * (the integral diverges where the mode is seen; that it is unseen by an
+ * output is not worked out).  Errors: SKY_EINVAL (a quantity the model
+ * reads without a spectrum, a spectrum of the wrong quantity, a band not
+ * 0 < nmin < nmax inside the spectrum's domain, v < 0 or not finite),
+ * SKY_EDOMAIN (A has an eigenvalue with Re λ > 0: no stationary response;
+ * or the integrand not finite), SKY_EQUAD (the tolerance not reached in
+ * 40000 bisections, e.g. a very lightly damped mode), SKY_ENOMEM, and
+ * sky_eig's errors. */
+int sky_model_rms(const sky_model *m, const sky_model_excitation *x, double speed, double *rms, double *rms_wd,
+                  sky_error *err);
 
 #ifdef __cplusplus
 }

@@ -465,3 +465,175 @@ out:
     sky_model_destroy(r.m);
     return rc;
 }
+
+/* --------------------------------------------------------------------- rms */
+
+static const char rms_model_help[] =
+    "Usage: skytrain rms --model FILE --spectrum NAME [--spectrum NAME]...\n"
+    "                    [--band LMIN:LMAX] [--speeds SPEEDS] [--set NAME=VALUE]...\n"
+    "\n"
+    "RMS response of every model output over speed to random track irregularities\n"
+    "(docs/models.md, \"RMS over speed\").  Each track quantity the model reads needs\n"
+    "a spectrum, given once: a crosslevel spectrum excites the crosslevel inputs, an\n"
+    "alignment one the alignment inputs, a vertical one vertical-left and\n"
+    "vertical-right as two independent tracks of that spectrum (no coherence between\n"
+    "them, nor between quantities); for a model without vertical inputs a vertical\n"
+    "spectrum excites crosslevel as G_D = 2 G_v, as the built-in rms.  One quantity\n"
+    "at x_i and x_j is one track, delayed:\n"
+    "sigma^2 = sum_q int G_q(n) |sum_i (j w)^k_i e^(-j 2 pi n x_i) H_i(j w)|^2 dn,\n"
+    "w = 2 pi v n, so the axle and bogie filtering comes from the input positions;\n"
+    "adaptive Gauss-Kronrod to 1e-12 relative.  An undamped mode (Re lambda = 0)\n"
+    "with its resonance in the band gives inf; an unstable model is refused.\n"
+    "CSV: speed_kmh, then rms_NAME for every output in file order (in its unit), then\n"
+    "rms_NAME_wd (m/s^2, Wd-weighted, EN 12299) for every output in m/s^2.\n"
+    "\n"
+    MODEL_HELP_COMMON
+    "  --spectrum NAME    a standard spectrum (skytrain spectrum list), a .spec file,\n"
+    "                     or a tabulated PSD (.csv); once per quantity\n"
+    "  --quantity Q       what a .csv PSD holds: crosslevel, vertical or alignment\n"
+    "                                                            [crosslevel]\n"
+    "  --psd-rule R       how a .csv table is read: bins, loglog or auto   [auto]\n"
+    "  --band LMIN:LMAX   wavelength band in m, for every spectrum [each its own]\n"
+    "  --speeds SPEEDS    speeds in km/h: one (50), a list in increasing order\n"
+    "                     (10,50,80), or F:T:S from F by S up to T    [5:100:5]\n"
+    "\n"
+    "Example:  skytrain rms --model meisinger-cabin --spectrum ore-low-crosslevel --speeds 10:100:10\n\n";
+
+int cli_model_rms(int argc, char **argv)
+{
+    model_run r;
+    memset(&r, 0, sizeof r);
+    cli *c = &r.c;
+    struct option opts[64];
+    const struct option own[] = {
+        {"model", required_argument, NULL, OPT_M_MODEL}, {"set", required_argument, NULL, OPT_M_SET},
+        {"spectrum", required_argument, NULL, OPT_SPECTRUM}, {"band", required_argument, NULL, OPT_BAND},
+        {"quantity", required_argument, NULL, OPT_QUANTITY}, {"psd-rule", required_argument, NULL, OPT_PSD_RULE},
+        {"speeds", required_argument, NULL, OPT_SPEEDS}, {0, 0, 0, 0}};
+    cli_init(c, "rms", rms_model_help, own, opts);
+    const char *speeds = "5:100:5", *spec[8];
+    size_t nspec = 0;
+    cli_excitation x;
+    cli_excitation_init(&x);
+    int rc;
+    sky_spectrum *sp[8] = {0};
+    double *res = NULL;
+    CLI_LOOP(c, argc, argv, opts,
+             case OPT_M_MODEL: r.model_arg = optarg; break;
+             case OPT_M_SET: if ((rc = add_set(&r, optarg))) return rc; break;
+             case OPT_SPEEDS: speeds = optarg; break;
+             case OPT_SPECTRUM:
+                 if (nspec == 8) return cli_error(c, EXIT_USAGE, "--spectrum given more than 8 times: once per quantity");
+                 spec[nspec++] = optarg;
+                 break;
+             case OPT_BAND: case OPT_QUANTITY: case OPT_PSD_RULE:
+                 if ((rc = cli_excitation_option(c, opt_, optarg, &x))) return rc;
+                 break;)
+    if (c->param_arg[sky_param_index("speed")])
+        return cli_error(c, EXIT_USAGE, "takes its speeds from --speeds (50, 10,50,80 or FROM:TO:STEP), not --speed");
+    if ((rc = model_finish(&r, argc, argv))) goto out;
+    sky_range sr;
+    if ((rc = cli_speeds(c, speeds, &sr))) goto out;
+    sky_model *m = r.m;
+    if (nspec == 0) {
+        rc = cli_error(c, EXIT_USAGE, "needs --spectrum NAME, once for each track quantity the model reads");
+        goto out;
+    }
+    sky_model_excitation ex;
+    sky_model_excitation_init(&ex);
+    const char *given[SKY_MODEL_QUANTITY_COUNT] = {0};
+    int reads[SKY_MODEL_QUANTITY_COUNT] = {0};
+    for (size_t i = 0; i < sky_model_ninputs(m); i++) {
+        sky_model_quantity q;
+        int order;
+        double xi;
+        sky_model_input(m, i, &q, &order, &xi);
+        reads[q] = 1;
+    }
+    for (size_t k = 0; k < nspec; k++) {
+        if ((rc = cli_find_spectrum(c, spec[k], x.quantity, x.rule, &sp[k]))) goto out;
+        sky_quantity sq = sky_spectrum_quantity(sp[k]);
+        int q0, q1;   /* the model quantities this spectrum excites */
+        if (sq == SKY_Q_CROSSLEVEL) q0 = q1 = SKY_MQ_CROSSLEVEL;
+        else if (sq == SKY_Q_ALIGNMENT) q0 = q1 = SKY_MQ_ALIGNMENT;
+        else if (sq == SKY_Q_VERTICAL && !reads[SKY_MQ_VERTICAL_LEFT] && !reads[SKY_MQ_VERTICAL_RIGHT])
+            q0 = q1 = SKY_MQ_CROSSLEVEL;   /* two independent tracks: G_D = 2 G_v, as the built-in rms */
+        else if (sq == SKY_Q_VERTICAL) { q0 = SKY_MQ_VERTICAL_LEFT; q1 = SKY_MQ_VERTICAL_RIGHT; }
+        else {
+            rc = cli_error(c, EXIT_USAGE, "--spectrum %s: a %s spectrum excites no model input (use crosslevel, "
+                           "alignment or vertical)", spec[k], sky_quantity_name(sq));
+            goto out;
+        }
+        if (!reads[q0] && !reads[q1]) {
+            rc = cli_error(c, EXIT_USAGE, "--spectrum %s: a %s spectrum, but model %s has no input reading %s; drop it",
+                           spec[k], sky_quantity_name(sq), sky_model_file(m),
+                           q0 == q1 ? sky_model_quantity_name(q0) : "vertical-left or vertical-right");
+            goto out;
+        }
+        for (int q = q0; q <= q1; q++) {
+            if (given[q]) {
+                rc = cli_error(c, EXIT_USAGE, "--spectrum %s and --spectrum %s both excite %s: give one spectrum per "
+                               "quantity", given[q], spec[k], sky_model_quantity_name(q));
+                goto out;
+            }
+            given[q] = spec[k];
+            ex.spectrum[q] = sp[k];
+            if (isnan(x.nmin)) sky_spectrum_band(sp[k], &ex.nmin[q], &ex.nmax[q]);
+            else { ex.nmin[q] = x.nmin; ex.nmax[q] = x.nmax; }
+        }
+    }
+    for (int q = 0; q < SKY_MODEL_QUANTITY_COUNT; q++)
+        if (reads[q] && !given[q]) {
+            size_t i = 0;
+            for (sky_model_quantity qi; i < sky_model_ninputs(m); i++) {
+                int order;
+                double xi;
+                sky_model_input(m, i, &qi, &order, &xi);
+                if ((int)qi == q) break;
+            }
+            rc = cli_error(c, EXIT_USAGE, "model %s reads %s (input %s) but no --spectrum gives it: add a %s spectrum",
+                           sky_model_file(m), sky_model_quantity_name(q), sky_model_input_name(m, i),
+                           q == SKY_MQ_CROSSLEVEL ? "crosslevel" : q == SKY_MQ_ALIGNMENT ? "alignment" : "vertical");
+            goto out;
+        }
+    const size_t no = sky_model_noutputs(m), ncol = 1 + 2 * no;
+    if (!(res = malloc(sr.count * ncol * sizeof *res))) { rc = cli_error(c, EXIT_RUNTIME, "out of memory"); goto out; }
+    /* the speeds on all cores, each its own integral (the bytes do not depend
+     * on the threads); the first failing speed in order is reported */
+    size_t bad = sr.count;
+    sky_error e;
+    sky_error_clear(&e);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (size_t k = 0; k < sr.count; k++) {
+        double *row = res + ncol * k;
+        sky_error ek;
+        row[0] = sky_range_value(&sr, k);
+        if (sky_model_rms(m, &ex, row[0] / 3.6, row + 1, row + 1 + no, &ek)) {
+#pragma omp critical
+            if (k < bad) { bad = k; e = ek; }
+        }
+    }
+    if (bad < sr.count) { rc = cli_lib_error(c, &e); goto out; }
+    sky_atomic_file *f;
+    if ((rc = cli_open_output(c, &f))) goto out;
+    FILE *o = sky_atomic_stream(f);
+    fputs("speed_kmh", o);
+    for (size_t i = 0; i < no; i++) fprintf(o, ",rms_%s", sky_model_output_name(m, i));
+    for (size_t i = 0; i < no; i++)
+        if (strcmp(sky_model_output_unit(m, i), "m/s^2") == 0) fprintf(o, ",rms_%s_wd", sky_model_output_name(m, i));
+    fputc('\n', o);
+    for (size_t k = 0; k < sr.count; k++) {
+        const double *row = res + ncol * k;
+        cli_csv_num(o, row[0]);
+        for (size_t i = 0; i < no; i++) { fputc(',', o); cli_csv_num(o, row[1 + i]); }
+        for (size_t i = 0; i < no; i++)
+            if (strcmp(sky_model_output_unit(m, i), "m/s^2") == 0) { fputc(',', o); cli_csv_num(o, row[1 + no + i]); }
+        fputc('\n', o);
+    }
+    rc = cli_commit_output(c, f);
+out:
+    free(res);
+    for (size_t k = 0; k < nspec; k++) sky_spectrum_destroy(sp[k]);
+    sky_model_destroy(r.m);
+    return rc;
+}

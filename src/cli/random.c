@@ -459,7 +459,10 @@ void cli_excitation_init(cli_excitation *x)
 int cli_excitation_option(const cli *c, int opt, const char *arg, cli_excitation *x)
 {
     switch (opt) {
-    case OPT_SPECTRUM: x->spec = arg; return 0;
+    case OPT_SPECTRUM:   /* repeatable only with --model (cli_model_rms) */
+        if (x->spec) return cli_error(c, EXIT_USAGE, "--spectrum given twice ('%s' and '%s'): give it once", x->spec, arg);
+        x->spec = arg;
+        return 0;
     case OPT_PSD: x->psdfile = arg; return 0;
     case OPT_PROFILE: x->proffile = arg; return 0;
     case OPT_BAND: return parse_band(c, arg, &x->nmin, &x->nmax);
@@ -678,6 +681,7 @@ int cli_speeds(const cli *c, const char *arg, sky_range *sr)
 
 int cmd_rms(int argc, char **argv)
 {
+    if (cli_model_wanted(argc, argv)) return cli_model_rms(argc, argv);
     cli c;
     struct option opts[64];
     const struct option own[] = {
