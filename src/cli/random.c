@@ -439,6 +439,8 @@ static const char rms_help[] =
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
     "  --weighting W      wb, wc, wd, wk or none: adds the column rms_acc_w\n"
     "  --plot FILE        rms_acc and rms_acc_wd over speed: .png .svg .pdf\n"
+    "  --model FILE       every output of a model file instead, one --spectrum per\n"
+    "                     track quantity (docs/models.md; skytrain rms --model FILE --help)\n"
     "\n"
     "Example:  skytrain rms --spectrum ore-low-crosslevel --speeds 10:100:10 --periodic\n\n";
 
