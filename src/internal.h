@@ -163,6 +163,16 @@ enum {
  * written only for SKY_CSV_NUMBER. */
 int sky_csv_number(const char *s, double *out);
 
+/* The band-limited signal z = L − R (R may be NULL: z = L) of n samples at
+ * spacing dx, as sky_track_simulate takes a profile (periodic extension after
+ * the end rule SKY_TRACK_END_STEPS, harmonics up to 1/(2dx)), evaluated at
+ * x + shift [m] for the grid points x = x_0 + i n dx/M, i = i0 … i0+rows−1
+ * (M >= n), into z (exact: each harmonic times e^(j2πn shift)), and its time
+ * derivatives along x = x_0 + v t into d1, d2 (NULL: not wanted).  track.c;
+ * SKY_ENOMEM. */
+int sky_track_band_shift(const double *L, const double *R, size_t n, double dx, double shift, double v, size_t M,
+                         size_t i0, size_t rows, double *z, double *d1, double *d2, sky_error *err);
+
 /* Check a track input as sky_rms_eval needs it (spacings, weighting, periodic
  * mode, band inside the spectrum's domain, gain) and give the band to
  * integrate over in *nlo, *nhi (untouched for SKY_PERIODIC_ONLY).  rms.c. */

@@ -227,10 +227,35 @@ static int end_line(const double *z, size_t n, double *s)
  * beta, and with v > 0 its time derivatives along x = x0 + v t into d1 (β')
  * and d2 (β'') (NULL: not wanted).  An even n's Nyquist harmonic is the
  * cosine through its samples (half its bin on each side of the spectrum). */
+/* The per-harmonic factor of band_core: the built-in's axle average and
+ * 1/(2a), or a model input's shift e^(j2πn s) (sky_track_band_shift). */
+typedef struct band_mult {
+    double La, Lb, div;     /* cos(πnL_a) cos(πnL_b) / div                 */
+    double shift;           /* != 0: e^(j2πn shift) / div instead          */
+} band_mult;
+
+static int band_core(const double *L, const double *R, size_t n, double dx, const band_mult *bm, double v,
+                     size_t M, size_t i0, size_t rows, double *beta, double *d1, double *d2, sky_error *err);
+
 static int band_beta(const double *L, const double *R, size_t n, double dx, double a, double La, double Lb,
                      double v, size_t M, size_t i0, size_t rows, double *beta, double *d1, double *d2,
                      sky_error *err)
 {
+    band_mult bm = {La, Lb, 2 * a, 0.0};
+    return band_core(L, R, n, dx, &bm, v, M, i0, rows, beta, d1, d2, err);
+}
+
+int sky_track_band_shift(const double *L, const double *R, size_t n, double dx, double shift, double v, size_t M,
+                         size_t i0, size_t rows, double *z, double *d1, double *d2, sky_error *err)
+{
+    band_mult bm = {0.0, 0.0, 1.0, shift};
+    return band_core(L, R, n, dx, &bm, v, M, i0, rows, z, d1, d2, err);
+}
+
+static int band_core(const double *L, const double *R, size_t n, double dx, const band_mult *bm, double v,
+                     size_t M, size_t i0, size_t rows, double *beta, double *d1, double *d2, sky_error *err)
+{
+    const double La = bm->La, Lb = bm->Lb, sh = bm->shift;
     const size_t nh = n / 2 + 1, Mh = M / 2 + 1;
     double *x = sky_fftw_malloc((n > M ? n : M) * sizeof *x);
     fftw_complex *Z = sky_fftw_malloc(nh * sizeof *Z), *Y = sky_fftw_malloc(Mh * sizeof *Y);
@@ -250,9 +275,18 @@ static int band_beta(const double *L, const double *R, size_t n, double dx, doub
         for (size_t k = 0; k < n; k++) x[k] -= sl * (double)k;
     fftw_execute(fw);
     /* x_fine(i) = Σ_k Y_k e^{2πi ik/M} (c2r, unnormalised) with Y_k = H_geo(n_k) Z_k / (n · 2a) */
-    const double P = (double)n * dx, scale = 1.0 / ((double)n * 2 * a);
+    const double P = (double)n * dx, scale = 1.0 / ((double)n * bm->div);
     for (size_t k = 0; k < nh; k++) {
-        double nk = (double)k / P, h = cos(PI * nk * La) * cos(PI * nk * Lb) * scale;
+        double nk = (double)k / P;
+        if (sh != 0) {   /* e^(j2πn s): the value at x + s */
+            double hr = cos(2 * PI * nk * sh) * scale, hi = sin(2 * PI * nk * sh) * scale;
+            if (n % 2 == 0 && k == n / 2 && M > n) { hr *= 0.5; hi *= 0.5; }
+            double re = Z[k][0], im = Z[k][1];
+            Z[k][0] = re * hr - im * hi;
+            Z[k][1] = re * hi + im * hr;
+            continue;
+        }
+        double h = cos(PI * nk * La) * cos(PI * nk * Lb) * scale;
         if (n % 2 == 0 && k == n / 2 && M > n) h *= 0.5;
         Z[k][0] *= h;
         Z[k][1] *= h;
@@ -271,11 +305,12 @@ static int band_beta(const double *L, const double *R, size_t n, double dx, doub
         if (q == 1 && M == n && n % 2 == 0) Y[n / 2][0] = Y[n / 2][1] = 0;
         fftw_execute(bw);
         memcpy(dst[q], x + i0, rows * sizeof *x);
-        if (line && q == 0)   /* the line back, at sample position (i0 + i) n/M */
+        if (line && q == 0)   /* the line back, at sample position (i0 + i) n/M (+ shift/dx) */
             for (size_t i = 0; i < rows; i++)
-                dst[q][i] += sl * (double)(i0 + i) * (double)n / (double)M / (2 * a);
+                dst[q][i] += sh != 0 ? sl * ((double)(i0 + i) * (double)n / (double)M + sh / dx) / bm->div
+                                     : sl * (double)(i0 + i) * (double)n / (double)M / bm->div;
         if (line && q == 1)
-            for (size_t i = 0; i < rows; i++) dst[q][i] += sl / dx * v / (2 * a);
+            for (size_t i = 0; i < rows; i++) dst[q][i] += sl / dx * v / bm->div;
     }
     fftw_destroy_plan(fw);
     fftw_destroy_plan(bw);
