@@ -173,6 +173,14 @@ int sky_csv_number(const char *s, double *out);
 int sky_track_band_shift(const double *L, const double *R, size_t n, double dx, double shift, double v, size_t M,
                          size_t i0, size_t rows, double *z, double *d1, double *d2, sky_error *err);
 
+/* sky_track_simulate's grid for n samples at dx, speed v > 0, rate at least
+ * fs_min, a vehicle reaching `reach` m ahead of and behind its reference
+ * point: M points over the period n dx (FFT-friendly, > n, at least the rate
+ * rule), the first row i0 and the rows whose whole vehicle is on the record.
+ * SKY_EINVAL (too few samples, too many, a record not longer than 2 reach). */
+int sky_track_grid(size_t n, double dx, double v, double fs_min, double reach, size_t *M, size_t *i0, size_t *rows,
+                   sky_error *err);
+
 /* Check a track input as sky_rms_eval needs it (spacings, weighting, periodic
  * mode, band inside the spectrum's domain, gain) and give the band to
  * integrate over in *nlo, *nhi (untouched for SKY_PERIODIC_ONLY).  rms.c. */

@@ -386,6 +386,29 @@ double sky_track_rate(double v, double dx, double fs_min)
     return r > fs_min ? r : fs_min;
 }
 
+int sky_track_grid(size_t n, double dx, double v, double fs_min, double reach, size_t *M_out, size_t *i0_out,
+                   size_t *rows_out, sky_error *err)
+{
+    const double P = (double)n * dx;
+    if (n < 2 || !(dx > 0)) return sky_fail(err, SKY_EINVAL, "the profile needs at least 2 samples");
+    /* grid: M points over the period, at least the rate rule and more than n
+     * (so that an even n's Nyquist harmonic is an ordinary bin) */
+    double want = ceil(sky_track_rate(v, dx, fs_min) * P / v);
+    if (!(want < 1e12)) return sky_fail(err, SKY_EINVAL, "%.6g samples needed: the profile is too long for this rate", want);
+    size_t M = fft_size((size_t)want > n ? (size_t)want : n + 1);
+    if (M == 0 || M > 0x7fffffff) return sky_fail(err, SKY_EINVAL, "%zu samples needed: at most 2^31 - 1", M);
+    const double h = P / (double)M;      /* grid spacing [m] */
+    size_t i0 = (size_t)ceil(reach / h - 1e-9);
+    double last = ((double)(n - 1) * dx - reach) / h + 1e-9;
+    if (!(last >= (double)i0 + 4))
+        return sky_fail(err, SKY_EINVAL, "the profile (%.6g m) is not longer than the vehicle's axle span (%.6g m)",
+                        (double)(n - 1) * dx, 2 * reach);
+    *M_out = M;
+    *i0_out = i0;
+    *rows_out = (size_t)floor(last) - i0 + 1;
+    return SKY_OK;
+}
+
 void sky_track_run_free(sky_track_run *run)
 {
     if (!run) return;
@@ -410,20 +433,9 @@ int sky_track_simulate(const sky_params *p, const sky_profile *prof, double La, 
     if ((rc = crosslevel_columns(prof, &L, &R, err))) return rc;
     const size_t n = prof->n;
     const double dx = prof->dx, P = (double)n * dx, reach = (La + Lb) / 2;
-    if (n < 2 || !(dx > 0)) return sky_fail(err, SKY_EINVAL, "the profile needs at least 2 samples");
-    /* grid: M points over the period, at least the rate rule and more than n
-     * (so that an even n's Nyquist harmonic is an ordinary bin) */
-    double want = ceil(sky_track_rate(v, dx, fs_min) * P / v);
-    if (!(want < 1e12)) return sky_fail(err, SKY_EINVAL, "%.6g samples needed: the profile is too long for this rate", want);
-    size_t M = fft_size((size_t)want > n ? (size_t)want : n + 1);
-    if (M == 0 || M > 0x7fffffff) return sky_fail(err, SKY_EINVAL, "%zu samples needed: at most 2^31 - 1", M);
+    size_t M, i0, rows;
+    if ((rc = sky_track_grid(n, dx, v, fs_min, reach, &M, &i0, &rows, err))) return rc;
     const double h = P / (double)M;      /* grid spacing [m] */
-    size_t i0 = (size_t)ceil(reach / h - 1e-9);
-    double last = ((double)(n - 1) * dx - reach) / h + 1e-9;
-    if (!(last >= (double)i0 + 4))
-        return sky_fail(err, SKY_EINVAL, "the profile (%.6g m) is not longer than the vehicle's axle span (%.6g m)",
-                        (double)(n - 1) * dx, 2 * reach);
-    size_t rows = (size_t)floor(last) - i0 + 1;
     double *mem = sky_malloc(7 * rows * sizeof *mem);
     if (!mem) return sky_fail(err, SKY_ENOMEM, "out of memory for %zu samples of the simulation", rows);
     run->beta = mem;

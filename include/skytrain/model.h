@@ -17,6 +17,7 @@
 #include "error.h"
 #include "eigen.h"
 #include "spectrum.h"
+#include "profile.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -181,6 +182,44 @@ void sky_model_excitation_init(sky_model_excitation *x);
  * sky_eig's errors. */
 int sky_model_rms(const sky_model *m, const sky_model_excitation *x, double speed, double *rms, double *rms_wd,
                   sky_error *err);
+
+/* ---- time response to a track profile (src/model_sim.c) ----
+ *
+ * The model driven by a profile at speed v, as sky_track_simulate drives the
+ * built-in cabin (docs/model.md, "Resampling a measured profile"): each
+ * profile column is band-limited (periodic extension after the end rule,
+ * harmonics up to 1/(2Δx)); the input at x_i reads its quantity at
+ * x_ref + X/2 − x_i, X = max x_i the axle span and x_ref the span's midpoint
+ * on the fine grid x_0 + k P/M, exactly (each harmonic times e^(j2πn s)), and
+ * its derivatives exactly (times (jω)^k).  The state equation is taken to
+ * z = x − Σ_i (B_i s_i' + (A B_i) s_i) over the derivative inputs (B_i the
+ * column of a first-derivative input with s_i its undifferentiated signal,
+ * B_i s_i' + A B_i s_i for a second-derivative one; z' = A z + B̃ s with
+ * B̃_i = A^k_i B_i), which has the undifferentiated signals alone as inputs
+ * and is discretised exactly with first-order hold between the grid points
+ * (sky_discretize); the derivatives enter the outputs directly.  Start at
+ * rest (x = 0) at the first point whose axles all lie on the record.
+ * Quantities from columns: crosslevel from 'crosslevel' or 'left' − 'right',
+ * alignment from 'alignment', vertical-left from 'left', vertical-right from
+ * 'right'. */
+typedef struct sky_model_run {
+    size_t rows, noutputs;
+    double fs, dt;      /* fine sample rate [Hz] and step [s]                       */
+    double x_first;     /* the axle span's midpoint at row 0 [m]                    */
+    double t_first;     /* its time [s], from the profile's first sample            */
+    double f_top;       /* the profile's band limit at this speed, v/(2Δx) [Hz]     */
+    double f_low;       /* its lowest harmonic, v/(nΔx) [Hz]                        */
+    double *y;          /* rows × noutputs, row k at y[k*noutputs ..]: the outputs  */
+} sky_model_run;
+
+/* Run the model over prof at speed v > 0 [m/s] and a rate of at least
+ * fs_min [Hz].  SKY_EINVAL (speed, fs_min, a column the inputs need
+ * missing, a profile not longer than the axle span, too many samples),
+ * SKY_ENOMEM, sky_discretize's errors.  On error *run is empty; otherwise
+ * free it with sky_model_run_free. */
+int sky_model_simulate(const sky_model *m, const sky_profile *prof, double speed, double fs_min, sky_model_run *run,
+                       sky_error *err);
+void sky_model_run_free(sky_model_run *run);   /* NULL or an empty run: no-op */
 
 #ifdef __cplusplus
 }
