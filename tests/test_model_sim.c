@@ -39,8 +39,8 @@ static double max_abs(const double *x, size_t n, size_t stride)
  * system on the same band-limited signals (the built-in's β from the axle
  * average cos·cos in the FFT, the model's from four shifted signals over
  * 8a; its derivative inputs taken out of the state equation as the
- * built-in's are): they differ by rounding, ~1e-14 of the signals'
- * size after thousands of steps of a contracting recursion. */
+ * built-in's are): they differ by rounding (they agree to 1e-13 of each
+ * series' size here); 1e-10 is the issue's requirement. */
 static void compare(const char *prof_name, double kmh, double damping)
 {
     sky_model *m = load("models/meisinger-cabin.model");
@@ -84,10 +84,77 @@ static void cabin_vs_builtin(void **state)
     compare("simtrack_p100.csv", 20, 1.0);
 }
 
+/* A random model reading every quantity (derivatives up to 2, five
+ * positions) on a profile of four harmonics, against the exact continuous-
+ * time response (tests/oracle/gen_model_sim.py: steady state through
+ * (jωI − A)⁻¹ plus the decaying transient from rest, e^(At) by
+ * scipy.linalg.expm).  The program's grid must be the oracle's, and the
+ * outputs agree to the first-order hold's own error: holding a sinusoid of
+ * ω linearly between samples dt apart changes the response by at most
+ * ~(ω dt)²/12 of its size; with the highest harmonic's ω dt = 0.007 that is
+ * 4e-6, and the tolerance is (ω_max dt)² = 4.9e-5 of the largest output (a
+ * wrong delay or a lost derivative moves the outputs by tens of percent). */
+static void random_vs_exact(void **state)
+{
+    (void)state;
+    sky_model *m = load("tests/data/model_sim_random.model");
+    sky_profile *prof = profile("model_sim_profile.csv");
+    tu_table t = tu_load("model_sim_ref.txt");
+    sky_model_run run = {0};
+    size_t checked = 0, runs = 0;
+    double scale = 0, wdt2 = 0;
+    for (size_t l = 0; l < t.nlines; l++) {
+        double fs_min, v, dt, y0, y1;
+        size_t M, i0, rows, row;
+        if (sscanf(t.line[l], "grid %lf %lf %zu %zu %zu %lf", &fs_min, &v, &M, &i0, &rows, &dt) == 6) {
+            sky_model_run_free(&run);
+            sky_error e;
+            if (sky_model_simulate(m, prof, v, fs_min, &run, &e)) fail_msg("%s", e.msg);
+            assert_int_equal(run.rows, rows);
+            assert_close(run.dt, dt, 1e-15, 0);
+            assert_close(run.t_first, (double)i0 * dt, 1e-14, 0);
+            /* the largest output over the run, and (ω_max dt)² for the highest harmonic, 40 cycles per 200 m */
+            scale = fmax(max_abs(run.y, run.rows, 2), max_abs(run.y + 1, run.rows, 2));
+            double wmax = 2 * 3.14159265358979323846 * 40 / 200.0 * v;
+            wdt2 = (wmax * dt) * (wmax * dt);
+            runs++;
+        } else if (sscanf(t.line[l], "y %zu %lf %lf", &row, &y0, &y1) == 3) {
+            assert_true(row < run.rows);
+            assert_close(run.y[row * 2], y0, 0, wdt2 * scale);
+            assert_close(run.y[row * 2 + 1], y1, 0, wdt2 * scale);
+            checked++;
+        }
+    }
+    assert_int_equal(runs, 2);
+    assert_true(checked > 100);
+    sky_model_run_free(&run);
+    tu_table_free(&t);
+    sky_profile_destroy(prof);
+    sky_model_destroy(m);
+}
+
+static void bad_cases(void **state)
+{
+    (void)state;
+    sky_model *m = load("tests/data/model_sim_random.model");
+    sky_profile *p = profile("simtrack_p025.csv");   /* left and right, no alignment */
+    sky_model_run run;
+    sky_error e;
+    assert_int_equal(sky_model_simulate(m, p, 10, 0, &run, &e), SKY_EINVAL);
+    assert_non_null(strstr(e.msg, "the model reads alignment, so the profile needs an 'alignment' column"));
+    assert_int_equal(run.rows, 0);
+    assert_int_equal(sky_model_simulate(m, p, 0, 0, &run, &e), SKY_EINVAL);
+    assert_int_equal(sky_model_simulate(m, p, 10, -1, &run, &e), SKY_EINVAL);
+    sky_model_run_free(&run);
+    sky_model_run_free(NULL);
+    sky_profile_destroy(p);
+    sky_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(cabin_vs_builtin),
+        cmocka_unit_test(cabin_vs_builtin), cmocka_unit_test(random_vs_exact), cmocka_unit_test(bad_cases),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
