@@ -151,10 +151,47 @@ static void bad_cases(void **state)
     sky_model_destroy(m);
 }
 
+static void cli_simulate(void **state)
+{
+    (void)state;
+    char a1[1024], a2[1024];
+    snprintf(a1, sizeof a1, "simulate --model meisinger-cabin --track %s/tests/data/simtrack_p025.csv --speed 80 "
+             "--damping 0.1", tu_top());
+    snprintf(a2, sizeof a2, "simulate --track %s/tests/data/simtrack_p025.csv --speed 80 --damping 0.1", tu_top());
+    char *mo = tu_run_ok(a1), *bi = tu_run_ok(a2);
+    assert_true(strncmp(mo, "t_s,x_m,phi_rad,yc_m,acc_mps2\n", 30) == 0);
+    /* built-in columns t_s, ay, phi_rad, ..., y_cg_m (6); printed to 12 digits */
+    for (int row = 0; row < 200; row += 37) {
+        assert_close(tu_csv_field(mo, row, 0), tu_csv_field(bi, row, 0), 1e-11, 0);
+        assert_close(tu_csv_field(mo, row, 2), tu_csv_field(bi, row, 2), 1e-10, 1e-15);
+        assert_close(tu_csv_field(mo, row, 3), tu_csv_field(bi, row, 6), 1e-10, 1e-15);
+        assert_close(tu_csv_field(mo, row, 4), tu_csv_field(bi, row, 1), 1e-10, 1e-15);
+    }
+    size_t lm = 0, lb = 0;
+    for (const char *p = mo; *p; p++) lm += *p == '\n';
+    for (const char *p = bi; *p; p++) lb += *p == '\n';
+    assert_int_equal(lm, lb);
+    free(mo);
+    free(bi);
+    tu_run_fails("simulate --model meisinger-cabin --speed 50", 2, "--model needs --track PROFILE");
+    snprintf(a1, sizeof a1, "simulate --model meisinger-cabin --track %s/tests/data/simtrack_p025.csv", tu_top());
+    tu_run_fails(a1, 2, "--track needs --speed V (km/h)");
+    snprintf(a1, sizeof a1, "simulate --model %s/tests/data/model_sim_random.model --track %s/tests/data/simtrack_p025.csv "
+             "--speed 50", tu_top(), tu_top());
+    tu_run_fails(a1, 2, "the model reads alignment, so the profile needs an 'alignment' column");
+    /* a model without the parameter 'speed' still runs at --speed */
+    snprintf(a1, sizeof a1, "simulate --model %s/tests/data/model_sim_random.model --track %s/tests/data/model_sim_profile.csv "
+             "--speed 50", tu_top(), tu_top());
+    char *r = tu_run_ok(a1);
+    assert_true(strncmp(r, "t_s,x_m,acc_mps2,travel_m\n", 26) == 0);
+    free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(cabin_vs_builtin), cmocka_unit_test(random_vs_exact), cmocka_unit_test(bad_cases),
+        cmocka_unit_test(cli_simulate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -179,6 +179,7 @@ int cli_model_params(int argc, char **argv);
 int cli_model_modes(int argc, char **argv);
 int cli_model_freqresp(int argc, char **argv);
 int cli_model_rms(int argc, char **argv);
+int cli_model_simulate(int argc, char **argv);
 /* Own options of csd and tfestimate (src/cli/xspec.c). */
 enum { OPT_XS_X = OPT_FIRST_OWN + 160, OPT_XS_Y, OPT_XS_INPUT, OPT_XS_OUTPUT, OPT_XS_MODEL };
 

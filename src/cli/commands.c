@@ -435,6 +435,9 @@ static const char simulate_help[] =
     "  --track FILE       the profile to drive the cabin with\n"
     "  --axle-spacing M   axle distance L_a in a bogie; 0 = off  [2]\n"
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
+    "  --model FILE       a model file driven by the --track profile instead, every\n"
+    "                     input delayed exactly (docs/models.md; skytrain simulate\n"
+    "                     --model FILE --help)\n"
     "\n"
     "Example:  skytrain simulate --duration 5 --plot fig5.png -o run.csv\n"
     "          skytrain simulate --track t.csv --speed 50 --json\n\n";
@@ -443,6 +446,7 @@ enum { OPT_DURATION = OPT_FIRST_OWN + 20, OPT_DT, OPT_TRACK, OPT_AXLE_S, OPT_BOG
 
 int cmd_simulate(int argc, char **argv)
 {
+    if (cli_model_wanted(argc, argv)) return cli_model_simulate(argc, argv);
     cli c;
     struct option opts[64];
     const struct option own[] = {

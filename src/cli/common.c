@@ -308,7 +308,7 @@ int cli_check_plot_path(const cli *c, const char *path)
 /* Options that may be given more than once, as their --help says; any other
  * option that takes a value is refused when repeated (flags may repeat). */
 static const struct { const char *cmd, *opt; } repeatable[] = {{"map", "vary"}, {"psd", "column"},
-    {"params", "set"}, {"modes", "set"}, {"freqresp", "set"}, {"rms", "set"}, {"rms", "spectrum"}};
+    {"params", "set"}, {"modes", "set"}, {"freqresp", "set"}, {"rms", "set"}, {"rms", "spectrum"}, {"simulate", "set"}};
 
 static int may_repeat(const cli *c, const char *name)
 {

@@ -637,3 +637,100 @@ out:
     sky_model_destroy(r.m);
     return rc;
 }
+
+/* ---------------------------------------------------------------- simulate */
+
+static const char simulate_model_help[] =
+    "Usage: skytrain simulate --model FILE --track PROFILE --speed V [--set NAME=VALUE]...\n"
+    "\n"
+    "The model driven by a track profile at speed V (docs/models.md, \"Driven by a\n"
+    "profile\"): each profile column is taken as band-limited (its periodic extension,\n"
+    "harmonics up to 1/(2 dx); a trend across the join is taken out and added back),\n"
+    "resampled by FFT to at least 200 Hz (the Wd filter's) and 4 samples per period of\n"
+    "v/(2 dx), as simulate --track.  Every input reads its quantity at its own position,\n"
+    "delayed exactly (each harmonic times e^(j 2 pi n s)), and its derivatives exactly\n"
+    "(times (j w)^k).  The derivative inputs are taken out of the state equation, which\n"
+    "is discretised exactly with first-order hold between the samples; from rest where\n"
+    "every axle first lies on the profile.  Columns the inputs read: crosslevel from\n"
+    "'crosslevel' (or left - right), alignment from 'alignment', vertical-left from\n"
+    "'left', vertical-right from 'right'.\n"
+    "CSV: t_s (from the profile's first sample), x_m (the middle of the axle span), then\n"
+    "every output in file order as NAME_UNIT (the unit with / as p and ^ dropped:\n"
+    "m/s^2 -> mps2).\n"
+    "\n"
+    MODEL_HELP_COMMON
+    "  --track FILE       the profile (CSV, x in m; docs/profiles.md)\n"
+    "  --speed V          vehicle speed, km/h (or m/s with the suffix); also sets the\n"
+    "                     model parameter speed where the model has one\n"
+    "\n"
+    "Example:  skytrain simulate --model meisinger-cabin --track t.csv --speed 50 -o run.csv\n\n";
+
+int cli_model_simulate(int argc, char **argv)
+{
+    model_run r;
+    memset(&r, 0, sizeof r);
+    cli *c = &r.c;
+    struct option opts[64];
+    enum { OPT_M_TRACK = OPT_M_OUTPUT + 1 };
+    const struct option own[] = {{"model", required_argument, NULL, OPT_M_MODEL},
+                                 {"set", required_argument, NULL, OPT_M_SET},
+                                 {"track", required_argument, NULL, OPT_M_TRACK}, {0, 0, 0, 0}};
+    cli_init(c, "simulate", simulate_model_help, own, opts);
+    const char *track = NULL;
+    int rc;
+    sky_profile *prof = NULL;
+    sky_model_run run = {0};
+    CLI_LOOP(c, argc, argv, opts,
+             case OPT_M_MODEL: r.model_arg = optarg; break;
+             case OPT_M_SET: if ((rc = add_set(&r, optarg))) return rc; break;
+             case OPT_M_TRACK: track = optarg; break;)
+    /* the speed drives the run whether or not the model has a parameter 'speed' */
+    const int isp = sky_param_index("speed");
+    const char *speed_arg = c->param_arg[isp];
+    double v = NAN;
+    sky_error e;
+    sky_error_clear(&e);
+    if (speed_arg && sky_parse_speed(speed_arg, &v, &e)) return cli_error(c, EXIT_USAGE, "--speed: %s", e.msg);
+    c->param_arg[isp] = NULL;
+    if ((rc = model_finish(&r, argc, argv))) goto out;
+    sky_model *m = r.m;
+    if (!track) { rc = cli_error(c, EXIT_USAGE, "--model needs --track PROFILE (the profile to drive the model with)"); goto out; }
+    if (!speed_arg) { rc = cli_error(c, EXIT_USAGE, "--track needs --speed V (km/h)"); goto out; }
+    if (!(v > 0)) { rc = cli_error(c, EXIT_USAGE, "--track needs --speed > 0 (got %s)", speed_arg); goto out; }
+    if (sky_model_param_index(m, "speed") >= 0 && sky_model_set(m, "speed", v, &e)) {
+        rc = cli_error(c, EXIT_USAGE, "--speed %s: %s", speed_arg, e.msg);
+        goto out;
+    }
+    if (sky_profile_read(track, &prof, &e)) { rc = cli_input_error(c, &e); goto out; }
+    if (sky_model_simulate(m, prof, v, sky_wfilter_min_rate(SKY_W_D), &run, &e)) {
+        rc = e.code == SKY_ENOMEM ? cli_lib_error(c, &e) : cli_error(c, cli_status_for(e.code), "%s: %s", track, e.msg);
+        goto out;
+    }
+    sky_atomic_file *f;
+    if ((rc = cli_open_output(c, &f))) goto out;
+    FILE *o = sky_atomic_stream(f);
+    const size_t no = run.noutputs;
+    fputs("t_s,x_m", o);
+    for (size_t i = 0; i < no; i++) {
+        fprintf(o, ",%s_", sky_model_output_name(m, i));
+        for (const char *u = sky_model_output_unit(m, i); *u; u++) {
+            if (*u == '/') fputc('p', o);
+            else if (*u == '^' || *u == ' ' || *u == '*' || *u == ',') continue;
+            else fputc(*u, o);
+        }
+    }
+    fputc('\n', o);
+    for (size_t k = 0; k < run.rows; k++) {
+        cli_csv_num(o, run.t_first + (double)k * run.dt);
+        fputc(',', o);
+        cli_csv_num(o, run.x_first + (double)k * run.dt * v);
+        for (size_t i = 0; i < no; i++) { fputc(',', o); cli_csv_num(o, run.y[k * no + i]); }
+        fputc('\n', o);
+    }
+    rc = cli_commit_output(c, f);
+out:
+    sky_model_run_free(&run);
+    sky_profile_destroy(prof);
+    sky_model_destroy(r.m);
+    return rc;
+}
