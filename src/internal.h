@@ -42,6 +42,23 @@ int sky_fault_fired(void);
  * odd nodes x[1], x[3], …, x[9] with weights wg[0..4]. */
 extern const double sky_gk21_x[11], sky_gk21_wk[11], sky_gk21_wg[5];
 
+/* The integrand of sky_quad_adaptive: nout values at each of count points
+ * x[k] into out[k*nout .. k*nout+nout); SKY_OK or an error code (recorded in
+ * err), which ends the quadrature. */
+typedef int (*sky_quad_fn)(void *ctx, const double *x, size_t count, double *out, sky_error *err);
+
+/* Globally adaptive Gauss–Kronrod 10/21 of nout integrands at once over the
+ * sorted breakpoints brk[0..nbrk) (one initial panel per interval of
+ * positive width): the panel with the largest error relative to its
+ * output's running total is bisected (a heap) until every output's error
+ * estimate is within rtol of its total (or the total is 0), at most
+ * max_bisect times.  total[nout] is the sum over the panels in panel order.
+ * Errors: SKY_EDOMAIN (a total not finite: "the RMS integrand is not finite
+ * between n = ..."), SKY_EQUAD (max_bisect reached: "quadrature did not reach
+ * ..."), the integrand's own, SKY_ENOMEM.  rms.c and model_rms.c use it. */
+int sky_quad_adaptive(sky_quad_fn fn, void *ctx, size_t nout, const double *brk, size_t nbrk, double rtol,
+                      size_t max_bisect, double *total, sky_error *err);
+
 /* ------------------------------------------------------------ CSV lines
  * The line machinery of the CSV readers (profile.c, comfort.c, spectrum.c),
  * in csv.c.  A line holds at most SKY_CSV_LINE_MAX bytes (not counting its
@@ -145,6 +162,24 @@ enum {
  * strtod's zero or subnormal).  Returns one of the verdicts above; *out is
  * written only for SKY_CSV_NUMBER. */
 int sky_csv_number(const char *s, double *out);
+
+/* The band-limited signal z = L − R (R may be NULL: z = L) of n samples at
+ * spacing dx, as sky_track_simulate takes a profile (periodic extension after
+ * the end rule SKY_TRACK_END_STEPS, harmonics up to 1/(2dx)), evaluated at
+ * x + shift [m] for the grid points x = x_0 + i n dx/M, i = i0 … i0+rows−1
+ * (M >= n), into z (exact: each harmonic times e^(j2πn shift)), and its time
+ * derivatives along x = x_0 + v t into d1, d2 (NULL: not wanted).  track.c;
+ * SKY_ENOMEM. */
+int sky_track_band_shift(const double *L, const double *R, size_t n, double dx, double shift, double v, size_t M,
+                         size_t i0, size_t rows, double *z, double *d1, double *d2, sky_error *err);
+
+/* sky_track_simulate's grid for n samples at dx, speed v > 0, rate at least
+ * fs_min, a vehicle reaching `reach` m ahead of and behind its reference
+ * point: M points over the period n dx (FFT-friendly, > n, at least the rate
+ * rule), the first row i0 and the rows whose whole vehicle is on the record.
+ * SKY_EINVAL (too few samples, too many, a record not longer than 2 reach). */
+int sky_track_grid(size_t n, double dx, double v, double fs_min, double reach, size_t *M, size_t *i0, size_t *rows,
+                   sky_error *err);
 
 /* Check a track input as sky_rms_eval needs it (spacings, weighting, periodic
  * mode, band inside the spectrum's domain, gain) and give the band to

@@ -439,6 +439,8 @@ static const char rms_help[] =
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
     "  --weighting W      wb, wc, wd, wk or none: adds the column rms_acc_w\n"
     "  --plot FILE        rms_acc and rms_acc_wd over speed: .png .svg .pdf\n"
+    "  --model FILE       every output of a model file instead, one --spectrum per\n"
+    "                     track quantity (docs/models.md; skytrain rms --model FILE --help)\n"
     "\n"
     "Example:  skytrain rms --spectrum ore-low-crosslevel --speeds 10:100:10 --periodic\n\n";
 
@@ -459,7 +461,10 @@ void cli_excitation_init(cli_excitation *x)
 int cli_excitation_option(const cli *c, int opt, const char *arg, cli_excitation *x)
 {
     switch (opt) {
-    case OPT_SPECTRUM: x->spec = arg; return 0;
+    case OPT_SPECTRUM:   /* repeatable only with --model (cli_model_rms) */
+        if (x->spec) return cli_error(c, EXIT_USAGE, "--spectrum given twice ('%s' and '%s'): give it once", x->spec, arg);
+        x->spec = arg;
+        return 0;
     case OPT_PSD: x->psdfile = arg; return 0;
     case OPT_PROFILE: x->proffile = arg; return 0;
     case OPT_BAND: return parse_band(c, arg, &x->nmin, &x->nmax);
@@ -678,6 +683,7 @@ int cli_speeds(const cli *c, const char *arg, sky_range *sr)
 
 int cmd_rms(int argc, char **argv)
 {
+    if (cli_model_wanted(argc, argv)) return cli_model_rms(argc, argv);
     cli c;
     struct option opts[64];
     const struct option own[] = {
