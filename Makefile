@@ -15,7 +15,7 @@ PCDIR      = $(LIBDIR)/pkgconfig
 DEPS_PC   := fftw3 lapacke openblas plplot cmocka inih libpng zlib muparser
 DEB_PKGS  := build-essential pkg-config libfftw3-dev liblapacke-dev libopenblas-dev \
              libplplot-dev plplot-driver-cairo fonts-dejavu-core libcmocka-dev libinih-dev libpng-dev \
-             libmuparser-dev clang libclang-rt-14-dev
+             libmuparser-dev libslicot-dev clang libclang-rt-14-dev
 
 CSTD      := -std=c11
 # Warnings are fatal in the project's own builds (make test, make sanitize, the
@@ -31,7 +31,8 @@ CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 CMOCKA_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 CFLAGS    ?=
 ALL_CFLAGS = -DSKYTRAIN_VERSION_STRING=\"$(VERSION)\" -DSKYTRAIN_DATADIR=\"$(DATADIR)\" $(CSTD) $(OPT) $(WARN) -fopenmp -fPIC -MMD -MP -Iinclude $(PC_CFLAGS) $(CFLAGS)
-LDLIBS_ALL = $(PC_LIBS) -fopenmp -lm
+# SLICOT (Lyapunov solver, src/lyapunov.c) has no pkg-config file
+LDLIBS_ALL = $(PC_LIBS) -lslicot -fopenmp -lm
 
 B         := build
 LIB_SRC   := $(wildcard src/*.c)

@@ -145,6 +145,32 @@ static double analytic(const sky_spectrum *s, double n)
     return s->factor * S;
 }
 
+int sky_spectrum_rational(const sky_spectrum *s, double *g, int *e, double *p, size_t *np,
+                          sky_error *err)
+{
+    if (!s || !g || !e || !p || !np) return sky_fail(err, SKY_EINVAL, "sky_spectrum_rational: NULL argument");
+    const double *c = s->c;
+    switch (s->m ? -1 : s->family) {   /* the constants as analytic() reads them */
+    case F_ORE_VERTICAL:
+    case F_ORE_ALIGNMENT:
+        *g = s->factor * c[0] * c[1] * c[1]; *e = 0; *np = 2; p[0] = c[2]; p[1] = c[1];
+        return SKY_OK;
+    case F_ORE_CROSSLEVEL:
+        *g = s->factor * (c[0] / (c[1] * c[1])) * c[2] * c[2]; *e = 1; *np = 3;
+        p[0] = c[3]; p[1] = c[2]; p[2] = c[4];
+        return SKY_OK;
+    case F_ORE_GAUGE:
+        *g = s->factor * c[0] * c[1] * c[1]; *e = 1; *np = 3; p[0] = c[2]; p[1] = c[1]; p[2] = c[3];
+        return SKY_OK;
+    case F_FRA_VERTICAL:
+        *g = s->factor * c[0] * c[1] * c[2] * c[2]; *e = 0; *np = 2; p[0] = 0.0; p[1] = c[2];
+        return SKY_OK;
+    default:
+        return sky_fail(err, SKY_EINVAL, "spectrum %s is not rational in n^2 (only the ORE and FRA formulas are)",
+                        s->name);
+    }
+}
+
 /* A table of bins: piecewise constant, G[k] on [edge0 + k dn, edge0 + (k+1) dn),
  * the last bin closed at its upper edge. */
 static double bins_eval(const sky_spectrum *s, double n)

@@ -126,6 +126,15 @@ void sky_spectrum_search_path(sky_spectrum_path *path);
  * string and the array with free(). */
 int sky_spectrum_list(const char *dir, char ***names, size_t *count, sky_error *err);
 
+/* A spectrum rational in n²: G(n) = g Ω^(2e) / Π_k (Ω² + p_k²), Ω = 2πn [rad/m],
+ * with *np poles p_k >= 0 [rad/m] (up to SKY_SPECTRUM_RATIONAL_MAX), e = 0
+ * or 1, and g [m² (rad/m)^(2np − 2e) per cycle/m]: the ORE families (e = 1
+ * for cross-level and gauge) and FRA (a pole p = 0, its 1/Ω²).  SKY_EINVAL
+ * for the others (tables, ISO 8608, SNCF), naming the spectrum. */
+#define SKY_SPECTRUM_RATIONAL_MAX 3
+int sky_spectrum_rational(const sky_spectrum *s, double *g, int *e, double *p, size_t *np,
+                          sky_error *err);
+
 void sky_spectrum_destroy(sky_spectrum *s);   /* NULL is a no-op */
 
 const char *sky_spectrum_name(const sky_spectrum *s);

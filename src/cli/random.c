@@ -9,6 +9,7 @@
 #include <unistd.h>
 #include <sys/stat.h>
 #include "cli.h"
+#include "skytrain/lyapunov.h"
 
 
 
@@ -397,7 +398,7 @@ int cmd_psd(int argc, char **argv)
 static const char rms_help[] =
     "Usage: skytrain rms (--spectrum NAME | --psd FILE | --profile FILE)\n"
     "                    [--band LMIN:LMAX] [--periodic] [--periodic-only]\n"
-    "                    [--speeds SPEEDS] [--plot FILE] [model options]\n"
+    "                    [--speeds SPEEDS] [--plot FILE] [--method M] [model options]\n"
     "\n"
     "RMS cabin response over speed to random track irregularities (docs/spectra.md):\n"
     "a cross-level spectrum G_D(n), or a vertical one on two independent support tracks\n"
@@ -439,6 +440,12 @@ static const char rms_help[] =
     "  --bogie-spacing M  bogie distance L_b; 0 = off            [6]\n"
     "  --weighting W      wb, wc, wd, wk or none: adds the column rms_acc_w\n"
     "  --plot FILE        rms_acc and rms_acc_wd over speed: .png .svg .pdf\n"
+    "  --method M         quadrature (over the band, every column) or lyapunov: exact\n"
+    "                     whole-axis values (0 < n < inf) for a rational spectrum\n"
+    "                     (ORE vertical or crosslevel), from one Lyapunov solve of the\n"
+    "                     cabin with the spectrum's shaping filter; CSV speed_kmh,\n"
+    "                     rms_phi (rad), rms_y (m), as the whole-axis rms_acc is\n"
+    "                     infinite (docs/spectra.md, Exact variances) [quadrature]\n"
     "\n"
     "Example:  skytrain rms --spectrum ore-low-crosslevel --speeds 10:100:10 --periodic\n\n";
 
@@ -676,30 +683,85 @@ int cli_speeds(const cli *c, const char *arg, sky_range *sr)
     return 0;
 }
 
+/* rms --method lyapunov: speed_kmh, rms_phi, rms_y from sky_lyapunov_cabin_rms */
+static int rms_lyapunov(const cli *c, const sky_spectrum *s, const sky_track_input *in, const sky_range *sr)
+{
+    size_t nf;
+    double Af[9], Bf[3], Cf[9], Df[3];
+    sky_error e;
+    if (sky_lyapunov_shaping(s, in->gain, 1.0, &nf, Af, Bf, Cf, Df, &e))
+        return cli_error(c, EXIT_USAGE, "--method lyapunov: %s; ORE vertical and crosslevel spectra qualify "
+                         "(skytrain spectrum list)", e.msg);
+    double *res = malloc(3 * sr->count * sizeof *res);
+    if (!res) return cli_error(c, EXIT_RUNTIME, "out of memory");
+    int rc = 0;
+    for (size_t k = 0; k < sr->count && !rc; k++) {
+        sky_params p = c->p;
+        p.speed = sky_range_value(sr, k) / 3.6;
+        sky_lyapunov_rms r;
+        if (sky_lyapunov_cabin_rms(&p, in, &r, &e)) { rc = cli_lib_error(c, &e); break; }
+        res[3 * k] = sky_range_value(sr, k);
+        res[3 * k + 1] = r.phi;
+        res[3 * k + 2] = r.yc;
+    }
+    sky_atomic_file *f;
+    if (!rc && !(rc = cli_open_output(c, &f))) {
+        FILE *o = sky_atomic_stream(f);
+        fputs("speed_kmh,rms_phi,rms_y\n", o);
+        for (size_t k = 0; k < 3 * sr->count; k++) {
+            cli_csv_num(o, res[k]);
+            fputc(k % 3 == 2 ? '\n' : ',', o);
+        }
+        rc = cli_commit_output(c, f);
+    }
+    free(res);
+    return rc;
+}
+
+enum { OPT_RMS_METHOD = OPT_FIRST_OWN + 100 };
+
 int cmd_rms(int argc, char **argv)
 {
     cli c;
     struct option opts[64];
     const struct option own[] = {
         EXCITATION_OPTIONS, {"speeds", required_argument, NULL, OPT_SPEEDS},
-        {"plot", required_argument, NULL, OPT_PLOT}, {0, 0, 0, 0}};
+        {"plot", required_argument, NULL, OPT_PLOT},
+        {"method", required_argument, NULL, OPT_RMS_METHOD}, {0, 0, 0, 0}};
     cli_init(&c, "rms", rms_help, own, opts);
     const char *speeds = "5:100:5";
+    int lyap = 0;
     cli_excitation x;
     cli_excitation_init(&x);
     int rc;
     for (int opt; (opt = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1;) {
         if (opt == OPT_SPEEDS) { speeds = optarg; continue; }
         if (opt == OPT_PLOT) { c.plot = optarg; continue; }
+        if (opt == OPT_RMS_METHOD) {
+            if (strcmp(optarg, "lyapunov") && strcmp(optarg, "quadrature"))
+                return cli_error(&c, EXIT_USAGE, "--method '%s': give quadrature or lyapunov", optarg);
+            lyap = !strcmp(optarg, "lyapunov");
+            continue;
+        }
         if ((rc = cli_excitation_option(&c, opt, optarg, &x)) >= 0) { if (rc) return rc; continue; }
         if ((rc = cli_common(&c, opt, optarg, argv)) >= 0) return rc;
     }
     if ((rc = cli_finish(&c, argc, argv))) return rc;
     sky_range sr;
     if ((rc = cli_speeds(&c, speeds, &sr))) return rc;
+    if (lyap && (!x.spec || x.psdfile || x.proffile || !isnan(x.nmin) || x.periodic != SKY_PERIODIC_NONE ||
+                 x.weighting_given || c.plot))
+        return cli_error(&c, EXIT_USAGE,
+                         "--method lyapunov: %s; it takes --spectrum with a rational spectrum (ORE vertical or "
+                         "crosslevel) alone, over the whole axis",
+                         !x.spec ? "no --spectrum" : x.psdfile ? "not with --psd" : x.proffile ? "not with --profile"
+                         : !isnan(x.nmin) ? "not with --band (the variance is the whole axis', 0 < n < inf)"
+                         : x.periodic != SKY_PERIODIC_NONE ? "not with --periodic or --periodic-only"
+                         : x.weighting_given ? "not with --weighting" : "not with --plot");
     sky_spectrum *s = NULL;
     sky_track_input in;
     if ((rc = cli_excitation_load(&c, &x, &s, &in))) return rc;
+    if (lyap) { rc = rms_lyapunov(&c, s, &in, &sr); goto out; }
     cli_check_coverage(&c, &x, &c.p, &sr);
     enum { NCOL = 7 };
     double *res = malloc(sr.count * NCOL * sizeof *res);
