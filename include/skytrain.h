@@ -24,5 +24,6 @@
 #include "skytrain/comfort.h"
 #include "skytrain/map.h"
 #include "skytrain/model.h"
+#include "skytrain/lyapunov.h"
 
 #endif
