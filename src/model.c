@@ -14,7 +14,11 @@
 static const char *const quantity_names[SKY_MODEL_QUANTITY_COUNT] = {"crosslevel", "alignment", "vertical-left",
                                                                "vertical-right"};
 
-const char *sky_model_quantity_name(int q) { return q >= 0 && q < SKY_MODEL_QUANTITY_COUNT ? quantity_names[q] : NULL; }
+const char *sky_model_quantity_name(int q)
+{
+    if (q == SKY_MQ_EXTERNAL) return "external";
+    return q >= 0 && q < SKY_MODEL_QUANTITY_COUNT ? quantity_names[q] : NULL;
+}
 
 int sky_model_quantity_parse(const char *s)
 {

@@ -111,6 +111,21 @@ static int add_input(pstate *ps, int line, const char *name, char *val)
     char *s = val;
     size_t qlen = 0;
     while (isalpha((unsigned char)s[qlen]) || s[qlen] == '-') qlen++;
+    /* NAME = external [UNIT]: an actuator's force or torque, not from the track */
+    if (qlen == 8 && strncmp(s, "external", 8) == 0 && (s[8] == '\0' || s[8] == ' ' || s[8] == '\t')) {
+        if (grow((void **)&m->in, &ps->cap_in, m->ni, sizeof *m->in)) return NOMEM(ps);
+        sky_minput *in = &m->in[m->ni];
+        memset(in, 0, sizeof *in);
+        in->quantity = SKY_MQ_EXTERNAL;
+        in->line = line;
+        if (!(in->name = sky_strdup(name)) || !(in->xexpr = sky_strdup("0"))) {
+            sky_free(in->name);
+            sky_free(in->xexpr);
+            return NOMEM(ps);
+        }
+        m->ni++;
+        return 0;
+    }
     char q[32];
     snprintf(q, sizeof q, "%.*s", (int)(qlen < sizeof q ? qlen : sizeof q - 1), s);
     int quantity = qlen < sizeof q ? sky_model_quantity_parse(q) : -1;

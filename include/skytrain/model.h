@@ -29,10 +29,14 @@ typedef enum sky_model_quantity {
     SKY_MQ_CROSSLEVEL = 0,     /* Δz = z_L − z_R                  [m] */
     SKY_MQ_ALIGNMENT = 1,      /* lateral position of the guideway [m] */
     SKY_MQ_VERTICAL_LEFT = 2,  /* z_L                              [m] */
-    SKY_MQ_VERTICAL_RIGHT = 3  /* z_R                              [m] */
+    SKY_MQ_VERTICAL_RIGHT = 3, /* z_R                              [m] */
+    SKY_MQ_EXTERNAL = 4        /* not from the track: a force or torque (an actuator),
+                                  in the model's unit; no track quantity excites it */
 } sky_model_quantity;
+/* The track quantities, 0 .. SKY_MODEL_QUANTITY_COUNT − 1 (not SKY_MQ_EXTERNAL). */
 #define SKY_MODEL_QUANTITY_COUNT 4
-/* "crosslevel", "alignment", "vertical-left", "vertical-right"; NULL if out of range. */
+/* "crosslevel", "alignment", "vertical-left", "vertical-right", and "external"
+ * for SKY_MQ_EXTERNAL; NULL if out of range.  parse knows the track quantities only. */
 const char *sky_model_quantity_name(int q);
 /* Index of a quantity name, or -1. */
 int sky_model_quantity_parse(const char *s);
