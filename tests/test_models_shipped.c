@@ -160,11 +160,203 @@ static void suspension_cli(void **state)
     free(out);
 }
 
+/* ---------------------------------------------------------------- h-bahn */
+
+static double complex H1(sky_model *m, const char *in, const char *out, double w)
+{
+    double complex H;
+    int ii = sky_model_input_index(m, in), oi = sky_model_output_index(m, out);
+    if (ii < 0 || oi < 0) fail_msg("no input %s or output %s", in, out);
+    sky_error e;
+    if (sky_model_freqresp(m, (size_t)ii, (size_t)oi, w, &H, &e)) fail_msg("%s", e.msg);
+    return H;
+}
+
+static double complex Hq(sky_model *m, sky_model_quantity q, const char *out, double w)
+{
+    double complex H;
+    sky_error e;
+    if (sky_model_freqresp_quantity(m, q, (size_t)sky_model_output_index(m, out), sky_model_param_value(m,
+                                    (size_t)sky_model_param_index(m, "speed")), &w, 1, &H, &e))
+        fail_msg("%s", e.msg);
+    return H;
+}
+
+/* The paper's cabin where it should be: with the paper's mass, inertia
+ * (a box of W = H = √12 m: J_C = m (W² + H²)/12 = 10000 kg m²), l_c = 2 m,
+ * bogie distance 6 m and a rigid guide, both bogies' roll averages to the
+ * paper's four-axle β and the bogies stay on the guideway: the crosslevel
+ * response is the built-in cabin's.  A guide of stiffness k_g leaves an
+ * error of order 1/k_g (the bogies' lateral modes at √(k_g/m) stand far
+ * above): checked as the error's ratio 4 between k_g and 4 k_g (3.8 to 4.2),
+ * and below 1e-6 relative at k_g = 1e12 N/m. */
+static void hbahn_rigid_guide_is_paper_cabin(void **state)
+{
+    (void)state;
+    sky_model *m = load("models/h-bahn.model");
+    set(m, "m_empty", 5000);
+    set(m, "Wcab", sqrt(12.0));
+    set(m, "Hcab", sqrt(12.0));
+    set(m, "hanger", 2 - sqrt(12.0) / 2);
+    set(m, "Lb", 6);
+    assert_close(sky_model_param_value(m, (size_t)sky_model_param_index(m, "inertia")), 10000, 1e-14, 0);
+    assert_close(sky_model_param_value(m, (size_t)sky_model_param_index(m, "lc")), 2, 1e-15, 0);
+    sky_params p = sky_params_default();
+    p.speed = 50 / 3.6;
+    sky_derived d;
+    assert_int_equal(sky_derive(&p, &d, NULL), SKY_OK);
+    const char *outs[] = {"acc", "phi", "yc"};
+    const sky_output bout[] = {SKY_OUT_ACC, SKY_OUT_PHI, SKY_OUT_YC};
+    for (int o = 0; o < 3; o++) {
+        sky_response r;
+        assert_int_equal(sky_response_init(&r, &d, SKY_IN_BETA, bout[o], NULL), SKY_OK);
+        for (int k = 0; k < 9; k++) {
+            double w = 0.05 * pow(10.0, k / 3.0);   /* 0.05 to 23 rad/s */
+            double complex avg = 0;
+            const double x[4] = {0, 2, 6, 8};
+            for (int i = 0; i < 4; i++) avg += cexp(-I * w * x[i] / p.speed) / 4;
+            double complex want = sky_response_eval(&r, w) / (2 * p.a) * avg;
+            double dev[3];
+            const double kg[3] = {1e8, 4e8, 1e12};
+            for (int j = 0; j < 3; j++) {
+                set(m, "k_g", kg[j]);
+                dev[j] = cabs(Hq(m, SKY_MQ_CROSSLEVEL, outs[o], w) - want) / cabs(want);
+            }
+            if (!(dev[0] / dev[1] > 3.8 && dev[0] / dev[1] < 4.2))
+                fail_msg("%s w=%g: error %.3g at k_g=1e8, %.3g at 4e8: not of order 1/k_g", outs[o], w, dev[0],
+                         dev[1]);
+            if (!(dev[2] < 1e-6)) fail_msg("%s w=%g: error %.3g at k_g = 1e12", outs[o], w, dev[2]);
+        }
+    }
+    sky_model_destroy(m);
+}
+
+/* The quasi-static limits (ω = 0), derived in docs/models.md: the cabin hangs
+ * plumb under a steady bogie roll (ϕ = 0) and its CG moves with the joints,
+ * y_c = b β = b Δz/(2a); it follows a steady alignment (y_c = 1 m/m, the
+ * guide springs unloaded); one bogie displaced by u yaws it by u/L_b.  At
+ * the published data and at full payload.  The zeros to 1e-13 absolute: the
+ * rounding of M⁻¹K (entries to 1e3 1/s²) against the unit gains. */
+static void hbahn_static_limits(void **state)
+{
+    (void)state;
+    sky_model *m = load("models/h-bahn.model");
+    for (int pl = 0; pl < 2; pl++) {
+        set(m, "payload", pl ? 4923 : 0);
+        const double a = 0.2, b = 0.6, Lb = 5.689;
+        assert_close(creal(Hq(m, SKY_MQ_CROSSLEVEL, "phi", 0)), 0, 0, 1e-13);
+        assert_close(creal(Hq(m, SKY_MQ_CROSSLEVEL, "yc", 0)), b / (2 * a), 1e-13, 0);
+        assert_close(creal(Hq(m, SKY_MQ_CROSSLEVEL, "psi", 0)), 0, 0, 1e-13);
+        assert_close(creal(Hq(m, SKY_MQ_ALIGNMENT, "yc", 0)), 1, 1e-13, 0);
+        assert_close(creal(Hq(m, SKY_MQ_ALIGNMENT, "phi", 0)), 0, 0, 1e-13);
+        assert_close(creal(Hq(m, SKY_MQ_ALIGNMENT, "guide1", 0)), 0, 0, 1e-13);
+        assert_close(creal(H1(m, "al1", "psi", 0)), 1 / Lb, 1e-13, 0);
+        assert_close(creal(H1(m, "al2", "psi", 0)), -1 / Lb, 1e-13, 0);
+        /* one axle's crosslevel rolls its bogie by Δz/(2·2a): the joint moves b β */
+        assert_close(creal(H1(m, "cl1", "psi", 0)), b / (4 * a) / Lb, 1e-13, 0);
+        assert_close(creal(H1(m, "cl1", "yc", 0)), b / (4 * a) / 2, 1e-13, 0);
+    }
+    sky_model_destroy(m);
+}
+
+/* Front–rear symmetry: the axles of either bogie act alike on roll and
+ * lateral motion, and oppositely on yaw, to rounding: 1e-12 relative plus
+ * 1e-13 absolute, the rounding of M⁻¹K (entries to 1e3 1/s²) against the
+ * unit static gains (y_c per alignment), where a response tends to zero
+ * (ϕ per alignment as ω → 0). */
+static void hbahn_symmetry(void **state)
+{
+    (void)state;
+    sky_model *m = load("models/h-bahn.model");
+    for (int k = 0; k < 12; k++) {
+        double w = 0.1 * pow(10.0, k / 4.0);
+        const char *outs[] = {"phi", "yc", "acc"};
+        for (int o = 0; o < 3; o++) {
+            double complex a = H1(m, "cl1_dd", outs[o], w), b = H1(m, "cl4_dd", outs[o], w);
+            assert_true(cabs(a - b) <= 1e-12 * cabs(a) + 1e-13);
+            a = H1(m, "al1", outs[o], w), b = H1(m, "al2", outs[o], w);
+            assert_true(cabs(a - b) <= 1e-12 * cabs(a) + 1e-13);
+        }
+        double complex a = H1(m, "al1", "psi", w), b = H1(m, "al2", "psi", w);
+        assert_true(cabs(a + b) <= 1e-12 * cabs(a) + 1e-13);
+        a = H1(m, "al1", "guide1", w), b = H1(m, "al2", "guide2", w);
+        assert_true(cabs(a - b) <= 1e-12 * cabs(a) + 1e-13);
+    }
+    sky_model_destroy(m);
+}
+
+/* The modes: all in the left half-plane with their residuals checked
+ * (sky_model_modes), the cabin pendulum within 1 % of the rigid-guide
+ * ω0 = √(m g l_c/J_B) (the guide modes stand ten times higher) and in the
+ * paper's range (0.2–0.5 Hz; the paper's cabin 0.29 Hz); the yaw mode
+ * (y1 = −y2, ϕ = 0: the cabin's mass cancels, its yaw inertia remains) the
+ * roots of (m_b + 2 J_z/L_b²) s² + c_g s + k_g, exactly (1e-12). */
+static void hbahn_modes(void **state)
+{
+    (void)state;
+    sky_model *m = load("models/h-bahn.model");
+    for (int pl = 0; pl < 3; pl++) {
+        set(m, "payload", pl * 4923.0 / 2);
+        sky_mode modes[6];
+        double res[6];
+        sky_error e;
+        if (sky_model_modes(m, modes, NULL, res, &e)) fail_msg("%s", e.msg);
+        double mass = 4955 + pl * 4923.0 / 2, Lc = 8.232, W = 2.244, H = 2.623, lc = 0.5 + H / 2;
+        double JC = mass * (W * W + H * H) / 12, Jz = mass * (Lc * Lc + W * W) / 12, JB = JC + mass * lc * lc;
+        double w0 = sqrt(mass * 9.81 * lc / JB), mb = 1750, kg = 2e6, Lb = 5.689;
+        double cg = 2 * 0.1 * sqrt(kg * (mb + mass / 4)), my = mb + 2 * Jz / (Lb * Lb);
+        int found_pend = 0, found_yaw = 0;
+        for (int k = 0; k < 6; k++) {
+            assert_true(creal(modes[k].lambda) < 0);
+            if (fabs(modes[k].omega_n - w0) < 0.01 * w0) {
+                found_pend++;
+                assert_true(modes[k].f_n > 0.2 && modes[k].f_n < 0.5);
+            }
+            /* a root of my s² + cg s + kg */
+            double complex l = modes[k].lambda, r = my * l * l + cg * l + kg;
+            if (cabs(r) <= 1e-12 * (my * cabs(l * l) + cg * cabs(l) + kg)) found_yaw++;
+        }
+        assert_int_equal(found_pend, 2);
+        assert_int_equal(found_yaw, 2);
+    }
+    sky_model_destroy(m);
+}
+
+/* 'NAME = external' inputs: the quantity, and no track quantity excites them. */
+static void external_inputs(void **state)
+{
+    (void)state;
+    const char *t = "[inputs]\nu = alignment at 0\nF = external N\n[outputs]\ny = m\n[ss]\nA = -1\nB = 1, 2\nC = 1\n";
+    sky_model *m = NULL;
+    sky_error e;
+    if (sky_model_parse(t, strlen(t), "x.model", &m, &e)) fail_msg("%s", e.msg);
+    sky_model_quantity q;
+    int order;
+    double x;
+    assert_int_equal(sky_model_input(m, 1, &q, &order, &x), SKY_OK);
+    assert_int_equal(q, SKY_MQ_EXTERNAL);
+    assert_int_equal(order, 0);
+    assert_string_equal(sky_model_quantity_name(q), "external");
+    assert_int_equal(sky_model_quantity_parse("external"), -1);   /* not a track quantity */
+    double w = 2.0;
+    double complex H;
+    assert_int_equal(sky_model_freqresp_quantity(m, SKY_MQ_ALIGNMENT, 0, 10, &w, 1, &H, NULL), SKY_OK);
+    assert_close(creal(H), creal(1.0 / (2.0 * I + 1.0)), 1e-14, 0);   /* u alone, not F's 2 */
+    assert_close(cimag(H), cimag(1.0 / (2.0 * I + 1.0)), 1e-14, 0);
+    sky_model_destroy(m);
+    const char *bad = "[inputs]\nF = externally at 0\n[ss]\nA = -1\nB = 1\n";
+    assert_int_equal(sky_model_parse(bad, strlen(bad), "x.model", &m, &e), SKY_EPARSE);
+    assert_non_null(strstr(e.msg, "x.model:2: input 'F': 'externally' is not a track quantity"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(suspension_free_is_paper_cabin), cmocka_unit_test(suspension_actuator_closed_form),
         cmocka_unit_test(suspension_static_limit),        cmocka_unit_test(suspension_cli),
+        cmocka_unit_test(hbahn_rigid_guide_is_paper_cabin), cmocka_unit_test(hbahn_static_limits),
+        cmocka_unit_test(hbahn_symmetry),                 cmocka_unit_test(hbahn_modes),
+        cmocka_unit_test(external_inputs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
