@@ -322,6 +322,37 @@ static void hbahn_modes(void **state)
     sky_model_destroy(m);
 }
 
+/* Against tests/oracle/gen_hbahn.py: the same vehicle from its energies
+ * (positions of the joints and the CG, Lagrange's equations by numpy), not
+ * from the file's hand-expanded matrices.  Crosslevel and alignment, six
+ * outputs, 0.05–50 rad/s, empty and fully loaded: 1e-10 relative (two
+ * backward-stable solves of a 3×3 system of condition below 1e4) plus 1e-13
+ * absolute where a response tends to zero (ϕ per alignment as ω → 0). */
+static void hbahn_against_energies(void **state)
+{
+    (void)state;
+    sky_model *m = load("models/h-bahn.model");
+    tu_table t = tu_load("hbahn_ref.txt");
+    double worst = 0;
+    for (size_t i = 0; i < t.nlines; i++) {
+        char q[32], out[32];
+        double payload, w, re, im;
+        if (sscanf(t.line[i], "%31s %31s %lf %lf %lf %lf", q, out, &payload, &w, &re, &im) != 6)
+            fail_msg("bad line %zu of hbahn_ref.txt", i + 1);
+        set(m, "payload", payload);
+        double complex H = Hq(m, sky_model_quantity_parse(q), out, w), want = re + I * im;
+        double err = cabs(H - want);
+        worst = fmax(worst, err / (cabs(want) + 1e-3));
+        if (!(err <= 1e-10 * cabs(want) + 1e-13))
+            fail_msg("%s -> %s payload %g w=%g: model %.15g%+.15gi, oracle %.15g%+.15gi", q, out, payload, w,
+                     creal(H), cimag(H), re, im);
+    }
+    print_message("h-bahn vs its energies (numpy): worst relative difference %.3g over %zu points\n", worst,
+                  t.nlines);
+    tu_table_free(&t);
+    sky_model_destroy(m);
+}
+
 /* 'NAME = external' inputs: the quantity, and no track quantity excites them. */
 static void external_inputs(void **state)
 {
@@ -356,7 +387,7 @@ int main(void)
         cmocka_unit_test(suspension_static_limit),        cmocka_unit_test(suspension_cli),
         cmocka_unit_test(hbahn_rigid_guide_is_paper_cabin), cmocka_unit_test(hbahn_static_limits),
         cmocka_unit_test(hbahn_symmetry),                 cmocka_unit_test(hbahn_modes),
-        cmocka_unit_test(external_inputs),
+        cmocka_unit_test(hbahn_against_energies), cmocka_unit_test(external_inputs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
