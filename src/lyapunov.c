@@ -78,7 +78,7 @@ int sky_lyapunov_shaping(const sky_spectrum *s, double gain, double speed, size_
         if (!(p[k] > 0.0))
             return sky_fail(err, SKY_EINVAL,
                             "spectrum %s has a pole at n = 0 (its 1/n^2): no stationary shaping filter, and "
-                            "the whole-axis variance diverges; only spectra finite at n = 0 (ORE) qualify",
+                            "the whole-axis variance diverges",
                             sky_spectrum_name(s));
     if (e + 2 > (int)N)
         return sky_fail(err, SKY_EINVAL, "spectrum %s: its second derivative is not a filtered white noise",
@@ -151,10 +151,11 @@ int sky_lyapunov_cabin_rms(const sky_params *p, const sky_track_input *in, sky_l
     int rc = sky_ss_cabin(p, Ac, Bc, Cc, Dc, err);
     if (rc) return rc;
     if (!(p->speed > 0.0))
-        return sky_fail(err, SKY_EDOMAIN, "the Lyapunov method needs a speed > 0 (the track is then a process in time)");
+        return sky_fail(err, SKY_EDOMAIN, "the Lyapunov method needs a speed > 0 (got %g km/h): a standing "
+                        "vehicle sees no random process in time; use speeds > 0", p->speed * 3.6);
     if (!(p->damping > 0.0))
-        return sky_fail(err, SKY_EDOMAIN, "the Lyapunov method needs damping > 0 (an undamped cabin has no "
-                                          "stationary response)");
+        return sky_fail(err, SKY_EDOMAIN, "the Lyapunov method needs damping > 0 (got 0): an undamped cabin has "
+                                          "no stationary response");
     size_t nf;
     double Af[9], Bf[3], Cf[9], Df[3];
     if ((rc = sky_lyapunov_shaping(in->spectrum, in->gain, p->speed, &nf, Af, Bf, Cf, Df, err))) return rc;

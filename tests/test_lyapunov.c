@@ -245,6 +245,8 @@ static void cli_method(void **state)
     tu_run_fails("rms --spectrum ore-low-crosslevel --band 1:50 --method lyapunov", 2, "not with --band");
     tu_run_fails("rms --spectrum ore-low-crosslevel --periodic --method lyapunov", 2, "not with --periodic");
     tu_run_fails("rms --spectrum ore-low-crosslevel --method simpson", 2, "quadrature or lyapunov");
+    tu_run_fails("rms --spectrum ore-low-crosslevel --method lyapunov --speeds 0:10:5", 2, "needs a speed > 0");
+    tu_run_fails("rms --spectrum ore-low-crosslevel --method lyapunov --damping 0 --speeds 10", 2, "needs damping > 0");
 }
 
 int main(void)
