@@ -62,9 +62,10 @@ int sky_lyapunov_solve(size_t n, const double *A, const double *Q, double *X, sk
 }
 
 int sky_lyapunov_shaping(const sky_spectrum *s, double gain, double speed, size_t *n, double Af[9],
-                         double Bf[3], double Cf[9], double Df[3], sky_error *err)
+                         double Bf[3], double Cf[9], double Df[3], int *dz_ok, sky_error *err)
 {
-    if (!s || !n || !Af || !Bf || !Cf || !Df) return sky_fail(err, SKY_EINVAL, "sky_lyapunov_shaping: NULL argument");
+    if (!s || !n || !Af || !Bf || !Cf || !Df || !dz_ok)
+        return sky_fail(err, SKY_EINVAL, "sky_lyapunov_shaping: NULL argument");
     if (!(isfinite(speed) && speed > 0.0))
         return sky_fail(err, SKY_EINVAL, "shaping filter: speed must be finite and > 0 m/s (got %g)", speed);
     if (!(isfinite(gain) && gain > 0.0))
@@ -74,25 +75,33 @@ int sky_lyapunov_shaping(const sky_spectrum *s, double gain, double speed, size_
     size_t N;
     int rc = sky_spectrum_rational(s, &g, &e, p, &N, err);
     if (rc) return rc;
-    for (size_t k = 0; k < N; k++)
-        if (!(p[k] > 0.0))
-            return sky_fail(err, SKY_EINVAL,
-                            "spectrum %s has a pole at n = 0 (its 1/n^2): no stationary shaping filter, and "
-                            "the whole-axis variance diverges",
-                            sky_spectrum_name(s));
-    if (e + 2 > (int)N)
+    /* poles at n = 0: one (FRA) leaves Δz' stationary; the filter is then Δz''s */
+    size_t z0 = 0, Nf = 0;
+    double pf[SKY_SPECTRUM_RATIONAL_MAX];
+    for (size_t k = 0; k < N; k++) {
+        if (!(p[k] >= 0.0) || !isfinite(p[k]))
+            return sky_fail(err, SKY_EINVAL, "spectrum %s: pole %g rad/m is not finite and >= 0", sky_spectrum_name(s),
+                            p[k]);
+        if (p[k] == 0.0) z0++; else pf[Nf++] = p[k];
+    }
+    if (z0 > 1 || Nf == 0)
+        return sky_fail(err, SKY_EINVAL, "spectrum %s has a multiple pole at n = 0: not even its slope is a "
+                        "stationary process", sky_spectrum_name(s));
+    if (e + 2 - (int)z0 > (int)Nf)
         return sky_fail(err, SKY_EINVAL, "spectrum %s: its second derivative is not a filtered white noise",
                         sky_spectrum_name(s));
-    /* D(s) = Π (s + p_k v) = s^N + d[N−1] s^(N−1) + … + d[0] */
+    /* D(s) = Π (s + p_k v) over the poles off 0 = s^Nf + d[Nf−1] s^(Nf−1) + … + d[0] */
     double d[SKY_SPECTRUM_RATIONAL_MAX + 1] = {1.0};
-    for (size_t k = 0; k < N; k++) {
-        double r = p[k] * speed;
+    for (size_t k = 0; k < Nf; k++) {
+        double r = pf[k] * speed;
         for (size_t j = k + 1; j > 0; j--) d[j] = d[j - 1] + r * d[j];
         d[0] *= r;
     }
     /* G(n) = g Ω^(2e)/Π(Ω² + p²) with Ω = ω/v becomes the two-sided
-     * S(ω) = gain G/(2v) = K² ω^(2e)/Π(ω² + (p v)²), K² = gain g v^(2N−2e−1)/2 */
+     * S(ω) = gain G/(2v) = K² ω^(2e)/Π(ω² + (p v)²), K² = gain g v^(2N−2e−1)/2;
+     * with a pole p = 0, Δz' has ω² S = K² ω^(2e)/Π'(ω² + (p v)²) */
     double K = sqrt(gain * g * pow(speed, (double)(2 * (int)N - 2 * e - 1)) / 2.0);
+    N = Nf;
     memset(Af, 0, N * N * sizeof *Af);
     memset(Bf, 0, N * sizeof *Bf);
     memset(Cf, 0, 3 * N * sizeof *Cf);
@@ -100,8 +109,8 @@ int sky_lyapunov_shaping(const sky_spectrum *s, double gain, double speed, size_
     for (size_t k = 0; k + 1 < N; k++) Af[k + (k + 1) * N] = 1.0;      /* ξ_k' = ξ_(k+1) */
     for (size_t k = 0; k < N; k++) Af[(N - 1) + k * N] = -d[k];        /* ξ_(N−1)' = w − Σ d_k ξ_k */
     Bf[N - 1] = 1.0;
-    for (int j = 0; j < 3; j++) {         /* Δz^(j) = K ξ^(e+j) */
-        size_t k = (size_t)(e + j);
+    for (int j = (int)z0; j < 3; j++) {   /* Δz^(j) = K ξ^(e+j−z0) */
+        size_t k = (size_t)(e + j - (int)z0);
         if (k < N) {
             Cf[j + 3 * k] = K;
         } else {                          /* k = N: ξ^(N) = w − Σ d ξ */
@@ -110,6 +119,7 @@ int sky_lyapunov_shaping(const sky_spectrum *s, double gain, double speed, size_
         }
     }
     *n = N;
+    *dz_ok = z0 == 0;
     return SKY_OK;
 }
 
@@ -157,8 +167,14 @@ int sky_lyapunov_cabin_rms(const sky_params *p, const sky_track_input *in, sky_l
         return sky_fail(err, SKY_EDOMAIN, "the Lyapunov method needs damping > 0 (got 0): an undamped cabin has "
                                           "no stationary response");
     size_t nf;
+    int dz_ok;
     double Af[9], Bf[3], Cf[9], Df[3];
-    if ((rc = sky_lyapunov_shaping(in->spectrum, in->gain, p->speed, &nf, Af, Bf, Cf, Df, err))) return rc;
+    if ((rc = sky_lyapunov_shaping(in->spectrum, in->gain, p->speed, &nf, Af, Bf, Cf, Df, &dz_ok, err))) return rc;
+    /* without a stationary Δz the states may not need β (the built-in cabin's
+     * B has no β column); an output that does is infinite below */
+    if (!dz_ok && (Bc[0] != 0.0 || Bc[1] != 0.0))
+        return sky_fail(err, SKY_EDOMAIN, "the cabin's states need the bogie roll itself, which this spectrum "
+                        "does not make stationary");
     /* z = [x; ξ]: u = [β, β', β''] = (Cf ξ + Df w)/(2a) */
     const size_t n = 2 + nf;
     const double s = 1.0 / (2.0 * p->a);
@@ -199,7 +215,7 @@ int sky_lyapunov_cabin_rms(const sky_params *p, const sky_track_input *in, sky_l
     const double tau[5] = {0.0, ta, tb, ta + tb, fabs(tb - ta)}, wt[5] = {0.25, 0.25, 0.25, 0.125, 0.125};
     double var[3];
     for (size_t r = 0; r < 3; r++) {
-        if (Dw[r] != 0.0) { var[r] = INFINITY; continue; }
+        if (Dw[r] != 0.0 || (!dz_ok && Dc[r] != 0.0)) { var[r] = INFINITY; continue; }
         double c[5], sum = 0.0;
         for (size_t j = 0; j < n; j++) c[j] = C[r + 3 * j];
         for (size_t k = 0; k < 5; k++) {

@@ -82,24 +82,28 @@ static void solve_errors(void **state)
 }
 
 /* |Cf_j (jωI − Af)⁻¹ Bf + Df_j|² = ω^(2j) gain G(ω/(2πv))/(2v) for the rows
- * Δz, Δz', Δz'', at 25 frequencies 1e-3 to 1e3 rad/s and three speeds (the
+ * Δz, Δz', Δz'' (Δz', Δz'' for FRA, whose Δz is not stationary), at 25 frequencies 1e-3 to 1e3 rad/s and three speeds (the
  * 2×2/3×3 complex solve in closed arithmetic; 1e-11 relative, the companion
  * form's rounding at the far ends, relative to the terms summed). */
 static void shaping_matches_spectrum(void **state)
 {
     (void)state;
-    const char *names[] = {"ore-low-crosslevel", "ore-high-crosslevel", "ore-low-vertical", "ore-high-vertical"};
+    const char *names[] = {"ore-low-crosslevel", "ore-high-crosslevel", "ore-low-vertical", "ore-high-vertical",
+                           "fra-1-vertical", "fra-6-vertical"};
     const double speeds[] = {2.0, 13.9, 50.0};
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 6; k++) {
         sky_spectrum *s = tu_spectrum(names[k]);
         sky_track_input in;
         assert_int_equal(sky_track_input_init(&in, s, NULL), SKY_OK);
         for (int iv = 0; iv < 3; iv++) {
             double v = speeds[iv], Af[9], Bf[3], Cf[9], Df[3];
             size_t n;
+            int dz_ok;
             sky_error e;
-            if (sky_lyapunov_shaping(s, in.gain, v, &n, Af, Bf, Cf, Df, &e)) fail_msg("%s", e.msg);
-            assert_true(n == 2 || n == 3);
+            if (sky_lyapunov_shaping(s, in.gain, v, &n, Af, Bf, Cf, Df, &dz_ok, &e)) fail_msg("%s", e.msg);
+            int fra = strncmp(names[k], "fra", 3) == 0;
+            assert_int_equal(dz_ok, !fra);   /* FRA: Δz not stationary, Δz' is */
+            assert_true(n == (fra ? 1u : strstr(names[k], "crosslevel") ? 3u : 2u));
             for (int i = 0; i < 25; i++) {
                 double w = 1e-3 * pow(10.0, i / 4.0);
                 /* x = (jωI − Af)⁻¹ Bf by Gaussian elimination (n <= 3) */
@@ -120,7 +124,7 @@ static void shaping_matches_spectrum(void **state)
                     x[r] = sum / M[r][r];
                 }
                 double S = in.gain * sky_spectrum_eval(s, w / (2 * M_PI * v)) / (2 * v);
-                for (int j = 0; j < 3; j++) {
+                for (int j = fra; j < 3; j++) {
                     double complex F = Df[j];
                     double mag = fabs(Df[j]);
                     for (size_t q = 0; q < n; q++) {
@@ -146,15 +150,20 @@ static void shaping_matches_spectrum(void **state)
  * integrand tends to its n = 0 value (b² G(0)/(2a)², vertical) or to zero
  * (cross-level, G ~ n²), a fraction ≈ 1e-12/n_r = 3e-10 at most
  * (n_r = Ω_r/2π = 3.3e-3 cycle/m).  Both are below the 1e-8 asked of the
- * RMS (a variance fraction f changes the RMS by f/2). */
+ * RMS (a variance fraction f changes the RMS by f/2).  FRA (G ~ Ω^-4 above
+ * Ω_c too; ~ 1/Ω² below): phi only, whose |H_ϕβ|² ~ ω² makes the integrand
+ * tend to a constant at n = 0, so the band leaves out 1e-12/n_c = 8e-12;
+ * y_c's whole-axis variance is infinite. */
 static void cabin_against_quadrature(void **state)
 {
     (void)state;
-    const char *names[] = {"ore-low-crosslevel", "ore-high-crosslevel", "ore-low-vertical", "ore-high-vertical"};
+    const char *names[] = {"ore-low-crosslevel", "ore-high-crosslevel", "ore-low-vertical", "ore-high-vertical",
+                           "fra-1-vertical", "fra-6-vertical"};
     const double speeds[] = {10, 50, 120}, damping[] = {0.05, 0.2, 1.0}, spacing[][2] = {{2, 6}, {0, 0}, {3, 0}};
     double worst = 0;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 6; k++) {
         sky_spectrum *s = tu_spectrum(names[k]);
+        int fra = strncmp(names[k], "fra", 3) == 0;
         for (int iv = 0; iv < 3; iv++)
             for (int id = 0; id < 3; id++)
                 for (int is = 0; is < 3; is++) {
@@ -173,7 +182,8 @@ static void cabin_against_quadrature(void **state)
                     sky_rms Q;
                     if (sky_rms_eval(&p, &in, &Q, &e)) fail_msg("%s", e.msg);
                     const double got[2] = {L.phi, L.yc}, want[2] = {Q.phi, Q.yc};
-                    for (int c = 0; c < 2; c++) {
+                    if (fra) assert_true(isinf(L.yc));   /* y_c needs β itself: G ~ 1/n² at 0 */
+                    for (int c = 0; c < 2 - fra; c++) {
                         double rel = fabs(got[c] - want[c]) / want[c];
                         worst = fmax(worst, rel);
                         if (!(rel < 1e-8))
@@ -195,9 +205,9 @@ static void cabin_errors(void **state)
     sky_error e;
     sky_params p = sky_params_default();
     sky_lyapunov_rms L;
-    const char *bad[] = {"fra-1-vertical", "iso8608-a", "sncf-good"};
-    const char *why[] = {"pole at n = 0", "not rational", "not rational"};
-    for (int k = 0; k < 3; k++) {
+    const char *bad[] = {"iso8608-a", "sncf-good"};
+    const char *why[] = {"not rational", "not rational"};
+    for (int k = 0; k < 2; k++) {
         sky_spectrum *s = tu_spectrum(bad[k]);
         sky_track_input in;
         assert_int_equal(sky_track_input_init(&in, s, NULL), SKY_OK);
@@ -240,8 +250,11 @@ static void cli_method(void **state)
     }
     sky_spectrum_destroy(s);
     free(out);
-    tu_run_fails("rms --spectrum fra-1-vertical --method lyapunov", 2, "ORE vertical and crosslevel spectra qualify");
-    tu_run_fails("rms --spectrum iso8608-a --method lyapunov", 2, "not rational");
+    tu_run_fails("rms --spectrum iso8608-a --method lyapunov", 2, "the ORE and FRA vertical and crosslevel spectra qualify");
+    tu_run_fails("rms --spectrum sncf-poor --method lyapunov", 2, "not rational");
+    out = tu_run_ok("rms --spectrum fra-3-vertical --speeds 40 --method lyapunov");
+    assert_true(tu_csv_field(out, 0, 1) > 0 && isinf(tu_csv_field(out, 0, 2)));
+    free(out);
     tu_run_fails("rms --spectrum ore-low-crosslevel --band 1:50 --method lyapunov", 2, "not with --band");
     tu_run_fails("rms --spectrum ore-low-crosslevel --periodic --method lyapunov", 2, "not with --periodic");
     tu_run_fails("rms --spectrum ore-low-crosslevel --method simpson", 2, "quadrature or lyapunov");

@@ -1,6 +1,6 @@
 /* skytrain — exact output variances from a Lyapunov solve (MATLAB's covar).
  *
- * Where the track spectrum is rational in n² (the ORE families: G(n) =
+ * Where the track spectrum is rational in n² (the ORE and FRA families: G(n) =
  * g Ω^(2e)/Π(Ω² + p_k²), Ω = 2πn), a vehicle at speed v sees it as the output
  * of a finite-dimensional shaping filter driven by white noise, and the
  * variance of every vehicle output over the whole frequency axis follows
@@ -42,16 +42,20 @@ int sky_lyapunov_solve(size_t n, const double *A, const double *Q, double *X, sk
  * two-sided PSD S(ω) = gain·G(ω/(2πv))/(2v) [m² s/rad] and ∫₀^∞ gain·G dn =
  * (1/2π) ∫ S dω.  *n (the number of poles, <= 3) states in controllable
  * canonical form; Af n×n, Bf n, Cf 3×n, Df 3 (only Δz'' may have a direct
- * term).  SKY_EINVAL for a spectrum that is not rational, a pole at n = 0 (FRA:
- * no stationary filter) or v not finite and > 0. */
+ * term).  A spectrum with a simple pole at n = 0 (FRA's 1/Ω²) has no
+ * stationary Δz, but Δz' is one: then *dz_ok = 0, the filter is Δz's
+ * (Δz' = K s^e/Π'(s + p v) w over the other poles) and row 0 of Cf and Df[0]
+ * are zero; else *dz_ok = 1.  SKY_EINVAL for a spectrum that is not
+ * rational, a double pole at n = 0, or v not finite and > 0. */
 int sky_lyapunov_shaping(const sky_spectrum *s, double gain, double speed, size_t *n, double Af[9],
-                         double Bf[3], double Cf[9], double Df[3], sky_error *err);
+                         double Bf[3], double Cf[9], double Df[3], int *dz_ok, sky_error *err);
 
 /* Whole-axis RMS values of the built-in cabin (sky_ss_cabin, bogie roll
  * β = Δz/(2a)) at the speed in p, for the spectrum, gain and axle spacings of
  * in (its band is ignored: the whole axis, 0 < n < ∞).  An output with a
  * white-noise direct term has an infinite variance: +INFINITY (acc for every
- * ORE spectrum: the β'' PSD is flat at high n).  Errors: SKY_EINVAL (no
+ * ORE and FRA spectrum: the β'' PSD is flat at high n), and so has one that
+ * needs β itself when Δz is not stationary (yc for FRA).  Errors: SKY_EINVAL (no
  * spectrum, a periodic line asked for, as sky_lyapunov_shaping), SKY_EPARAM,
  * SKY_EDOMAIN (speed 0, undamped cabin), as sky_lyapunov_solve. */
 typedef struct sky_lyapunov_rms {

@@ -442,10 +442,11 @@ static const char rms_help[] =
     "  --plot FILE        rms_acc and rms_acc_wd over speed: .png .svg .pdf\n"
     "  --method M         quadrature (over the band, every column) or lyapunov: exact\n"
     "                     whole-axis values (0 < n < inf) for a rational spectrum\n"
-    "                     (ORE vertical or crosslevel), from one Lyapunov solve of the\n"
-    "                     cabin with the spectrum's shaping filter; CSV speed_kmh,\n"
-    "                     rms_phi (rad), rms_y (m), as the whole-axis rms_acc is\n"
-    "                     infinite (docs/spectra.md, Exact variances) [quadrature]\n"
+    "                     (ORE, FRA), from one Lyapunov solve of the cabin with the\n"
+    "                     spectrum's shaping filter; CSV speed_kmh, rms_phi (rad),\n"
+    "                     rms_y (m; inf for FRA, whose long waves never end), as the\n"
+    "                     whole-axis rms_acc is infinite (docs/spectra.md, Exact\n"
+    "                     variances)                             [quadrature]\n"
     "\n"
     "Example:  skytrain rms --spectrum ore-low-crosslevel --speeds 10:100:10 --periodic\n\n";
 
@@ -687,11 +688,12 @@ int cli_speeds(const cli *c, const char *arg, sky_range *sr)
 static int rms_lyapunov(const cli *c, const sky_spectrum *s, const sky_track_input *in, const sky_range *sr)
 {
     size_t nf;
+    int dz_ok;
     double Af[9], Bf[3], Cf[9], Df[3];
     sky_error e;
-    if (sky_lyapunov_shaping(s, in->gain, 1.0, &nf, Af, Bf, Cf, Df, &e))
-        return cli_error(c, EXIT_USAGE, "--method lyapunov: %s; ORE vertical and crosslevel spectra qualify "
-                         "(skytrain spectrum list)", e.msg);
+    if (sky_lyapunov_shaping(s, in->gain, 1.0, &nf, Af, Bf, Cf, Df, &dz_ok, &e))
+        return cli_error(c, EXIT_USAGE, "--method lyapunov: %s; the ORE and FRA vertical and crosslevel spectra "
+                         "qualify (skytrain spectrum list)", e.msg);
     double *res = malloc(3 * sr->count * sizeof *res);
     if (!res) return cli_error(c, EXIT_RUNTIME, "out of memory");
     int rc = 0;
@@ -752,8 +754,8 @@ int cmd_rms(int argc, char **argv)
     if (lyap && (!x.spec || x.psdfile || x.proffile || !isnan(x.nmin) || x.periodic != SKY_PERIODIC_NONE ||
                  x.weighting_given || c.plot))
         return cli_error(&c, EXIT_USAGE,
-                         "--method lyapunov: %s; it takes --spectrum with a rational spectrum (ORE vertical or "
-                         "crosslevel) alone, over the whole axis",
+                         "--method lyapunov: %s; it takes --spectrum with a rational spectrum (ORE, FRA) alone, "
+                         "over the whole axis",
                          !x.spec ? "no --spectrum" : x.psdfile ? "not with --psd" : x.proffile ? "not with --profile"
                          : !isnan(x.nmin) ? "not with --band (the variance is the whole axis', 0 < n < inf)"
                          : x.periodic != SKY_PERIODIC_NONE ? "not with --periodic or --periodic-only"
