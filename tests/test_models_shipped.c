@@ -257,6 +257,13 @@ static void hbahn_static_limits(void **state)
         assert_close(creal(H1(m, "cl1", "yc", 0)), b / (4 * a) / 2, 1e-13, 0);
     }
     sky_model_destroy(m);
+    /* the same through the program (%.12g) */
+    char *out = tu_run_ok("freqresp --model h-bahn --input alignment --output yc --fmin 0 --fmax 1 --points 2");
+    assert_close(tu_csv_field(out, 0, 4), 1, 1e-11, 0);
+    free(out);
+    out = tu_run_ok("freqresp --model h-bahn --input crosslevel --output yc --fmin 0 --fmax 1 --points 2 --set payload=4923");
+    assert_close(tu_csv_field(out, 0, 4), 0.6 / 0.4, 1e-11, 0);
+    free(out);
 }
 
 /* Front–rear symmetry: the axles of either bogie act alike on roll and
