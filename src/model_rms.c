@@ -160,7 +160,8 @@ int sky_model_rms(const sky_model *m, const sky_model_excitation *x, double spee
         return sky_fail(err, SKY_EINVAL, "the speed must be finite and >= 0 m/s (got %g)", speed);
     const size_t n = m->n, no = m->no;
     int reads[SKY_MODEL_QUANTITY_COUNT] = {0}, first[SKY_MODEL_QUANTITY_COUNT];
-    for (size_t i = m->ni; i-- > 0;) { reads[m->in[i].quantity] = 1; first[m->in[i].quantity] = (int)i; }
+    for (size_t i = m->ni; i-- > 0;)   /* an external input (an actuator) is not excited */
+        if ((int)m->in[i].quantity < SKY_MODEL_QUANTITY_COUNT) { reads[m->in[i].quantity] = 1; first[m->in[i].quantity] = (int)i; }
     for (int q = 0; q < SKY_MODEL_QUANTITY_COUNT; q++) {
         const sky_spectrum *s = x->spectrum[q];
         if (reads[q] && !s)
@@ -168,8 +169,10 @@ int sky_model_rms(const sky_model *m, const sky_model_excitation *x, double spee
                             sky_model_quantity_name(q), m->in[first[q]].name, sky_model_quantity_name(q));
         if (s && sky_spectrum_quantity(s) != spectrum_quantity(q) &&
             !(q == SKY_MQ_CROSSLEVEL && sky_spectrum_quantity(s) == SKY_Q_VERTICAL))
-            return sky_fail(err, SKY_EINVAL, "spectrum '%s' is a %s spectrum; %s needs a %s one", sky_spectrum_name(s),
+            return sky_fail(err, SKY_EINVAL, "spectrum '%s' is %s %s spectrum; %s needs %s %s one", sky_spectrum_name(s),
+                            strchr("aeiou", sky_quantity_name(sky_spectrum_quantity(s))[0]) ? "an" : "a",
                             sky_quantity_name(sky_spectrum_quantity(s)), sky_model_quantity_name(q),
+                            strchr("aeiou", sky_quantity_name(spectrum_quantity(q))[0]) ? "an" : "a",
                             sky_quantity_name(spectrum_quantity(q)));
     }
     sky_mode *md = sky_malloc(n * sizeof *md);

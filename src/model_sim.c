@@ -105,6 +105,10 @@ int sky_model_simulate(const sky_model *m, const sky_profile *prof, double speed
     for (size_t g = 0; g < ng && !rc; g++) {
         const double *L, *R;
         size_t i = gfirst[g];
+        if ((int)m->in[i].quantity >= SKY_MODEL_QUANTITY_COUNT) {   /* external (an actuator): not driven, 0 */
+            for (int d = 0; d <= gord[g]; d++) memset(sig[3 * g + d], 0, rows * sizeof *sig[3 * g + d]);
+            continue;
+        }
         if ((rc = quantity_columns(prof, m->in[i].quantity, &L, &R, err))) break;
         rc = sky_track_band_shift(L, R, prof->n, prof->dx, span / 2 - m->xpos[i], v, M, i0, rows, sig[3 * g],
                                   sig[3 * g + 1], sig[3 * g + 2], err);

@@ -389,6 +389,10 @@ static void spectra_found_anywhere(void **state)
     char *out, *err;
     int st = tu_run("spectrum show ore-low-crosslevel --points 5", &out, &err);
     int st_rms = tu_run("rms --spectrum ore-low-crosslevel --speeds 50", NULL, NULL);
+    /* the shipped models too, beside the spectra (models/ for spectra/) */
+    int st_model = tu_run("params --model meisinger-cabin", NULL, NULL);
+    char *err4;
+    int st_model_missing = tu_run("params --model no-such-model", NULL, &err4);
     char *err2;
     int st_missing = tu_run("spectrum show no-such-spectrum", NULL, &err2);
     setenv("SKYTRAIN_SPECTRA", "/nonexistent/spectra", 1);
@@ -401,6 +405,14 @@ static void spectra_found_anywhere(void **state)
     if (st != 0) fail_msg("spectrum show from %s: exit %d: %s", dir, st, err);
     assert_string_equal(out, here);
     assert_int_equal(st_rms, 0);
+    assert_int_equal(st_model, 0);
+    assert_int_equal(st_model_missing, 2);
+    {
+        char want[8192];
+        snprintf(want, sizeof want, "in: models, %s/models, ", top);
+        if (!strstr(err4, want)) fail_msg("the models looked in: %s", err4);
+    }
+    free(err4);
     /* the places, in order: ./spectra, the source tree beside build/bin, the
      * installed layout beside it, the compiled-in PREFIX */
     char want[8192], bindir[4096];

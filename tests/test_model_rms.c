@@ -157,7 +157,7 @@ static void bad_cases(void **state)
     /* an alignment spectrum for crosslevel */
     use(&x, SKY_MQ_CROSSLEVEL, al);
     assert_int_equal(sky_model_rms(m, &x, 10, r, wd, &e), SKY_EINVAL);
-    assert_non_null(strstr(e.msg, "is a alignment spectrum; crosslevel needs a crosslevel one"));
+    assert_non_null(strstr(e.msg, "is an alignment spectrum; crosslevel needs a crosslevel one"));
     use(&x, SKY_MQ_CROSSLEVEL, cl);
     /* a band outside the spectrum's domain, an inverted band, a bad speed */
     sky_spectrum *tab = tu_spectrum("example-table");   /* a table: a bounded domain */
@@ -234,7 +234,7 @@ static void cli_errors(void **state)
     (void)state;
     tu_run_fails("rms --model meisinger-cabin", 2, "needs --spectrum NAME, once for each track quantity");
     tu_run_fails("rms --model meisinger-cabin --spectrum ore-low-alignment", 2,
-                 "--spectrum ore-low-alignment: a alignment spectrum, but model models/meisinger-cabin.model has "
+                 "--spectrum ore-low-alignment: an alignment spectrum, but model models/meisinger-cabin.model has "
                  "no input reading alignment");
     tu_run_fails("rms --model meisinger-cabin --spectrum ore-low-crosslevel --spectrum ore-high-vertical", 2,
                  "--spectrum ore-low-crosslevel and --spectrum ore-high-vertical both excite crosslevel");

@@ -387,6 +387,44 @@ static void external_inputs(void **state)
     assert_non_null(strstr(e.msg, "x.model:2: input 'F': 'externally' is not a track quantity"));
 }
 
+/* A model with an external input (the actuator torque T) through rms and
+ * simulate: T is not driven by the track (it once indexed the spectra past
+ * their end: a crash).  With k_s = c_s = 0 the suspension model is the paper's
+ * cabin, so its phi, yc, acc and acc_wd equal meisinger-cabin's (to 1e-10,
+ * the model tests' bar) and its torque output is 0. */
+static void external_input_in_rms_and_simulate(void **state)
+{
+    (void)state;
+    char *a = tu_run_ok("rms --model cabin-lateral-suspension --spectrum ore-low-crosslevel --speeds 20,50");
+    char *b = tu_run_ok("rms --model meisinger-cabin --spectrum ore-low-crosslevel --speeds 20,50");
+    /* a: speed,phi,yc,acc,rel,torque,acc_wd; b: speed,phi,yc,acc,acc_wd */
+    for (int r = 0; r < 2; r++) {
+        for (int k = 1; k <= 3; k++) assert_close(tu_csv_field(a, r, k), tu_csv_field(b, r, k), 1e-10, 0);
+        assert_close(tu_csv_field(a, r, 6), tu_csv_field(b, r, 4), 1e-10, 0);
+        assert_true(tu_csv_field(a, r, 5) == 0.0);
+    }
+    free(a);
+    free(b);
+    char prof[] = "/tmp/skytrain-ext-XXXXXX.csv";
+    FILE *f = fdopen(mkstemps(prof, 4), "w");
+    fputs("x_m,crosslevel_m\n", f);
+    for (int k = 0; k < 2000; k++) fprintf(f, "%g,%.12g\n", 0.25 * k, 1e-3 * sin(0.02 * k) + 4e-4 * cos(0.3 * k));
+    fclose(f);
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "simulate --model cabin-lateral-suspension --track %s --speed 50", prof);
+    a = tu_run_ok(cmd);
+    snprintf(cmd, sizeof cmd, "simulate --model meisinger-cabin --track %s --speed 50", prof);
+    b = tu_run_ok(cmd);
+    for (int r = 0; r < 50; r++)
+        for (int k = 0; k <= 4; k++) {
+            double x = tu_csv_field(a, r, k), y = tu_csv_field(b, r, k);
+            assert_true(fabs(x - y) <= 1e-10 * fmax(fabs(y), 1e-12));
+        }
+    free(a);
+    free(b);
+    unlink(prof);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -395,6 +433,7 @@ int main(void)
         cmocka_unit_test(hbahn_rigid_guide_is_paper_cabin), cmocka_unit_test(hbahn_static_limits),
         cmocka_unit_test(hbahn_symmetry),                 cmocka_unit_test(hbahn_modes),
         cmocka_unit_test(hbahn_against_energies), cmocka_unit_test(external_inputs),
+        cmocka_unit_test(external_input_in_rms_and_simulate),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

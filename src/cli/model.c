@@ -13,8 +13,9 @@ enum { OPT_M_MODEL = OPT_FIRST_OWN + 200, OPT_M_SET, OPT_M_FMIN, OPT_M_FMAX, OPT
 
 #define MODEL_HELP_COMMON                                                                     \
     "  --model FILE       the model file (docs/models.md); a bare NAME is looked up as\n"    \
-    "                     NAME.model in models/, $SKYTRAIN_MODELS and the installed\n"      \
-    "                     share/skytrain/models (e.g. meisinger-cabin)\n"                   \
+    "                     NAME.model in $SKYTRAIN_MODELS, ./models, then beside the\n"     \
+    "                     spectra the program finds (its tree's models/, the installed\n"   \
+    "                     share/skytrain/models), e.g. meisinger-cabin\n"                  \
     "  --set NAME=VALUE   set the model parameter NAME (a free one, not derived) to\n"       \
     "                     VALUE in SI units, as in the file; repeatable.  Derived\n"         \
     "                     parameters and the matrices follow.\n"                             \
@@ -100,28 +101,37 @@ static int load_model(const cli *c, const char *arg, sky_model **m)
         if (sky_model_load(arg, m, &e)) return cli_input_error(c, &e);
         return 0;
     }
-    static char beside[4096];
-    const char *dirs[4];
-    size_t nd = 0;
-    dirs[nd++] = "models";
-    const char *env = getenv("SKYTRAIN_MODELS");
+    /* the places of the spectra (sky_spectrum_search_path: ./spectra, the
+     * source tree and the installed tree beside the program, the PREFIX
+     * built for), each with models/ for spectra/, after $SKYTRAIN_MODELS */
+    sky_spectrum_path sp;
+    sky_spectrum_search_path(&sp);
+    static char dir[SKY_SPECTRUM_PATH_MAX][4200];
+    const char *dirs[SKY_SPECTRUM_PATH_MAX + 1];
+    size_t nd = 0, nb = 0;
+    const char *env = getenv("SKYTRAIN_MODELS"), *senv = getenv("SKYTRAIN_SPECTRA");
     if (env && *env) dirs[nd++] = env;
-    ssize_t bl = readlink("/proc/self/exe", beside, sizeof beside - 40);
-    if (bl > 0) {
-        beside[bl] = '\0';
-        char *slash = strrchr(beside, '/');
-        if (slash) { strcpy(slash, "/../share/skytrain/models"); dirs[nd++] = beside; }
+    for (size_t i = 0; i < sp.count; i++) {
+        const char *d = sp.dir[i];
+        size_t dl = strlen(d);
+        if ((senv && *senv && strcmp(d, senv) == 0) || dl < 7 || strcmp(d + dl - 7, "spectra") != 0) continue;
+        if (strcmp(d, "./spectra") == 0) snprintf(dir[nb], sizeof dir[nb], "models");   /* paths read models/X */
+        else snprintf(dir[nb], sizeof dir[nb], "%.*smodels", (int)(dl - 7), d);
+        dirs[nd++] = dir[nb++];
     }
-    dirs[nd++] = SKYTRAIN_DATADIR "/models";
+    char looked[8192] = "";
     for (size_t i = 0; i < nd; i++) {
         char path[8192];
         int k = snprintf(path, sizeof path, "%s/%s.model", dirs[i], arg);
+        size_t ll = strlen(looked);
+        snprintf(looked + ll, sizeof looked - ll, "%s%s", i ? ", " : "", dirs[i]);
         if (k < 0 || (size_t)k >= sizeof path || access(path, F_OK) != 0) continue;
         if (sky_model_load(path, m, &e)) return cli_input_error(c, &e);
         return 0;
     }
-    return cli_error(c, EXIT_USAGE, "--model %s: no such file, and no %s.model in models/, $SKYTRAIN_MODELS or %s "
-                     "(give a path, or a shipped model such as meisinger-cabin)", arg, arg, SKYTRAIN_DATADIR "/models");
+    return cli_error(c, EXIT_USAGE, "--model %s: no such file, and no %s.model in: %s (give a path, or a shipped "
+                     "model such as meisinger-cabin; $SKYTRAIN_MODELS names a directory searched first)", arg, arg,
+                     looked);
 }
 
 typedef struct model_run {
@@ -536,7 +546,7 @@ int cli_model_rms(int argc, char **argv)
         int order;
         double xi;
         sky_model_input(m, i, &q, &order, &xi);
-        reads[q] = 1;
+        if ((int)q < SKY_MODEL_QUANTITY_COUNT) reads[q] = 1;   /* an external input (an actuator) is not excited */
     }
     for (size_t k = 0; k < nspec; k++) {
         if ((rc = cli_find_spectrum(c, spec[k], x.quantity, x.rule, &sp[k]))) goto out;
@@ -548,13 +558,15 @@ int cli_model_rms(int argc, char **argv)
             q0 = q1 = SKY_MQ_CROSSLEVEL;   /* two independent tracks: G_D = 2 G_v, as the built-in rms */
         else if (sq == SKY_Q_VERTICAL) { q0 = SKY_MQ_VERTICAL_LEFT; q1 = SKY_MQ_VERTICAL_RIGHT; }
         else {
-            rc = cli_error(c, EXIT_USAGE, "--spectrum %s: a %s spectrum excites no model input (use crosslevel, "
-                           "alignment or vertical)", spec[k], sky_quantity_name(sq));
+            rc = cli_error(c, EXIT_USAGE, "--spectrum %s: %s %s spectrum excites no model input (use crosslevel, "
+                           "alignment or vertical)", spec[k], strchr("aeiou", sky_quantity_name(sq)[0]) ? "an" : "a",
+                           sky_quantity_name(sq));
             goto out;
         }
         if (!reads[q0] && !reads[q1]) {
-            rc = cli_error(c, EXIT_USAGE, "--spectrum %s: a %s spectrum, but model %s has no input reading %s; drop it",
-                           spec[k], sky_quantity_name(sq), sky_model_file(m),
+            rc = cli_error(c, EXIT_USAGE, "--spectrum %s: %s %s spectrum, but model %s has no input reading %s; drop it",
+                           spec[k], strchr("aeiou", sky_quantity_name(sq)[0]) ? "an" : "a", sky_quantity_name(sq),
+                           sky_model_file(m),
                            q0 == q1 ? sky_model_quantity_name(q0) : "vertical-left or vertical-right");
             goto out;
         }
@@ -579,9 +591,9 @@ int cli_model_rms(int argc, char **argv)
                 sky_model_input(m, i, &qi, &order, &xi);
                 if ((int)qi == q) break;
             }
-            rc = cli_error(c, EXIT_USAGE, "model %s reads %s (input %s) but no --spectrum gives it: add a %s spectrum",
+            rc = cli_error(c, EXIT_USAGE, "model %s reads %s (input %s) but no --spectrum gives it: add %s spectrum",
                            sky_model_file(m), sky_model_quantity_name(q), sky_model_input_name(m, i),
-                           q == SKY_MQ_CROSSLEVEL ? "crosslevel" : q == SKY_MQ_ALIGNMENT ? "alignment" : "vertical");
+                           q == SKY_MQ_CROSSLEVEL ? "a crosslevel" : q == SKY_MQ_ALIGNMENT ? "an alignment" : "a vertical");
             goto out;
         }
     const size_t no = sky_model_noutputs(m), ncol = 1 + 2 * no;
