@@ -138,6 +138,9 @@ struct sky_map_plan {
     /* model for the general paths */
     sky_map_model model;
     int builtin_model;
+    int gen;                     /* the model form (fill_at)              */
+    size_t nph;                  /* its phase table: positions phx[nph]   */
+    double *phx, *ph;            /* ph[(2j)·nodes + k] = cos 2π n_k x_j, ph[(2j+1)·nodes + k] = −sin */
 };
 
 static void plan_free(sky_map_plan *P)
@@ -152,6 +155,8 @@ static void plan_free(sky_map_plan *P)
     sky_free(P->wb);
     sky_free(P->wd2);
     sky_free(P->by2);
+    sky_free(P->phx);
+    sky_free(P->ph);
     sky_free(P);
 }
 
@@ -186,7 +191,7 @@ static int cabin_fill(const sky_params *p, double *A, double *B, double *C, doub
 
 sky_map_model sky_map_model_cabin(void)
 {
-    sky_map_model m = {2, cabin_fill, NULL};
+    sky_map_model m = {2, cabin_fill, NULL, 0, NULL};
     return m;
 }
 
@@ -270,9 +275,21 @@ static int validate(const sky_map_spec *S, sky_error *err)
             return sky_fail(err, SKY_EPARAM, "speed %zu of %zu must be finite and >= 0 m/s (got %g)", k,
                             S->nspeeds, v);
     }
+    const int gen = S->model && S->model->fill_at && !S->model->fill;
     for (size_t a = 0; a < S->naxes; a++) {
         const sky_map_axis *ax = &S->axes[a];
+        char mname[48];
         const char *nm = sky_param_name(ax->param);
+        if (ax->param >= SKY_MAP_MODEL_PARAM) {
+            if (!gen)
+                return sky_fail(err, SKY_EINVAL, "axis %zu: a model parameter needs a model-form map model (fill_at)",
+                                a + 1);
+            snprintf(mname, sizeof mname, "model parameter %d", ax->param - SKY_MAP_MODEL_PARAM);
+            nm = mname;
+        } else if (gen && nm) {
+            return sky_fail(err, SKY_EINVAL, "axis %zu: a model-form map varies the model's own parameters "
+                            "(SKY_MAP_MODEL_PARAM + k), not %s", a + 1, nm);
+        }
         if (!nm) return sky_fail(err, SKY_EINVAL, "axis %zu: unknown parameter index %d", a + 1, ax->param);
         if (ax->param == P_SPEED)
             return sky_fail(err, SKY_EINVAL, "axis %zu: speed is the speed list, not an axis", a + 1);
@@ -289,6 +306,12 @@ static int validate(const sky_map_spec *S, sky_error *err)
         if (!isfinite(ax->from) || !isfinite(ax->to))
             return sky_fail(err, SKY_EPARAM, "axis %zu (%s=%g:%g:%zu): %s must be finite (got %g)", a + 1, nm,
                             ax->from, ax->to, ax->count, nm, isfinite(ax->from) ? ax->to : ax->from);
+        if (gen) {   /* a model parameter: any finite value; the model checks it at each point */
+            for (size_t i = 0; ax->is_list && i < ax->count; i++)
+                if (!isfinite(ax->list[i]))
+                    return sky_fail(err, SKY_EPARAM, "axis %zu (%s): value %zu must be finite", a + 1, nm, i + 1);
+            continue;
+        }
         /* every value when there are not too many; otherwise the ends (the
          * values lie between them and every bound is a half-line) */
         if (ax->count <= 100000) {
@@ -302,6 +325,7 @@ static int validate(const sky_map_spec *S, sky_error *err)
             if (rc) return rc;
         }
     }
+    if (gen) return SKY_OK;   /* the model's own checks, at its corners and points */
     /* derived quantities at every corner of the grid */
     double vmin = S->speeds[0], vmax = S->speeds[0];
     for (size_t k = 1; k < S->nspeeds; k++) { vmin = fmin(vmin, S->speeds[k]); vmax = fmax(vmax, S->speeds[k]); }
@@ -357,6 +381,31 @@ static void gauss_legendre(int n, double *x, double *w)
 
 /* ---- the per-speed quadrature grid --------------------------------------- */
 
+typedef struct gen_point gen_point;
+/* One point of a model-form map: the model's matrices, its inputs grouped
+ * by position (orders 0, 1, 2 of a group folded together), the modal form,
+ * and scratch.  Heap memory: n goes to SKY_MAP_MAX_MODEL_STATES. */
+struct gen_point {
+    size_t n, ni, ng, npad;
+    double *A, *B, *C, *D, *x;
+    int *k;
+    double *gx;               /* [ng] group positions [m]                  */
+    double *b;                /* [ng][3][n]: Σ B_i of the group, per order */
+    double *d;                /* [ng][3]                                   */
+    int modal;                /* the modal form below is set               */
+    double *lr, *li;          /* [n] eigenvalues                           */
+    double *rr, *ri;          /* [ng][n] residues                          */
+    double *e;                /* [ng][6] e0r e0i e1r e1i e2r e2i           */
+    /* scratch */
+    double *Ac, *wr, *wi, *VR, *work;
+    size_t lwork;
+    double complex *V, *Vf, *cw, *G;
+    int *piv;
+    const double **pp;        /* [2][ng] phase pointers of the kernel        */
+    double *ghr, *ghi;        /* [ng][LANES]                               */
+    double *phs;              /* [ng][2][npad]: computed phases            */
+};
+
 typedef struct probe {
     coef c;                   /* closed-form coefficients at a corner */
     sky_params p;
@@ -382,6 +431,7 @@ typedef struct grid_ctx {
     /* probes */
     size_t npr;
     probe pr[MAX_PROBES];
+    gen_point *gp;            /* the model form: the probes' points */
     int nfun;                 /* npr · nch */
     double gl_x[NG], gl_w[NG];
     double lag_l[NG], lag_r[NG];  /* Lagrange basis of the nodes at −1 and +1 */
@@ -433,6 +483,12 @@ static void base_eval(const grid_ctx *g, double n, double *wb, double *wd2, doub
 
 static double complex model_H(const sky_map_model *M, const double *A, const double *B, const double *C,
                               const double *D, double om, int *ok);
+static double complex gen_H_modal(const gen_point *g, double nk, double om);
+static int gen_alloc(gen_point *g, size_t n, size_t ni, size_t npad, sky_error *err);
+static void gen_free(gen_point *g);
+static int gen_fill(const sky_map_plan *P, double speed, const double *vals, gen_point *g, sky_error *err);
+static int gen_modal(gen_point *g, sky_error *err);
+static int gen_H_solve(gen_point *g, double nk, double om, double complex *H);
 
 /* The probe integrands at n: out[i·nch + j]. */
 static void probe_eval(const grid_ctx *g, double n, double *out, const double *modelbuf)
@@ -450,6 +506,13 @@ static void probe_eval(const grid_ctx *g, double n, double *out, const double *m
             hyc = (t * t + c->n1sq * x) / den;
             hphi = (c->kbsq * x * x + c->c1sq * x) / den;
             ha = hyc * x * x;
+        } else if (P->gen) {
+            gen_point *gq = &g->gp[i];
+            double complex h;
+            if (gq->modal) h = gen_H_modal(gq, n, om);
+            else if (!gen_H_solve(gq, n, om, &h)) h = INFINITY;
+            ha = creal(h) * creal(h) + cimag(h) * cimag(h);
+            hyc = hphi = 0;
         } else {
             size_t ns = P->model.n;
             const double *mb = modelbuf + i * (ns * ns + 4 * ns + 3);
@@ -673,6 +736,20 @@ static size_t corners(const sky_map_plan *P, double v, sky_params *out)
     return nc;
 }
 
+/* corners of a model-form grid as axis value vectors (at most MAX_PROBES) */
+static size_t corners_gen(const sky_map_plan *P, double out[MAX_PROBES][SKY_MAP_MAX_AXES])
+{
+    size_t nax = P->ndim - 1, nc = 0;
+    for (unsigned m = 0; m < (1u << nax) && nc < MAX_PROBES; m++) {
+        double v[SKY_MAP_MAX_AXES] = {0};
+        for (size_t a = 0; a < nax; a++) v[a] = P->values[a + 1][(m >> a) & 1 ? P->shape[a + 1] - 1 : 0];
+        int dup = 0;
+        for (size_t q = 0; q < nc && !dup; q++) dup = memcmp(out[q], v, sizeof v) == 0;
+        if (!dup) memcpy(out[nc++], v, sizeof v);
+    }
+    return nc;
+}
+
 static double dim_min(const sky_map_plan *P, int param, double base)
 {
     for (size_t d = 1; d < P->ndim; d++)
@@ -725,8 +802,8 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
     int rc = SKY_OK;
     if (!g || !pan || !npan) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
     g->P = P;
-    g->La = P->in.axle_spacing;
-    g->Lb = P->in.bogie_spacing;
+    g->La = P->gen ? 0 : P->in.axle_spacing;   /* the model form: from the positions */
+    g->Lb = P->gen ? 0 : P->in.bogie_spacing;
     /* A spectrum far from 1 (a profile of 1e-150 m gives G ~ 1e-300, near
      * the subnormals) would leave the grid's error estimates in the range
      * where a double loses bits and the bisection never ends: the weights
@@ -789,7 +866,13 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
             }
         }
     size_t msz = P->model.n * P->model.n + 4 * P->model.n + 3;
-    if (!P->builtin_model) {
+    if (P->gen) {
+        g->gp = sky_calloc(MAX_PROBES, sizeof *g->gp);
+        g->up = sky_malloc(MAX_PROBES * P->model.n * sizeof *g->up);
+        if (!g->gp || !g->up) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
+        for (size_t i = 0; i < MAX_PROBES && !rc; i++) rc = gen_alloc(&g->gp[i], P->model.n, P->model.ninputs, 0, err);
+        if (rc) goto out;
+    } else if (!P->builtin_model) {
         mb = sky_malloc(MAX_PROBES * msz * sizeof *mb);
         g->up = sky_malloc(MAX_PROBES * SKY_MAP_MAX_STATES * sizeof *g->up);
         if (!mb || !g->up) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
@@ -800,8 +883,32 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
         g->have_seg = g->have_real = 0;
         g->nup = 0;
         sky_params cp[MAX_PROBES];
-        size_t nc = corners(P, v, cp);
+        size_t nc = P->gen ? 0 : corners(P, v, cp);
         g->npr = 0;
+        if (P->gen) {
+            double cv[MAX_PROBES][SKY_MAP_MAX_AXES];
+            size_t ncv = corners_gen(P, cv);
+            for (size_t i = 0; i < ncv && !rc; i++) {
+                gen_point *gq = &g->gp[g->npr];
+                sky_error e;
+                int m = gen_fill(P, v, cv[i], gq, &e);
+                if (!m) m = gen_modal(gq, &e);
+                if (m > 0) {
+                    char where[200] = "";
+                    size_t w = 0;
+                    for (size_t a = 0; a + 1 < P->ndim && w < sizeof where; a++)
+                        w += (size_t)snprintf(where + w, sizeof where - w, ", axis %zu = %g", a + 1, cv[i][a]);
+                    rc = sky_fail(err, m, "model at the grid corner speed = %g m/s%s: %s", v, where, e.msg);
+                    break;
+                }
+                /* its poles, for the grading (s = λ ⇒ n = −jλ/(2πv)) */
+                for (size_t k = 0; v > 0 && k < P->model.n; k++) {
+                    double complex w = -I * (gq->wr[k] + I * gq->wi[k]) / (2 * PI * v);
+                    g->up[g->nup++] = creal(w) < 0 ? -conj(w) : w;
+                }
+                g->npr++;
+            }
+        }
         for (size_t i = 0; i < nc; i++) {
             coef c;
             point_coef(&cp[i], &c);
@@ -920,11 +1027,31 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
         }
     }
     sky_free(ww2);
+    /* the model form: the phases e^(−j2π n x) of the positions of the first
+     * corner at every node (a point whose positions differ computes its own) */
+    if (P->gen && g->npr > 0) {
+        const gen_point *g0 = &g->gp[0];
+        P->phx = sky_malloc((g0->ng ? g0->ng : 1) * sizeof *P->phx);
+        if (!P->phx) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
+        for (size_t q = 0; q < g0->ng; q++) if (g0->gx[q] != 0) P->phx[P->nph++] = g0->gx[q];
+        if (P->nph && !(P->ph = sky_malloc(2 * P->nph * total * sizeof *P->ph))) {
+            rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan's phase table");
+            goto out;
+        }
+        for (size_t j = 0; j < P->nph; j++)
+            for (size_t k = 0; k < total; k++) {
+                double t = 2 * PI * P->n[k] * P->phx[j];
+                P->ph[2 * j * total + k] = cos(t);
+                P->ph[(2 * j + 1) * total + k] = -sin(t);
+            }
+    }
 out:
     if (pan) for (size_t s = 0; s < ns; s++) sky_free(pan[s]);
     sky_free(pan);
     sky_free(npan);
-    if (g) { sky_free(g->up); sky_free(g->kink); }
+    if (g && g->gp)
+        for (size_t i = 0; i < MAX_PROBES; i++) gen_free(&g->gp[i]);
+    if (g) { sky_free(g->gp); sky_free(g->up); sky_free(g->kink); }
     sky_free(g);
     sky_free(mb);
     return rc;
@@ -996,14 +1123,23 @@ int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *er
     if (outs & ~(unsigned)(SKY_MAP_ACC | SKY_MAP_ACC_WD | SKY_MAP_WZ | SKY_MAP_ACC_W | SKY_MAP_PHI | SKY_MAP_YC))
         return sky_fail(err, SKY_EINVAL, "unknown output bits 0x%x", outs);
     if (outs == 0) outs = SKY_MAP_COMFORT | (S->input.weighting != SKY_W_NONE ? SKY_MAP_ACC_W : 0u);
-    int general = S->path == SKY_MAP_GENERAL || S->path == SKY_MAP_NAIVE;
+    const int gen = S->model && S->model->fill_at && !S->model->fill;
+    sky_map_path spath = gen && S->path == SKY_MAP_AUTO ? SKY_MAP_GENERAL : S->path;
+    int general = spath == SKY_MAP_GENERAL || spath == SKY_MAP_NAIVE;
     if (general && (outs & (SKY_MAP_PHI | SKY_MAP_YC)))
         return sky_fail(err, SKY_EINVAL, "phi and yc are outputs of the closed-form paths only");
     if (!general && S->model)
         return sky_fail(err, SKY_EINVAL, "a model is used by the general and naive paths only");
-    if (S->model && (S->model->n == 0 || S->model->n > SKY_MAP_MAX_STATES || !S->model->fill))
+    if (S->model && !gen && (S->model->n == 0 || S->model->n > SKY_MAP_MAX_STATES || !S->model->fill))
         return sky_fail(err, SKY_EINVAL, "model must have 1..%d states and a fill function (got %zu)",
                         SKY_MAP_MAX_STATES, S->model->n);
+    if (gen && (S->model->n == 0 || S->model->n > SKY_MAP_MAX_MODEL_STATES || S->model->ninputs == 0 ||
+                S->model->ninputs > SKY_MAP_MAX_MODEL_INPUTS))
+        return sky_fail(err, SKY_EINVAL, "a model-form map model must have 1..%d states and 1..%d inputs (got %zu, %zu)",
+                        SKY_MAP_MAX_MODEL_STATES, SKY_MAP_MAX_MODEL_INPUTS, S->model->n, S->model->ninputs);
+    if (gen && S->input.periodic != SKY_PERIODIC_NONE)
+        return sky_fail(err, SKY_EINVAL, "the periodic line is the built-in cabin's (its beta0 = A/a): a model-form "
+                        "map takes the spectrum part only");
     /* the grid's size */
     size_t total = S->nspeeds;
     for (size_t a = 0; a < S->naxes; a++) {
@@ -1039,7 +1175,7 @@ int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *er
             P->values[d][i] = d == 0 ? S->speeds[i] : sky_map_axis_value(&S->axes[d - 1], i);
     }
     /* path */
-    sky_map_path path = S->path;
+    sky_map_path path = spath;   /* a model-form map: GENERAL for AUTO */
     if (path == SKY_MAP_AUTO) {
         size_t cheap = 1;
         for (size_t d = 1; d < P->ndim; d++) if (!P->cls[d]) cheap *= P->shape[d];
@@ -1061,6 +1197,7 @@ int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *er
     P->path = path;
     P->model = S->model ? *S->model : sky_map_model_cabin();
     P->builtin_model = !S->model || (S->model->fill == cabin_fill);
+    P->gen = gen;
     /* channels */
     P->nch = 0;
     for (int c = 0; c < NCH; c++) if (outs & ch_mask[c]) P->ch[P->nch++] = c;
@@ -1108,7 +1245,8 @@ static void params_of(const sky_map_plan *P, const size_t *c, sky_params *p)
 {
     *p = P->base;
     p->speed = P->values[0][c[0]];
-    for (size_t d = 1; d < P->ndim; d++) *sky_param_field(p, P->param[d]) = P->values[d][c[d]];
+    for (size_t d = 1; d < P->ndim; d++)
+        if (P->param[d] < SKY_MAP_MODEL_PARAM) *sky_param_field(p, P->param[d]) = P->values[d][c[d]];
 }
 
 int sky_map_plan_point(const sky_map_plan *P, size_t index, sky_params *p, size_t *coords, sky_error *err)
@@ -1395,6 +1533,249 @@ static int modal_setup(size_t n, const double *A, const double *B, const double 
     return SKY_OK;
 }
 
+/* ---- the model form (sky_map_model.fill_at): inputs at positions ---------- */
+
+
+static void gen_free(gen_point *g)
+{
+    void *p[] = {g->A, g->B, g->C, g->D, g->x, g->k, g->gx, g->b, g->d, g->lr, g->li, g->rr, g->ri, g->e,
+                 g->Ac, g->wr, g->wi, g->VR, g->work, g->V, g->Vf, g->cw, g->G, g->piv, (void *)g->pp, g->ghr, g->ghi, g->phs};
+    for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) sky_free(p[i]);
+    memset(g, 0, sizeof *g);
+}
+
+static size_t at_least1(size_t c) { return c ? c : 1; }
+
+static int gen_alloc(gen_point *g, size_t n, size_t ni, size_t npad, sky_error *err)
+{
+    memset(g, 0, sizeof *g);
+    g->n = n;
+    g->ni = ni;
+    g->npad = npad;
+    g->lwork = 8 * n + 64;
+#define GA(f, cnt) (g->f = sky_malloc(at_least1(cnt) * sizeof *g->f))
+    int ok = GA(A, n * n) && GA(B, n * ni) && GA(C, n) && GA(D, ni) && GA(x, ni) && GA(k, ni) && GA(gx, ni) &&
+             GA(b, ni * 3 * n) && GA(d, ni * 3) && GA(lr, n) && GA(li, n) && GA(rr, ni * n) && GA(ri, ni * n) &&
+             GA(e, ni * 6) && GA(Ac, n * n) && GA(wr, n) && GA(wi, n) && GA(VR, n * n) && GA(work, g->lwork) &&
+             GA(V, n * n) && GA(Vf, n * n) && GA(cw, n) && GA(G, 3 * n) && GA(piv, n) && GA(pp, 2 * ni) && GA(ghr, ni * LANES) &&
+             GA(ghi, ni * LANES) && GA(phs, ni * 2 * npad);
+#undef GA
+    if (!ok) {
+        gen_free(g);
+        return sky_fail(err, SKY_ENOMEM, "out of memory for a %zu-state model point", n);
+    }
+    return SKY_OK;
+}
+
+/* fill_at, then the inputs grouped by position. */
+static int gen_fill(const sky_map_plan *P, double speed, const double *vals, gen_point *g, sky_error *err)
+{
+    size_t n = g->n, ni = g->ni;
+    int rc = P->model.fill_at(speed, vals, g->A, g->B, g->C, g->D, g->x, g->k, P->model.ctx, err);
+    if (rc) return rc;
+    g->ng = 0;
+    g->modal = 0;
+    for (size_t i = 0; i < ni; i++) {
+        if (!(g->x[i] >= 0) || !isfinite(g->x[i]) || g->k[i] < 0 || g->k[i] > 2)
+            return sky_fail(err, SKY_EPARAM, "model input %zu: position %g m, order %d (a position >= 0 m, an order "
+                            "0, 1 or 2)", i + 1, g->x[i], g->k[i]);
+        size_t j = 0;
+        while (j < g->ng && g->gx[j] != g->x[i]) j++;
+        if (j == g->ng) {
+            g->gx[g->ng++] = g->x[i];
+            for (size_t q = 0; q < 3 * n; q++) g->b[j * 3 * n + q] = 0;
+            for (int q = 0; q < 3; q++) g->d[j * 3 + q] = 0;
+        }
+        double *bj = g->b + j * 3 * n + (size_t)g->k[i] * n;
+        for (size_t r = 0; r < n; r++) bj[r] += g->B[r + i * n];
+        g->d[j * 3 + (size_t)g->k[i]] += g->D[i];
+    }
+    return SKY_OK;
+}
+
+/* dgeev of A and the modal form of every group:
+ *     H_g(jω) = Σ_m ρ_mg/(jω − λ_m) + e0_g + e1_g jω + e2_g (jω)².
+ * SKY_OK, −1 when the eigenvector matrix is too ill-conditioned (use the
+ * solve), SKY_EPARAM for an eigenvalue with Re λ >= 0 (the RMS response is
+ * not finite), or a LAPACK error. */
+static int gen_modal(gen_point *g, sky_error *err)
+{
+    size_t n = g->n;
+    lapack_int ln = (lapack_int)n;
+    memcpy(g->Ac, g->A, n * n * sizeof *g->Ac);
+    lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', ln, g->Ac, ln, g->wr, g->wi, NULL, 1, g->VR, ln,
+                                         g->work, (lapack_int)g->lwork);
+    if (info < 0) return sky_fail(err, SKY_ELAPACK, "dgeev: argument %d illegal", (int)-info);
+    if (info > 0) return sky_fail(err, SKY_ENOCONV, "dgeev: QR iteration failed to converge");
+    for (size_t j = 0; j < n; j++)
+        if (!(g->wr[j] < 0))
+            return sky_fail(err, SKY_EPARAM, "the model is not asymptotically stable (eigenvalue %g%+gj 1/s): its RMS "
+                            "response is not finite", g->wr[j], g->wi[j]);
+    double complex *V = g->V;
+    for (size_t j = 0; j < n; j++) {
+        if (g->wi[j] == 0) {
+            for (size_t i = 0; i < n; i++) V[i + j * n] = g->VR[i + j * n];
+        } else if (j + 1 < n) {
+            for (size_t i = 0; i < n; i++) {
+                V[i + j * n] = g->VR[i + j * n] + I * g->VR[i + (j + 1) * n];
+                V[i + (j + 1) * n] = g->VR[i + j * n] - I * g->VR[i + (j + 1) * n];
+            }
+            j++;
+        }
+    }
+    double anorm = 0;
+    for (size_t j = 0; j < n; j++) {
+        double s = 0;
+        for (size_t i = 0; i < n; i++) s += cabs(V[i + j * n]);
+        anorm = fmax(anorm, s);
+    }
+    memcpy(g->Vf, V, n * n * sizeof *V);
+    if (small_lu(n, g->Vf, g->piv)) return -1;
+    double inorm = 0;
+    for (size_t j = 0; j < n; j++) {
+        for (size_t i = 0; i < n; i++) g->cw[i] = i == j;
+        small_solve(n, g->Vf, g->piv, g->cw);
+        double s = 0;
+        for (size_t i = 0; i < n; i++) s += cabs(g->cw[i]);
+        inorm = fmax(inorm, s);
+    }
+    if (!(1.0 / (anorm * inorm) >= RCOND_MIN)) return -1;
+    /* c_m = C v_m */
+    for (size_t m = 0; m < n; m++) {
+        double complex c = 0;
+        for (size_t i = 0; i < n; i++) c += g->C[i] * V[i + m * n];
+        g->cw[m] = c;
+        g->lr[m] = g->wr[m];
+        g->li[m] = g->wi[m];
+    }
+    for (size_t q = 0; q < g->ng; q++) {
+        for (int o = 0; o < 3; o++) {
+            for (size_t i = 0; i < n; i++) g->G[i + (size_t)o * n] = g->b[q * 3 * n + (size_t)o * n + i];
+            small_solve(n, g->Vf, g->piv, g->G + (size_t)o * n);
+        }
+        double complex e0 = g->d[q * 3], e1 = g->d[q * 3 + 1];
+        for (size_t m = 0; m < n; m++) {
+            double complex l = g->wr[m] + I * g->wi[m], c = g->cw[m];
+            double complex g0 = g->G[m], g1 = g->G[m + n], g2 = g->G[m + 2 * n];
+            double complex rho = c * (g0 + l * (g1 + l * g2));
+            e0 += c * (g1 + l * g2);
+            e1 += c * g2;
+            g->rr[q * n + m] = creal(rho);
+            g->ri[q * n + m] = cimag(rho);
+        }
+        double *e = g->e + q * 6;
+        e[0] = creal(e0);
+        e[1] = cimag(e0);
+        e[2] = creal(e1);
+        e[3] = cimag(e1);
+        e[4] = g->d[q * 3 + 2];
+        e[5] = 0;
+    }
+    g->modal = 1;
+    return SKY_OK;
+}
+
+/* H at one node (n_k [cycles/m], ω [rad/s]) by a complex solve of
+ * (jωI − A) y = Σ_g e^(−j2π n x_g) (b0 + jω b1 + (jω)² b2); 0 when singular. */
+static int gen_H_solve(gen_point *g, double nk, double om, double complex *H)
+{
+    size_t n = g->n;
+    double complex s = I * om, s2 = -om * om, h = 0;
+    for (size_t i = 0; i < n; i++) g->cw[i] = 0;
+    for (size_t q = 0; q < g->ng; q++) {
+        double complex ph = g->gx[q] == 0 ? 1.0 : cexp(-I * 2 * PI * nk * g->gx[q]);
+        const double *b = g->b + q * 3 * n;
+        for (size_t i = 0; i < n; i++) g->cw[i] += ph * (b[i] + s * b[i + n] + s2 * b[i + 2 * n]);
+        h += ph * (g->d[q * 3] + s * g->d[q * 3 + 1] + s2 * g->d[q * 3 + 2]);
+    }
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) g->Vf[i + j * n] = (i == j ? s : 0) - g->A[i + j * n];
+    if (small_lu(n, g->Vf, g->piv)) return 0;
+    small_solve(n, g->Vf, g->piv, g->cw);
+    for (size_t i = 0; i < n; i++) h += g->C[i] * g->cw[i];
+    *H = h;
+    return 1;
+}
+
+/* H at one node from the modal form (the probes of the grid). */
+static double complex gen_H_modal(const gen_point *g, double nk, double om)
+{
+    double complex h = 0, s = I * om;
+    for (size_t q = 0; q < g->ng; q++) {
+        const double *e = g->e + q * 6;
+        double complex hq = (e[0] + I * e[1]) + s * (e[2] + I * e[3]) + s * s * (e[4] + I * e[5]);
+        for (size_t m = 0; m < g->n; m++)
+            hq += (g->rr[q * g->n + m] + I * g->ri[q * g->n + m]) / (s - (g->lr[m] + I * g->li[m]));
+        h += (g->gx[q] == 0 ? 1.0 : cexp(-I * 2 * PI * nk * g->gx[q])) * hq;
+    }
+    return h;
+}
+
+/* Σ_k W_j[k] |H(jω_k)|² over the nodes [0, nf) (nf a multiple of LANES),
+ * from the modal form: per lane of LANES frequencies the n reciprocals
+ * 1/(jω − λ_m), each group's sum, its phase e^(−j2π n x_g) (from the plan's
+ * table, or computed into the scratch when the position is not in it), the
+ * lanes summed in a fixed order. */
+HOT static void kernel_gen(const double *restrict om, const double *const *restrict W, size_t nf,
+                           const double *const *phr, const double *const *phi, gen_point *g, double *sum, int nch)
+{
+    double acc[NCH][LANES];
+    for (int j = 0; j < NCH; j++)
+        for (int l = 0; l < LANES; l++) acc[j][l] = 0;
+    const size_t nm = g->n, ng = g->ng;
+    double *restrict ghr = g->ghr, *restrict ghi = g->ghi;
+    for (size_t k = 0; k < nf; k += LANES) {
+        for (size_t q = 0; q < ng; q++) {
+            const double *e = g->e + q * 6;
+            for (int l = 0; l < LANES; l++) {
+                double w = om[k + l], x = w * w;
+                ghr[q * LANES + l] = e[0] - w * e[3] - x * e[4];
+                ghi[q * LANES + l] = e[1] + w * e[2] - x * e[5];
+            }
+        }
+        for (size_t m = 0; m < nm; m++) {
+            const double lr = g->lr[m], li = g->li[m];
+            double zr[LANES], zi[LANES];
+            for (int l = 0; l < LANES; l++) {
+                double a = -lr, b = om[k + l] - li, inv = 1.0 / (a * a + b * b);
+                zr[l] = a * inv;
+                zi[l] = -b * inv;   /* 1/(a + jb) = (a − jb)/(a² + b²) */
+            }
+            for (size_t q = 0; q < ng; q++) {
+                const double rr = g->rr[q * nm + m], ri = g->ri[q * nm + m];
+                double *hr = ghr + q * LANES, *hi = ghi + q * LANES;
+                for (int l = 0; l < LANES; l++) {
+                    hr[l] += rr * zr[l] - ri * zi[l];
+                    hi[l] += rr * zi[l] + ri * zr[l];
+                }
+            }
+        }
+        double Hr[LANES], Hi[LANES], h2[LANES];
+        for (int l = 0; l < LANES; l++) Hr[l] = Hi[l] = 0;
+        for (size_t q = 0; q < ng; q++) {
+            const double *hr = ghr + q * LANES, *hi = ghi + q * LANES;
+            if (!phr[q]) {
+                for (int l = 0; l < LANES; l++) { Hr[l] += hr[l]; Hi[l] += hi[l]; }
+            } else {
+                const double *pr = phr[q] + k, *pi = phi[q] + k;
+                for (int l = 0; l < LANES; l++) {
+                    Hr[l] += pr[l] * hr[l] - pi[l] * hi[l];
+                    Hi[l] += pr[l] * hi[l] + pi[l] * hr[l];
+                }
+            }
+        }
+        for (int l = 0; l < LANES; l++) h2[l] = Hr[l] * Hr[l] + Hi[l] * Hi[l];
+        for (int j = 0; j < nch; j++) {
+            const double *restrict wj = W[j] + k;
+            for (int l = 0; l < LANES; l++) acc[j][l] += wj[l] * h2[l];
+        }
+    }
+    for (int j = 0; j < nch; j++) {
+        double *a = acc[j];
+        sum[j] = ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
+    }
+}
+
 /* The naive path: a complex solve at every frequency. */
 static int naive_sum(const sky_map_model *Mo, const double *A, const double *B, const double *C, const double *D,
                      const double *om, const double *const *W, size_t n, int nch, double *sum)
@@ -1592,6 +1973,69 @@ static int point_general(const sky_map_plan *P, size_t f, sky_map_result *res, s
     }
     finish(P, var, inf, amp, res);
     return SKY_OK;
+}
+
+/* A point of a model-form map: fill_at, dgeev (its stability checked), the
+ * modal kernel, or where the eigenvectors are ill-conditioned (and on the
+ * naive path) a complex solve at every node. */
+static int point_gen(const sky_map_plan *P, size_t f, sky_map_result *res, sky_error *err)
+{
+    size_t c[NDIM] = {0};
+    decode(P, f, c);
+    double vals[SKY_MAP_MAX_AXES] = {0}, v = P->values[0][c[0]];
+    for (size_t d = 1; d < P->ndim; d++) vals[d - 1] = P->values[d][c[d]];
+    const speed_grid *sg = &P->sg[c[0]];
+    gen_point g;
+    int rc = gen_alloc(&g, P->model.n, P->model.ninputs, sg->npad, err);
+    if (rc) return rc;
+    double var[NCH] = {0};
+    if ((rc = gen_fill(P, v, vals, &g, err))) goto out;
+    int m = gen_modal(&g, err);
+    if (m > 0) { rc = m; goto out; }
+    if (P->integrate && sg->n) {
+        const double *om, *W[NCH];
+        size_t nf;
+        channel_ptrs(P, c[0], &om, W, &nf);
+        const double *nk = P->n + sg->off;
+        if (m == SKY_OK && P->path != SKY_MAP_NAIVE) {
+            const double **phr = g.pp, **phi = g.pp + g.ni;
+            for (size_t q = 0; q < g.ng; q++) {
+                phr[q] = phi[q] = NULL;
+                if (g.gx[q] == 0) continue;
+                size_t j = 0;
+                while (j < P->nph && P->phx[j] != g.gx[q]) j++;
+                if (j < P->nph) {
+                    phr[q] = P->ph + 2 * j * P->nodes + sg->off;
+                    phi[q] = P->ph + (2 * j + 1) * P->nodes + sg->off;
+                } else {
+                    double *pr = g.phs + q * 2 * g.npad, *pi = pr + g.npad;
+                    for (size_t k = 0; k < nf; k++) {
+                        double t = 2 * PI * nk[k] * g.gx[q];
+                        pr[k] = cos(t);
+                        pi[k] = -sin(t);
+                    }
+                    phr[q] = pr;
+                    phi[q] = pi;
+                }
+            }
+            kernel_gen(om, W, nf, phr, phi, &g, var, P->nch);
+        } else {
+            for (size_t k = 0; k < sg->n; k++) {
+                double complex h;
+                if (!gen_H_solve(&g, nk[k], om[k], &h)) {
+                    rc = sky_fail(err, SKY_ESINGULAR, "jωI − A is singular at a quadrature node");
+                    goto out;
+                }
+                double h2 = creal(h) * creal(h) + cimag(h) * cimag(h);
+                for (int j = 0; j < P->nch; j++) var[j] += W[j][k] * h2;
+            }
+        }
+        for (int j = 0; j < P->nch; j++) var[j] *= P->gunscale;
+    }
+    finish(P, var, 0, NAN, res);
+out:
+    gen_free(&g);
+    return rc;
 }
 
 /* ---- the b-structure: classes of points sharing the denominator */
@@ -1812,7 +2256,7 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
     for (size_t i = 0; i < count; i++) {
         sky_error e;
         sky_error_clear(&e);
-        int rc = point_general(P, first + i, &out[i], &e);
+        int rc = P->gen ? point_gen(P, first + i, &out[i], &e) : point_general(P, first + i, &out[i], &e);
         if (rc) {
             OMP(omp critical(sky_map_fail))
             if (first + i < fidx) {

@@ -69,6 +69,7 @@
 #include "params.h"
 #include "parse.h"
 #include "rms.h"
+#include "model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -125,14 +126,65 @@ enum {
  * column-major), C (n) and D (3) for the parameter set p.  It is called
  * from several threads at once and must be reentrant. */
 typedef struct sky_map_model {
-    size_t n;                 /* 1 .. SKY_MAP_MAX_STATES */
+    size_t n;                 /* 1 .. SKY_MAP_MAX_STATES (fill), .. SKY_MAP_MAX_MODEL_STATES (fill_at) */
     int (*fill)(const sky_params *p, double *A, double *B, double *C, double *D, void *ctx,
                 sky_error *err);
     void *ctx;
+    /* The model form (fill NULL): a vehicle with its own parameters and
+     * ninputs track inputs, input i the track quantity seen x_i >= 0 m behind
+     * the first axle, its k_i-th time derivative (k_i = 0, 1, 2), one output:
+     *     H(jω) = Σ_i e^(−jωx_i/v) (jω)^k_i (C (jωI − A)⁻¹ B_i + D_i)
+     * (the axle and bogie filtering comes from the positions, so the plan's
+     * axle/bogie spacings and the 1/(2a) of β are not applied).  Every axis
+     * of such a map is a model parameter (SKY_MAP_MODEL_PARAM + k).
+     * fill_at writes, for the speed v [m/s] and values[a] = the value of axis
+     * a of the point (in axis order), A (n×n), B (n×ninputs), C (n), D
+     * (ninputs), all column-major, x[ninputs] [m] and k[ninputs].  It is
+     * called from several threads at once and must be reentrant. */
+    size_t ninputs;           /* 1 .. SKY_MAP_MAX_MODEL_INPUTS */
+    int (*fill_at)(double speed, const double *values, double *A, double *B, double *C, double *D, double *x,
+                   int *k, void *ctx, sky_error *err);
 } sky_map_model;
+
+#define SKY_MAP_MAX_MODEL_STATES 200
+#define SKY_MAP_MAX_MODEL_INPUTS 1000
+/* An axis on parameter k of a model-form map: sky_map_axis.param =
+ * SKY_MAP_MODEL_PARAM + k (see sky_map_model_axis_parse). */
+#define SKY_MAP_MODEL_PARAM 4096
 
 /* The built-in cabin (sky_ss_cabin, its acceleration row) as a general model. */
 sky_map_model sky_map_model_cabin(void);
+
+/* --------------------------------------------------- maps of a model file */
+
+/* A model file's model (include/skytrain/model.h) as a model-form map model:
+ * the inputs that read quantity q (the others are not excited), the output
+ * `output`.  The axes (the spec's, copied: naxes <= SKY_MAP_MAX_AXES) name
+ * free model parameters (sky_map_model_axis_parse); at every grid point
+ * they are set with sky_model_set, and a free parameter named "speed", if
+ * the model has one, is set to the point's speed [m/s].  muparser handles
+ * are not shareable across threads, so the source holds `copies` private
+ * copies of the model (0: omp_get_max_threads()), each re-read from
+ * sky_model_file(m) with m's free parameter values applied and checked to
+ * give m's matrices (SKY_EINVAL when the file changed since); a fill takes a
+ * free copy without a lock (an atomic flag per copy), so at most `copies`
+ * fills may run at once (more: SKY_EINVAL).  A copy keeps the values last
+ * set, and only the parameters that differ from them are set again.
+ * *out points into *src and lives as long as it.  Errors: SKY_EINVAL (no
+ * input reads q, output out of range, more than SKY_MAP_MAX_MODEL_STATES
+ * states, an axis that is not a free parameter), errors of sky_model_load /
+ * sky_model_set, SKY_ENOMEM. */
+typedef struct sky_map_source sky_map_source;
+int sky_map_source_create(const sky_model *m, sky_model_quantity q, size_t output, const sky_map_axis *axes,
+                          size_t naxes, int copies, sky_map_source **src, const sky_map_model **out,
+                          sky_error *err);
+void sky_map_source_destroy(sky_map_source *src);   /* NULL is a no-op */
+
+/* "NAME=FROM:TO:COUNT" or "NAME=V1,V2,..." as sky_map_axis_parse, NAME a
+ * free (not derived) parameter of m: param = SKY_MAP_MODEL_PARAM + its
+ * index.  SKY_EPARSE for malformed values or an unknown name; SKY_EINVAL for
+ * a derived parameter or "speed" (the message lists the free ones). */
+int sky_map_model_axis_parse(const sky_model *m, const char *text, sky_map_axis *axis, sky_error *err);
 
 typedef struct sky_map_spec {
     sky_params base;          /* every parameter that is not varied; base.speed is unused */
