@@ -178,6 +178,11 @@ int cli_model_wanted(int argc, char **argv);
 int cli_model_params(int argc, char **argv);
 int cli_model_modes(int argc, char **argv);
 int cli_model_freqresp(int argc, char **argv);
+/* For map --model: the model of --model ARG (a path or a shipped NAME) with
+ * the model options and --set NAME=VALUE applied, after cli_finish; *m
+ * (destroy it) may be set on failure too. */
+int cli_model_finish(cli *c, const char *model_arg, const char *const *sets, size_t nsets, int argc, char **argv,
+                     sky_model **m);
 /* Own options of csd and tfestimate (src/cli/xspec.c). */
 enum { OPT_XS_X = OPT_FIRST_OWN + 160, OPT_XS_Y, OPT_XS_INPUT, OPT_XS_OUTPUT, OPT_XS_MODEL };
 

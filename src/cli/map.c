@@ -64,7 +64,7 @@ static const char map_help[] =
     "              --best --limit phi=0.0017,y=0.005 -o map.csv\n\n";
 
 enum { OPT_VARY = OPT_FIRST_OWN + 120, OPT_THREADS, OPT_FORMAT, OPT_QUIET, OPT_MAPSPEEDS, OPT_OUTPUTS, OPT_BEST,
-       OPT_LIMIT, OPT_SLICE };
+       OPT_LIMIT, OPT_SLICE, OPT_MMODEL, OPT_MSET, OPT_MOUTPUT };
 
 static const char *param_unit_suffix(int i)
 {
@@ -302,6 +302,11 @@ static void progress(size_t done, size_t total, double t0)
     fflush(stderr);
 }
 
+static int cmd_map_run(cli *cp, sky_model *model, const char *model_arg, const char *model_out,
+                       sky_map_source **msrc, const char *speeds, const char **vary, size_t nvary, size_t threads,
+                       int npy, int quiet, int want_best, const char *outputs_arg, const char *limit_arg,
+                       const char *slice, cli_excitation *xp);
+
 int cmd_map(int argc, char **argv)
 {
     cli c;
@@ -312,7 +317,8 @@ int cmd_map(int argc, char **argv)
         {"format", required_argument, NULL, OPT_FORMAT}, {"quiet", no_argument, NULL, OPT_QUIET},
         {"plot", required_argument, NULL, OPT_PLOT}, {"outputs", required_argument, NULL, OPT_OUTPUTS},
         {"best", no_argument, NULL, OPT_BEST}, {"limit", required_argument, NULL, OPT_LIMIT},
-        {"slice", required_argument, NULL, OPT_SLICE}, {0, 0, 0, 0}};
+        {"slice", required_argument, NULL, OPT_SLICE}, {"model", required_argument, NULL, OPT_MMODEL},
+        {"set", required_argument, NULL, OPT_MSET}, {"output", required_argument, NULL, OPT_MOUTPUT}, {0, 0, 0, 0}};
     cli_init(&c, "map", map_help, own, opts);
     const char *slice = NULL;
     const char *speeds = NULL;
@@ -320,6 +326,10 @@ int cmd_map(int argc, char **argv)
     size_t nvary = 0, threads = 0;
     int npy = 0, quiet = 0, want_best = 0, rc;
     const char *outputs_arg = NULL, *limit_arg = NULL;
+    const char *model_arg = NULL, *model_out = NULL, *sets[64];   /* --model FILE (docs/models.md) */
+    size_t nsets = 0;
+    sky_model *model = NULL;
+    sky_map_source *msrc = NULL;
     cli_excitation x;
     cli_excitation_init(&x);
     for (int opt; (opt = getopt_long(argc, argv, ":ho:", opts, NULL)) != -1;) {
@@ -344,11 +354,47 @@ int cmd_map(int argc, char **argv)
         case OPT_LIMIT: limit_arg = optarg; continue;
         case OPT_PLOT: c.plot = optarg; continue;
         case OPT_SLICE: slice = optarg; continue;
+        case OPT_MMODEL: model_arg = optarg; continue;
+        case OPT_MOUTPUT: model_out = optarg; continue;
+        case OPT_MSET:
+            if (nsets == sizeof sets / sizeof sets[0]) return cli_error(&c, EXIT_USAGE, "--set given more than 64 times");
+            sets[nsets++] = optarg;
+            continue;
         }
         if ((rc = cli_excitation_option(&c, opt, optarg, &x)) >= 0) { if (rc) return rc; continue; }
         if ((rc = cli_common(&c, opt, optarg, argv)) >= 0) return rc;
     }
-    if ((rc = cli_finish(&c, argc, argv))) return rc;
+    if (model_arg) {
+        if ((rc = cli_model_finish(&c, model_arg, sets, nsets, argc, argv, &model))) {
+            sky_model_destroy(model);
+            return rc;
+        }
+        const char *no = c.plot ? "--plot" : want_best ? "--best" : x.periodic != SKY_PERIODIC_NONE ? "--periodic" : NULL;
+        if (no) {
+            sky_model_destroy(model);
+            return cli_error(&c, EXIT_USAGE, "%s is for the built-in cabin; map --model takes the spectrum part, "
+                             "CSV or npy (docs/comfort-maps.md)", no);
+        }
+    } else {
+        if ((rc = cli_finish(&c, argc, argv))) return rc;
+        if (nsets || model_out)
+            return cli_error(&c, EXIT_USAGE, "%s needs --model FILE", nsets ? "--set" : "--output");
+    }
+    rc = cmd_map_run(&c, model, model_arg, model_out, &msrc, speeds, vary, nvary, threads, npy, quiet, want_best,
+                     outputs_arg, limit_arg, slice, &x);
+    sky_map_source_destroy(msrc);
+    sky_model_destroy(model);
+    return rc;
+}
+
+static int cmd_map_run(cli *cp, sky_model *model, const char *model_arg, const char *model_out,
+                       sky_map_source **msrc, const char *speeds, const char **vary, size_t nvary, size_t threads,
+                       int npy, int quiet, int want_best, const char *outputs_arg, const char *limit_arg,
+                       const char *slice, cli_excitation *xp)
+{
+    cli c = *cp;
+    cli_excitation x = *xp;
+    int rc;
     if (!speeds) return cli_error(&c, EXIT_USAGE, "needs --speeds (km/h: 50, 10,50,80 or FROM:TO:STEP)");
     if (npy && !c.output) return cli_error(&c, EXIT_USAGE, "--format npy needs -o FILE (binary output)");
     if (limit_arg && !want_best) return cli_error(&c, EXIT_USAGE, "--limit needs --best (it limits the best point)");
@@ -375,6 +421,14 @@ int cmd_map(int argc, char **argv)
     sky_map_spec_init(&spec, NULL, NULL);
     spec.base = c.p;
     for (size_t i = 0; i < nvary; i++) {
+        if (model) {
+            if (sky_map_model_axis_parse(model, vary[i], &spec.axes[i], &e))
+                return cli_error(&c, EXIT_USAGE, "--vary: %s", e.msg);
+            for (size_t j = 0; j < i; j++)
+                if (spec.axes[j].param == spec.axes[i].param)
+                    return cli_error(&c, EXIT_USAGE, "--vary %s: already varied by --vary %s", vary[i], vary[j]);
+            continue;
+        }
         if (sky_map_axis_parse(vary[i], &spec.axes[i], &e)) return cli_error(&c, EXIT_USAGE, "--vary: %s", e.msg);
         if (spec.axes[i].param == sky_param_index("speed"))
             return cli_error(&c, EXIT_USAGE, "--vary %s: the speeds are --speeds FROM:TO:STEP, not a --vary axis",
@@ -396,6 +450,32 @@ int cmd_map(int argc, char **argv)
     spec.speeds = sp;
     spec.nspeeds = sr.count;
     spec.threads = (int)threads;
+    if (model) {   /* the model's output: --output NAME, else its first in m/s^2 */
+        int oi = -1;
+        if (model_out) {
+            if ((oi = sky_model_output_index(model, model_out)) < 0) {
+                free(sp);
+                return cli_error(&c, EXIT_USAGE, "--output %s: model %s has no output '%s' (skytrain params --model "
+                                 "%s --json lists them)", model_out, sky_model_file(model), model_out, model_arg);
+            }
+        } else {
+            for (size_t i = 0; i < sky_model_noutputs(model) && oi < 0; i++)
+                if (strcmp(sky_model_output_unit(model, i), "m/s^2") == 0) oi = (int)i;
+            if (oi < 0) {
+                free(sp);
+                return cli_error(&c, EXIT_USAGE, "model %s has no output in m/s^2: name one with --output NAME",
+                                 sky_model_file(model));
+            }
+        }
+        const sky_map_model *mm;
+        if (sky_map_source_create(model, SKY_MQ_CROSSLEVEL, (size_t)oi, spec.axes, nvary, (int)threads, msrc, &mm,
+                                  &e)) {
+            free(sp);
+            return cli_error(&c, EXIT_USAGE, "--model %s: %s", model_arg, e.msg);
+        }
+        spec.model = mm;
+        spec.path = SKY_MAP_GENERAL;
+    }
     sky_spectrum *s = NULL;
     sky_map_plan *plan = NULL;
     sky_map_result *blk = NULL;
@@ -437,7 +517,10 @@ int cmd_map(int argc, char **argv)
     } else {
         fputs("speed_kmh", o);
         for (size_t i = 0; i < nvary; i++)
-            fprintf(o, ",%s%s", sky_param_name(spec.axes[i].param), param_unit_suffix(spec.axes[i].param));
+            if (model)   /* in the model file's SI unit */
+                fprintf(o, ",%s", sky_model_param_name(model, (size_t)(spec.axes[i].param - SKY_MAP_MODEL_PARAM)));
+            else
+                fprintf(o, ",%s%s", sky_param_name(spec.axes[i].param), param_unit_suffix(spec.axes[i].param));
         for (size_t k = 0; k < ncols; k++) fprintf(o, ",%s", col_name(cols[k]));
         fputc('\n', o);
     }

@@ -194,6 +194,22 @@ static int model_finish(model_run *r, int argc, char **argv)
     return 0;
 }
 
+/* map --model (src/cli/map.c): model_finish for another command's cli. */
+int cli_model_finish(cli *c, const char *model_arg, const char *const *sets, size_t nsets, int argc, char **argv,
+                     sky_model **m)
+{
+    model_run r;
+    memset(&r, 0, sizeof r);
+    r.c = *c;
+    r.model_arg = model_arg;
+    int rc = 0;
+    for (size_t k = 0; k < nsets && !rc; k++) rc = add_set(&r, sets[k]);
+    if (!rc) rc = model_finish(&r, argc, argv);
+    *c = r.c;
+    *m = r.m;
+    return rc;
+}
+
 static void json_str(FILE *o, const char *s)
 {
     fputc('"', o);
