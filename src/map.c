@@ -1446,11 +1446,16 @@ static int small_lu(size_t n, double complex *A, int *piv)
 
 static void small_solve(size_t n, const double complex *LU, const int *piv, double complex *b)
 {
+    /* every row interchange first: small_lu swapped whole rows, L's
+     * columns included, so L is that of P·A (as LAPACK's getrs applies laswp
+     * before the triangular solves; interleaving the swaps with the
+     * elimination would pair a row of b with another row's multipliers) */
     for (size_t k = 0; k < n; k++) {
         size_t p = (size_t)piv[k];
         if (p != k) { double complex t = b[k]; b[k] = b[p]; b[p] = t; }
-        for (size_t i = k + 1; i < n; i++) b[i] -= LU[i + k * n] * b[k];
     }
+    for (size_t k = 0; k < n; k++)
+        for (size_t i = k + 1; i < n; i++) b[i] -= LU[i + k * n] * b[k];
     for (size_t k = n; k-- > 0;) {
         b[k] /= LU[k + k * n];
         for (size_t i = 0; i < k; i++) b[i] -= LU[i + k * n] * b[k];

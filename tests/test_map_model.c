@@ -165,11 +165,11 @@ static void independent(sky_model *m, const sky_track_input *in, double v, doubl
     free(H);
 }
 
-/* NOT RUN YET (see main): the map of this 6-state model differs from the
- * independent integral by up to 37 % on the modal path and ~1e-3 on the
- * naive one — a defect in the model-form kernel for n > 2 not found by the
- * deadline; the cabin (n = 2) agrees to 1e-15. */
-__attribute__((unused)) static void random_vs_independent(void **state)
+/* (This found a defect of the general path's small complex solve: it
+ * interleaved the row swaps with the elimination, pairing rows of b with
+ * other rows' multipliers once a pivot moved below the first step: 37 %
+ * off here before the fix, the two-state cabin unaffected.) */
+static void random_vs_independent(void **state)
 {
     (void)state;
     char *path = random_model_file();
@@ -300,6 +300,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(cabin_vs_builtin),
+        cmocka_unit_test(random_vs_independent),
         cmocka_unit_test(axis_rules),
         cmocka_unit_test(cli_map_model),
     };
