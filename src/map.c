@@ -191,7 +191,7 @@ static int cabin_fill(const sky_params *p, double *A, double *B, double *C, doub
 
 sky_map_model sky_map_model_cabin(void)
 {
-    sky_map_model m = {2, cabin_fill, NULL, 0, NULL};
+    sky_map_model m = {2, cabin_fill, NULL, 0, NULL, 0};
     return m;
 }
 
@@ -1980,65 +1980,84 @@ static int point_general(const sky_map_plan *P, size_t f, sky_map_result *res, s
     return SKY_OK;
 }
 
-/* A point of a model-form map: fill_at, dgeev (its stability checked), the
- * modal kernel, or where the eigenvectors are ill-conditioned (and on the
- * naive path) a complex solve at every node. */
-static int point_gen(const sky_map_plan *P, size_t f, sky_map_result *res, sky_error *err)
+/* The spectrum part of one point of a model-form map at speed index s into
+ * var[], from the point's filled (and, rc_modal == SKY_OK, diagonalised)
+ * model: the modal kernel, or where the eigenvectors are ill-conditioned
+ * (and on the naive path) a complex solve at every node. */
+static int gen_sum(const sky_map_plan *P, size_t s, gen_point *g, int rc_modal, double *var, sky_error *err)
 {
-    size_t c[NDIM] = {0};
-    decode(P, f, c);
-    double vals[SKY_MAP_MAX_AXES] = {0}, v = P->values[0][c[0]];
-    for (size_t d = 1; d < P->ndim; d++) vals[d - 1] = P->values[d][c[d]];
-    const speed_grid *sg = &P->sg[c[0]];
-    gen_point g;
-    int rc = gen_alloc(&g, P->model.n, P->model.ninputs, sg->npad, err);
-    if (rc) return rc;
-    double var[NCH] = {0};
-    if ((rc = gen_fill(P, v, vals, &g, err))) goto out;
-    int m = gen_modal(&g, err);
-    if (m > 0) { rc = m; goto out; }
-    if (P->integrate && sg->n) {
-        const double *om, *W[NCH];
-        size_t nf;
-        channel_ptrs(P, c[0], &om, W, &nf);
-        const double *nk = P->n + sg->off;
-        if (m == SKY_OK && P->path != SKY_MAP_NAIVE) {
-            const double **phr = g.pp, **phi = g.pp + g.ni;
-            for (size_t q = 0; q < g.ng; q++) {
-                phr[q] = phi[q] = NULL;
-                if (g.gx[q] == 0) continue;
-                size_t j = 0;
-                while (j < P->nph && P->phx[j] != g.gx[q]) j++;
-                if (j < P->nph) {
-                    phr[q] = P->ph + 2 * j * P->nodes + sg->off;
-                    phi[q] = P->ph + (2 * j + 1) * P->nodes + sg->off;
-                } else {
-                    double *pr = g.phs + q * 2 * g.npad, *pi = pr + g.npad;
-                    for (size_t k = 0; k < nf; k++) {
-                        double t = 2 * PI * nk[k] * g.gx[q];
-                        pr[k] = cos(t);
-                        pi[k] = -sin(t);
-                    }
-                    phr[q] = pr;
-                    phi[q] = pi;
+    for (int j = 0; j < NCH; j++) var[j] = 0;
+    const speed_grid *sg = &P->sg[s];
+    if (!P->integrate || !sg->n) return SKY_OK;
+    const double *om, *W[NCH];
+    size_t nf;
+    channel_ptrs(P, s, &om, W, &nf);
+    const double *nk = P->n + sg->off;
+    if (rc_modal == SKY_OK && P->path != SKY_MAP_NAIVE) {
+        const double **phr = g->pp, **phi = g->pp + g->ni;
+        for (size_t q = 0; q < g->ng; q++) {
+            phr[q] = phi[q] = NULL;
+            if (g->gx[q] == 0) continue;
+            size_t j = 0;
+            while (j < P->nph && P->phx[j] != g->gx[q]) j++;
+            if (j < P->nph) {
+                phr[q] = P->ph + 2 * j * P->nodes + sg->off;
+                phi[q] = P->ph + (2 * j + 1) * P->nodes + sg->off;
+            } else {   /* a position not in the table */
+                double *pr = g->phs + q * 2 * g->npad, *pi = pr + g->npad;
+                for (size_t k = 0; k < nf; k++) {
+                    double t = 2 * PI * nk[k] * g->gx[q];
+                    pr[k] = cos(t);
+                    pi[k] = -sin(t);
                 }
-            }
-            kernel_gen(om, W, nf, phr, phi, &g, var, P->nch);
-        } else {
-            for (size_t k = 0; k < sg->n; k++) {
-                double complex h;
-                if (!gen_H_solve(&g, nk[k], om[k], &h)) {
-                    rc = sky_fail(err, SKY_ESINGULAR, "jωI − A is singular at a quadrature node");
-                    goto out;
-                }
-                double h2 = creal(h) * creal(h) + cimag(h) * cimag(h);
-                for (int j = 0; j < P->nch; j++) var[j] += W[j][k] * h2;
+                phr[q] = pr;
+                phi[q] = pi;
             }
         }
-        for (int j = 0; j < P->nch; j++) var[j] *= P->gunscale;
+        kernel_gen(om, W, nf, phr, phi, g, var, P->nch);
+    } else {
+        for (size_t k = 0; k < sg->n; k++) {
+            double complex h;
+            if (!gen_H_solve(g, nk[k], om[k], &h))
+                return sky_fail(err, SKY_ESINGULAR, "jωI − A is singular at a quadrature node");
+            double h2 = creal(h) * creal(h) + cimag(h) * cimag(h);
+            for (int j = 0; j < P->nch; j++) var[j] += W[j][k] * h2;
+        }
     }
-    finish(P, var, 0, NAN, res);
-out:
+    for (int j = 0; j < P->nch; j++) var[j] *= P->gunscale;
+    return SKY_OK;
+}
+
+/* Every grid point of the block [first, first + count) at axis point a (the
+ * flat index s·pps + a at speed index s): fill_at and dgeev (its stability
+ * checked) once when the model is not speed_dependent, else per speed.  On
+ * failure *fidx is the lowest failing flat index. */
+static int combo_gen(const sky_map_plan *P, size_t a, size_t first, size_t count, sky_map_result *out, size_t *fidx,
+                     sky_error *err)
+{
+    size_t pps = P->total / P->shape[0], last = first + count - 1;
+    size_t s0 = first <= a ? 0 : (first - a + pps - 1) / pps, s1 = (last - a) / pps;
+    if (last < a || s0 > s1) return SKY_OK;
+    size_t c[NDIM] = {0};
+    decode(P, a, c);
+    double vals[SKY_MAP_MAX_AXES] = {0};
+    for (size_t d = 1; d < P->ndim; d++) vals[d - 1] = P->values[d][c[d]];
+    size_t npad = 0;
+    for (size_t s = s0; s <= s1; s++) npad = npad > P->sg[s].npad ? npad : P->sg[s].npad;
+    gen_point g;
+    *fidx = s0 * pps + a;
+    int rc = gen_alloc(&g, P->model.n, P->model.ninputs, npad, err), m = SKY_OK;
+    for (size_t s = s0; s <= s1 && !rc; s++) {
+        *fidx = s * pps + a;
+        if (s == s0 || P->model.speed_dependent) {
+            if ((rc = gen_fill(P, P->values[0][s], vals, &g, err))) break;
+            m = gen_modal(&g, err);
+            if (m > 0) { rc = m; break; }
+        }
+        double var[NCH];
+        if ((rc = gen_sum(P, s, &g, m, var, err))) break;
+        finish(P, var, 0, NAN, &out[s * pps + a - first]);
+    }
     gen_free(&g);
     return rc;
 }
@@ -2257,11 +2276,31 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
     size_t fidx = SIZE_MAX;
     sky_error ferr;
     sky_error_clear(&ferr);
+    if (P->gen) {   /* by axis point: the axis points the block touches, a0 .. a0 + na − 1 (mod pps) */
+        size_t pps = P->total / P->shape[0], a0 = count >= pps ? 0 : first % pps, na = count >= pps ? pps : count;
+        OMP(omp parallel for num_threads(nt) schedule(dynamic, 1))
+        for (size_t i = 0; i < na; i++) {
+            sky_error e;
+            sky_error_clear(&e);
+            size_t fi = SIZE_MAX, a = (a0 + i) % pps;
+            int rc = combo_gen(P, a, first, count, out, &fi, &e);
+            if (rc) {
+                OMP(omp critical(sky_map_fail))
+                if (fi < fidx) {
+                    fidx = fi;
+                    frc = rc;
+                    ferr = e;
+                }
+            }
+        }
+        if (frc) return sky_fail(err, frc, "grid point %zu: %s", fidx, ferr.msg);
+        return check_block(P, first, count, out, err);
+    }
     OMP(omp parallel for num_threads(nt) schedule(dynamic, 4))
     for (size_t i = 0; i < count; i++) {
         sky_error e;
         sky_error_clear(&e);
-        int rc = P->gen ? point_gen(P, first + i, &out[i], &e) : point_general(P, first + i, &out[i], &e);
+        int rc = point_general(P, first + i, &out[i], &e);
         if (rc) {
             OMP(omp critical(sky_map_fail))
             if (first + i < fidx) {

@@ -211,6 +211,7 @@ int sky_map_source_create(const sky_model *m, sky_model_quantity q, size_t outpu
     s->model.ctx = s;
     s->model.ninputs = s->ni;
     s->model.fill_at = source_fill;
+    s->model.speed_dependent = s->speed_param >= 0;
     *out_src = s;
     *out = &s->model;
     return SKY_OK;

@@ -76,6 +76,7 @@ static void cabin_vs_builtin(void **state)
     assert_true(acc >= 0);
     if (sky_map_source_create(m, SKY_MQ_CROSSLEVEL, (size_t)acc, M.axes, M.naxes, 0, &src, &mm, &e))
         fail_msg("source: %s", e.msg);
+    assert_int_equal(mm->speed_dependent, 1);   /* the cabin file has a parameter "speed" */
     M.model = mm;
     M.path = SKY_MAP_GENERAL;
     size_t nb, nm;
@@ -218,6 +219,17 @@ static void random_vs_independent(void **state)
         assert_true(rel(Rn[i].wz, R[i].wz) < RTOL_SAME);
         assert_true(R2[i].acc == R[i].acc && R2[i].acc_wd == R[i].acc_wd && R2[i].wz == R[i].wz);
     }
+    /* blocks of 5 (each splitting the axis points across speeds) give the same bits */
+    {
+        sky_map_plan *P;
+        if (sky_map_plan_create(&S, &P, &e)) fail_msg("%s", e.msg);
+        sky_map_result Rb[12];
+        for (size_t f = 0; f < N; f += 5)
+            if (sky_map_execute(P, f, N - f < 5 ? N - f : 5, Rb + f, &e)) fail_msg("%s", e.msg);
+        for (size_t i = 0; i < N; i++) assert_true(Rb[i].acc == R[i].acc && Rb[i].wz == R[i].wz);
+        sky_map_plan_destroy(P);
+    }
+    assert_int_equal(mm->speed_dependent, 0);   /* no parameter "speed": one fill per axis point */
     free(R);
     free(Rn);
     free(R2);

@@ -144,6 +144,10 @@ typedef struct sky_map_model {
     size_t ninputs;           /* 1 .. SKY_MAP_MAX_MODEL_INPUTS */
     int (*fill_at)(double speed, const double *values, double *A, double *B, double *C, double *D, double *x,
                    int *k, void *ctx, sky_error *err);
+    /* 0: what fill_at writes does not depend on the speed, so execute calls
+     * it (and diagonalises A) once per point of the axes and sums every
+     * speed of the block from that; 1: once per grid point. */
+    int speed_dependent;
 } sky_map_model;
 
 #define SKY_MAP_MAX_MODEL_STATES 200
@@ -168,7 +172,8 @@ sky_map_model sky_map_model_cabin(void);
  * sky_model_file(m) with m's free parameter values applied and checked to
  * give m's matrices (SKY_EINVAL when the file changed since); a fill takes a
  * free copy without a lock (an atomic flag per copy), so at most `copies`
- * fills may run at once (more: SKY_EINVAL).  A copy keeps the values last
+ * fills may run at once (more: SKY_EINVAL).  The model is speed_dependent
+ * when it has a free parameter "speed".  A copy keeps the values last
  * set, and only the parameters that differ from them are set again.
  * *out points into *src and lives as long as it.  Errors: SKY_EINVAL (no
  * input reads q, output out of range, more than SKY_MAP_MAX_MODEL_STATES
