@@ -14,6 +14,8 @@ static const char map_help[] =
     "                    [--threads N] [--format csv|npy] [-o FILE] [--plot FILE] [--quiet]\n"
     "                    [--outputs LIST] [--best [--limit NAME=MAX,...]]\n"
     "                    [every option of skytrain rms] [model options]\n"
+    "       skytrain map --model FILE --speeds SPEEDS [--vary NAME=VALUES]... [--output NAME]\n"
+    "                    [--set NAME=VALUE]... (--spectrum NAME | --psd FILE | --profile FILE) ...\n"
     "\n"
     "The comfort figures of skytrain rms over a whole grid of speeds and design\n"
     "parameters at once, on the batched multi-core engine (include/skytrain/map.h):\n"
@@ -54,6 +56,18 @@ static const char map_help[] =
     "  --slice N=V[,N=V]  three or four swept axes: the plane of the figure, each named\n"
     "                     axis (speed or a --vary name) at its grid value V\n"
     "  --quiet            no progress bar (it is drawn only when stderr is a terminal)\n"
+    "  --model FILE       map a model file instead (docs/models.md; a bare NAME is\n"
+    "                     models/NAME.model, e.g. meisinger-cabin): --vary NAME=VALUES\n"
+    "                     sweeps any free model parameter (SI units, column NAME), on\n"
+    "                     the general path; the crosslevel inputs are excited, each\n"
+    "                     with its delay x/v and derivative, so the axle spacings come\n"
+    "                     from the file (--axle-spacing, --bogie-spacing unused); a\n"
+    "                     parameter speed is set to each speed.  The columns are of\n"
+    "                     one model output (rms_acc its RMS in its unit; rms_acc_wd,\n"
+    "                     wz as if in m/s^2).  Not with --plot, --best, --periodic\n"
+    "  --output NAME      with --model: the output mapped  [the first in m/s^2]\n"
+    "  --set NAME=VALUE   with --model: a fixed model parameter (repeatable); the model\n"
+    "                     options (--mass, --lc, ...) set the parameter of their name\n"
     "  (and --band --periodic --periodic-only --axle-spacing --bogie-spacing --weighting\n"
     "   --quantity and the Welch options exactly as for skytrain rms)\n"
     "\n"
@@ -61,7 +75,9 @@ static const char map_help[] =
     "              --spectrum ore-low-crosslevel --periodic --plot map.png -o map.csv\n"
     "          skytrain map --speeds 30:90:30 --vary lc=1:6:11 --vary damping=0.05:0.3:6 \\\n"
     "              --spectrum ore-low-crosslevel --outputs rms_acc_wd,rms_phi,rms_y \\\n"
-    "              --best --limit phi=0.0017,y=0.005 -o map.csv\n\n";
+    "              --best --limit phi=0.0017,y=0.005 -o map.csv\n"
+    "          skytrain map --model meisinger-cabin --speeds 30:90:30 --vary La=1:3:5 \\\n"
+    "              --spectrum ore-low-crosslevel -o map.csv\n\n";
 
 enum { OPT_VARY = OPT_FIRST_OWN + 120, OPT_THREADS, OPT_FORMAT, OPT_QUIET, OPT_MAPSPEEDS, OPT_OUTPUTS, OPT_BEST,
        OPT_LIMIT, OPT_SLICE, OPT_MMODEL, OPT_MSET, OPT_MOUTPUT };
