@@ -139,6 +139,7 @@ struct sky_map_plan {
     sky_map_model model;
     int builtin_model;
     int gen;                     /* the model form (fill_at)              */
+    size_t npad_max;             /* the most nodes (padded) of a speed    */
     size_t nph;                  /* its phase table: positions phx[nph]   */
     double *phx, *ph;            /* ph[(2j)·nodes + k] = cos 2π n_k x_j, ph[(2j+1)·nodes + k] = −sin */
 };
@@ -400,9 +401,9 @@ struct gen_point {
     double *Ac, *wr, *wi, *VR, *work;
     size_t lwork;
     double complex *V, *Vf, *cw, *G;
-    int *piv;
+    lapack_int *piv;
     const double **pp;        /* [2][ng] phase pointers of the kernel        */
-    double *ghr, *ghi;        /* [ng][LANES]                               */
+    double *ghr, *ghi;        /* [n][LANES]: the kernel's reciprocals      */
     double *phs;              /* [ng][2][npad]: computed phases            */
 };
 
@@ -481,17 +482,16 @@ static void base_eval(const grid_ctx *g, double n, double *wb, double *wd2, doub
     *ww2 = in->weighting == SKY_W_NONE ? 1.0 : sky_weighting_mag2(in->weighting, f);
 }
 
-static double complex model_H(const sky_map_model *M, const double *A, const double *B, const double *C,
-                              const double *D, double om, int *ok);
 static double complex gen_H_modal(const gen_point *g, double nk, double om);
 static int gen_alloc(gen_point *g, size_t n, size_t ni, size_t npad, sky_error *err);
 static void gen_free(gen_point *g);
 static int gen_fill(const sky_map_plan *P, double speed, const double *vals, gen_point *g, sky_error *err);
-static int gen_modal(gen_point *g, sky_error *err);
+static int gen_fill_fixed(const sky_map_plan *P, const sky_params *p, gen_point *g, sky_error *err);
+static int gen_modal(gen_point *g, int stable, sky_error *err);
 static int gen_H_solve(gen_point *g, double nk, double om, double complex *H);
 
 /* The probe integrands at n: out[i·nch + j]. */
-static void probe_eval(const grid_ctx *g, double n, double *out, const double *modelbuf)
+static void probe_eval(const grid_ctx *g, double n, double *out)
 {
     const sky_map_plan *P = g->P;
     double wb, wd2, by2, ww2;
@@ -506,19 +506,11 @@ static void probe_eval(const grid_ctx *g, double n, double *out, const double *m
             hyc = (t * t + c->n1sq * x) / den;
             hphi = (c->kbsq * x * x + c->c1sq * x) / den;
             ha = hyc * x * x;
-        } else if (P->gen) {
+        } else {
             gen_point *gq = &g->gp[i];
             double complex h;
             if (gq->modal) h = gen_H_modal(gq, n, om);
             else if (!gen_H_solve(gq, n, om, &h)) h = INFINITY;
-            ha = creal(h) * creal(h) + cimag(h) * cimag(h);
-            hyc = hphi = 0;
-        } else {
-            size_t ns = P->model.n;
-            const double *mb = modelbuf + i * (ns * ns + 4 * ns + 3);
-            int ok;
-            double complex h = model_H(&P->model, mb, mb + ns * ns, mb + ns * ns + 3 * ns,
-                                       mb + ns * ns + 4 * ns, om, &ok);
             ha = creal(h) * creal(h) + cimag(h) * cimag(h);
             hyc = hphi = 0;
         }
@@ -542,13 +534,13 @@ static void probe_eval(const grid_ctx *g, double n, double *out, const double *m
  * between each function at a and b and the node polynomial extrapolated
  * there (a kink or a feature between the outermost node and the panel's end
  * is invisible to the rule and to its halves; it is not to this). */
-static void panel_rule(const grid_ctx *g, double a, double b, double *q, double *tmp, const double *mb, double *end)
+static void panel_rule(const grid_ctx *g, double a, double b, double *q, double *tmp, double *end)
 {
     double c = 0.5 * (a + b), h = 0.5 * (b - a);
     double el[MAX_PROBES * NCH], er[MAX_PROBES * NCH], fm[MAX_PROBES * NCH];
     for (int f = 0; f < g->nfun; f++) q[f] = el[f] = er[f] = fm[f] = 0;
     for (int k = 0; k < NG; k++) {
-        probe_eval(g, c + h * g->gl_x[k], tmp, mb);
+        probe_eval(g, c + h * g->gl_x[k], tmp);
         for (int f = 0; f < g->nfun; f++) {
             q[f] += g->gl_w[k] * tmp[f];
             el[f] += g->lag_l[k] * tmp[f];
@@ -562,9 +554,9 @@ static void panel_rule(const grid_ctx *g, double a, double b, double *q, double 
      * the edge itself, and that jump belongs to the next panel (the offset
      * moves a smooth integrand by ~1e-9 relative, far below END_TOL) */
     double e = 0, in = 1e-9 * (b - a);
-    probe_eval(g, a + in, tmp, mb);
+    probe_eval(g, a + in, tmp);
     for (int f = 0; f < g->nfun; f++) if (fm[f] > 0) e = fmax(e, fabs(tmp[f] - el[f]) / fm[f]);
-    probe_eval(g, b - in, tmp, mb);
+    probe_eval(g, b - in, tmp);
     for (int f = 0; f < g->nfun; f++) if (fm[f] > 0) e = fmax(e, fabs(tmp[f] - er[f]) / fm[f]);
     *end = isfinite(e) ? e : INFINITY;
 }
@@ -574,7 +566,7 @@ typedef struct panel { double a, b; } panel;
 /* Build the panels of one speed: a priori widths, then bisection where the
  * probes' rule on a panel and on its halves differ by more than the panel's
  * share of rtol.  *out (sky_malloc'd) receives np panels. */
-static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, const double *mb, sky_error *err)
+static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, sky_error *err)
 {
     const sky_map_plan *P = g->P;
     size_t cap = 256, np = 0;
@@ -611,7 +603,7 @@ static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, con
         if (!T) goto nomem;
         /* totals from the a priori grid */
         for (size_t i = 0; i < np; i++) {
-            panel_rule(g, pa[i].a, pa[i].b, q, tmp, mb, NULL);
+            panel_rule(g, pa[i].a, pa[i].b, q, tmp, NULL);
             for (int f = 0; f < g->nfun; f++) T[f] += q[f];
         }
         for (int sweep = 0;; sweep++) {
@@ -624,9 +616,9 @@ static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, con
             for (size_t i = 0; i < np; i++) {
                 double m = 0.5 * (pa[i].a + pa[i].b);
                 double ee;
-                panel_rule(g, pa[i].a, pa[i].b, q, tmp, mb, &ee);
-                panel_rule(g, pa[i].a, m, qa, tmp, mb, NULL);
-                panel_rule(g, m, pa[i].b, qb, tmp, mb, NULL);
+                panel_rule(g, pa[i].a, pa[i].b, q, tmp, &ee);
+                panel_rule(g, pa[i].a, m, qa, tmp, NULL);
+                panel_rule(g, m, pa[i].b, qb, tmp, NULL);
                 double e = 0;
                 /* an end mismatch (a jump in G) matters only on a panel that
                  * holds a share of some total */
@@ -696,27 +688,6 @@ noconv:
                     "quadrature grid at %g m/s would need more than %d panels for rtol %g", g->v, MAX_PANELS, rtol);
 }
 
-/* ---- the general model: H(jω) by a direct complex solve -------------------- */
-
-static double complex model_H(const sky_map_model *M, const double *A, const double *B, const double *C,
-                              const double *D, double om, int *ok)
-{
-    size_t n = M->n;
-    lapack_complex_double Mx[SKY_MAP_MAX_STATES * SKY_MAP_MAX_STATES], x[SKY_MAP_MAX_STATES];
-    lapack_int ipiv[SKY_MAP_MAX_STATES];
-    double complex s = I * om, s2 = -om * om;
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = 0; i < n; i++) Mx[i + j * n] = (i == j ? s : 0) - A[i + j * n];
-    for (size_t i = 0; i < n; i++) x[i] = B[i] + s * B[i + n] + s2 * B[i + 2 * n];
-    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, Mx, (lapack_int)n, ipiv, x,
-                                         (lapack_int)n);
-    *ok = info == 0;
-    if (info != 0) return INFINITY;
-    double complex h = D[0] + s * D[1] + s2 * D[2];
-    for (size_t i = 0; i < n; i++) h += C[i] * x[i];
-    return h;
-}
-
 /* corners of the grid as parameter sets (at most MAX_PROBES) */
 static size_t corners(const sky_map_plan *P, double v, sky_params *out)
 {
@@ -735,6 +706,18 @@ static size_t corners(const sky_map_plan *P, double v, sky_params *out)
     }
     return nc;
 }
+
+/* The poles of a probe's model, for the grading: s = λ ⇒ n = −jλ/(2πv). */
+static void probe_poles(grid_ctx *g, const gen_point *gq, double v)
+{
+    for (size_t k = 0; v > 0 && k < gq->n; k++) {
+        double complex w = -I * (gq->wr[k] + I * gq->wi[k]) / (2 * PI * v);
+        g->up[g->nup++] = creal(w) < 0 ? -conj(w) : w;
+    }
+}
+
+/* Inputs of the plan's state-space model: the model form's, or [β, β', β'']. */
+static size_t gen_ninputs(const sky_map_plan *P) { return P->gen ? P->model.ninputs : 3; }
 
 /* corners of a model-form grid as axis value vectors (at most MAX_PROBES) */
 static size_t corners_gen(const sky_map_plan *P, double out[MAX_PROBES][SKY_MAP_MAX_AXES])
@@ -798,7 +781,6 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
     grid_ctx *g = sky_calloc(1, sizeof *g);
     panel **pan = sky_calloc(ns, sizeof *pan);
     size_t *npan = sky_calloc(ns, sizeof *npan);
-    double *mb = NULL;
     int rc = SKY_OK;
     if (!g || !pan || !npan) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
     g->P = P;
@@ -865,17 +847,12 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
                 goto out;
             }
         }
-    size_t msz = P->model.n * P->model.n + 4 * P->model.n + 3;
-    if (P->gen) {
+    if (!P->builtin_model) {   /* the probes of a state-space model: its points at the corners */
         g->gp = sky_calloc(MAX_PROBES, sizeof *g->gp);
         g->up = sky_malloc(MAX_PROBES * P->model.n * sizeof *g->up);
         if (!g->gp || !g->up) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
-        for (size_t i = 0; i < MAX_PROBES && !rc; i++) rc = gen_alloc(&g->gp[i], P->model.n, P->model.ninputs, 0, err);
+        for (size_t i = 0; i < MAX_PROBES && !rc; i++) rc = gen_alloc(&g->gp[i], P->model.n, gen_ninputs(P), 0, err);
         if (rc) goto out;
-    } else if (!P->builtin_model) {
-        mb = sky_malloc(MAX_PROBES * msz * sizeof *mb);
-        g->up = sky_malloc(MAX_PROBES * SKY_MAP_MAX_STATES * sizeof *g->up);
-        if (!mb || !g->up) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
     }
     for (size_t s = 0; s < ns && !rc; s++) {
         double v = P->values[0][s];
@@ -892,7 +869,7 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
                 gen_point *gq = &g->gp[g->npr];
                 sky_error e;
                 int m = gen_fill(P, v, cv[i], gq, &e);
-                if (!m) m = gen_modal(gq, &e);
+                if (!m) m = gen_modal(gq, 1, &e);
                 if (m > 0) {
                     char where[200] = "";
                     size_t w = 0;
@@ -901,11 +878,7 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
                     rc = sky_fail(err, m, "model at the grid corner speed = %g m/s%s: %s", v, where, e.msg);
                     break;
                 }
-                /* its poles, for the grading (s = λ ⇒ n = −jλ/(2πv)) */
-                for (size_t k = 0; v > 0 && k < P->model.n; k++) {
-                    double complex w = -I * (gq->wr[k] + I * gq->wi[k]) / (2 * PI * v);
-                    g->up[g->nup++] = creal(w) < 0 ? -conj(w) : w;
-                }
+                probe_poles(g, gq, v);
                 g->npr++;
             }
         }
@@ -916,22 +889,16 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
             g->pr[g->npr].c = c;
             g->pr[g->npr].p = cp[i];
             if (!P->builtin_model) {
-                double *m = mb + g->npr * msz;
-                size_t n = P->model.n;
+                gen_point *gq = &g->gp[g->npr];
                 sky_error e;
-                if ((rc = P->model.fill(&cp[i], m, m + n * n, m + n * n + 3 * n, m + n * n + 4 * n, P->model.ctx,
-                                        &e))) {
+                if ((rc = gen_fill_fixed(P, &cp[i], gq, &e))) {
                     rc = sky_fail(err, rc, "model at a grid corner: %s", e.msg);
                     break;
                 }
-                /* its poles, for the grading */
-                sky_mode modes[SKY_MAP_MAX_STATES];
-                if (v > 0 && sky_eig(n, m, n, modes, NULL, NULL) == SKY_OK)
-                    for (size_t k = 0; k < n; k++) {
-                        double complex l = modes[k].lambda;       /* s = λ ⇒ ω = −jλ */
-                        double complex w = -I * l / (2 * PI * v);
-                        g->up[g->nup++] = creal(w) < 0 ? -conj(w) : w;
-                    }
+                /* its poles, for the grading; without them (dgeev failed) the
+                 * probes take the solve */
+                if (gen_modal(gq, 0, &e) <= 0) probe_poles(g, gq, v);
+                else gq->modal = 0;
             }
             g->npr++;
         }
@@ -961,7 +928,7 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
             npan[s] = 0;
             continue;
         }
-        rc = build_panels(g, rtol, &pan[s], &npan[s], mb, err);
+        rc = build_panels(g, rtol, &pan[s], &npan[s], err);
         if (rc == SKY_EQUAD && P->builtin_model && P->total / ns <= FALLBACK_MAX) {
             /* no grid within MAX_PANELS (a band of thousands of axle-filter
              * periods where the integrand is large, soak seed 9, case 617):
@@ -981,6 +948,7 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
         P->sg[s].n = npan[s] * NG;
         P->sg[s].npad = (P->sg[s].n + LANES - 1) / LANES * LANES;
         total += P->sg[s].npad;
+        if (P->sg[s].npad > P->npad_max) P->npad_max = P->sg[s].npad;
     }
     P->nodes = total;
     P->om = sky_calloc(total, sizeof *P->om);
@@ -1053,7 +1021,6 @@ out:
         for (size_t i = 0; i < MAX_PROBES; i++) gen_free(&g->gp[i]);
     if (g) { sky_free(g->gp); sky_free(g->up); sky_free(g->kink); }
     sky_free(g);
-    sky_free(mb);
     return rc;
 }
 
@@ -1377,58 +1344,16 @@ HOT static void kernel_moments(const double *om, const double *const *W, size_t 
     }
 }
 
-/* The modal form H(jω) = Σ ρ_k/(jω − λ_k) + E0 + E1 jω + E2 (jω)². */
-typedef struct modal {
-    size_t n;
-    double lr[SKY_MAP_MAX_STATES], li[SKY_MAP_MAX_STATES], rr[SKY_MAP_MAX_STATES], ri[SKY_MAP_MAX_STATES];
-    double e0r, e0i, e1r, e1i, e2r, e2i;
-} modal;
-
-HOT static void kernel_modal(const double *restrict om, const double *const *restrict W, size_t n, const modal *M,
-                             double *sum, int nch)
-{
-    double acc[NCH][LANES];
-    for (int j = 0; j < NCH; j++)
-        for (int l = 0; l < LANES; l++) acc[j][l] = 0;
-    const size_t nm = M->n;
-    for (size_t k = 0; k < n; k += LANES) {
-        double hr[LANES], hi[LANES], h2[LANES];
-        for (int l = 0; l < LANES; l++) {
-            double w = om[k + l], x = w * w;
-            hr[l] = M->e0r - w * M->e1i - x * M->e2r;
-            hi[l] = M->e0i + w * M->e1r - x * M->e2i;
-        }
-        for (size_t m = 0; m < nm; m++) {
-            const double lr = M->lr[m], li = M->li[m], rr = M->rr[m], ri = M->ri[m];
-            for (int l = 0; l < LANES; l++) {
-                double zr = -lr, zi = om[k + l] - li;
-                double inv = 1.0 / (zr * zr + zi * zi);
-                hr[l] += (rr * zr + ri * zi) * inv;
-                hi[l] += (ri * zr - rr * zi) * inv;
-            }
-        }
-        for (int l = 0; l < LANES; l++) h2[l] = hr[l] * hr[l] + hi[l] * hi[l];
-        for (int j = 0; j < nch; j++) {
-            const double *restrict wj = W[j] + k;
-            for (int l = 0; l < LANES; l++) acc[j][l] += wj[l] * h2[l];
-        }
-    }
-    for (int j = 0; j < nch; j++) {
-        double *a = acc[j];
-        sum[j] = ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
-    }
-}
-
 /* LU with partial pivoting of a small complex column-major n×n matrix, in
  * place; nonzero if singular. */
-static int small_lu(size_t n, double complex *A, int *piv)
+static int small_lu(size_t n, double complex *A, lapack_int *piv)
 {
     for (size_t k = 0; k < n; k++) {
         size_t p = k;
         double best = cabs(A[k + k * n]);
         for (size_t i = k + 1; i < n; i++)
             if (cabs(A[i + k * n]) > best) { best = cabs(A[i + k * n]); p = i; }
-        piv[k] = (int)p;
+        piv[k] = (lapack_int)p;
         if (best == 0) return 1;
         if (p != k)
             for (size_t j = 0; j < n; j++) {
@@ -1444,7 +1369,7 @@ static int small_lu(size_t n, double complex *A, int *piv)
     return 0;
 }
 
-static void small_solve(size_t n, const double complex *LU, const int *piv, double complex *b)
+static void small_solve(size_t n, const double complex *LU, const lapack_int *piv, double complex *b)
 {
     /* every row interchange first: small_lu swapped whole rows, L's
      * columns included, so L is that of P·A (as LAPACK's getrs applies laswp
@@ -1460,82 +1385,6 @@ static void small_solve(size_t n, const double complex *LU, const int *piv, doub
         b[k] /= LU[k + k * n];
         for (size_t i = 0; i < k; i++) b[i] -= LU[i + k * n] * b[k];
     }
-}
-
-/* Eigendecomposition of the model at one point into the modal form.
- * Returns SKY_OK, 1 when the eigenvector matrix is too ill-conditioned (use
- * the direct solve), or an error code. */
-static int modal_setup(size_t n, const double *A, const double *B, const double *C, const double *D, modal *M,
-                       sky_error *err)
-{
-    enum { S = SKY_MAP_MAX_STATES };
-    double Ac[S * S], wr[S], wi[S], VR[S * S], work[8 * S], rwork[2 * S];
-    lapack_complex_double V[S * S], Vf[S * S], G[S * 3], cw[2 * S];
-    int ipiv[S];
-    lapack_int ln = (lapack_int)n;
-    memcpy(Ac, A, n * n * sizeof *Ac);
-    lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', ln, Ac, ln, wr, wi, NULL, 1, VR, ln, work,
-                                         8 * S);
-    if (info < 0) return sky_fail(err, SKY_ELAPACK, "dgeev: argument %d illegal", (int)-info);
-    if (info > 0) return sky_fail(err, SKY_ENOCONV, "dgeev: QR iteration failed to converge");
-    for (size_t j = 0; j < n; j++) {
-        if (wi[j] == 0) {
-            for (size_t i = 0; i < n; i++) V[i + j * n] = VR[i + j * n];
-        } else if (j + 1 < n) {
-            for (size_t i = 0; i < n; i++) {
-                V[i + j * n] = VR[i + j * n] + I * VR[i + (j + 1) * n];
-                V[i + (j + 1) * n] = VR[i + j * n] - I * VR[i + (j + 1) * n];
-            }
-            j++;
-        }
-    }
-    /* V⁻¹ [B0 B1 B2] and cond₁(V) by a small LU of our own (partial
-     * pivoting): LAPACK's optimised getrf takes a library lock in OpenBLAS,
-     * which serialises the threads for these tiny systems. */
-    double anorm = 0;
-    for (size_t j = 0; j < n; j++) {
-        double s = 0;
-        for (size_t i = 0; i < n; i++) s += cabs(V[i + j * n]);
-        anorm = fmax(anorm, s);
-    }
-    memcpy(Vf, V, n * n * sizeof *V);
-    if (small_lu(n, Vf, ipiv)) return 1;
-    double inorm = 0;
-    for (size_t j = 0; j < n; j++) {
-        for (size_t i = 0; i < n; i++) cw[i] = i == j;
-        small_solve(n, Vf, ipiv, cw);
-        double s = 0;
-        for (size_t i = 0; i < n; i++) s += cabs(cw[i]);
-        inorm = fmax(inorm, s);
-    }
-    double rcond = 1.0 / (anorm * inorm);
-    (void)rwork;
-    if (!(rcond >= RCOND_MIN)) return 1;
-    for (size_t k = 0; k < 3; k++) {
-        for (size_t i = 0; i < n; i++) G[i + k * n] = B[i + k * n];
-        small_solve(n, Vf, ipiv, G + k * n);
-    }
-    double complex e0 = D[0], e1 = D[1];
-    M->n = n;
-    for (size_t k = 0; k < n; k++) {
-        double complex c = 0, l = wr[k] + I * wi[k];
-        for (size_t i = 0; i < n; i++) c += C[i] * V[i + k * n];
-        double complex g0 = G[k], g1 = G[k + n], g2 = G[k + 2 * n];
-        double complex rho = c * (g0 + l * (g1 + l * g2));
-        e0 += c * (g1 + l * g2);
-        e1 += c * g2;
-        M->lr[k] = wr[k];
-        M->li[k] = wi[k];
-        M->rr[k] = creal(rho);
-        M->ri[k] = cimag(rho);
-    }
-    M->e0r = creal(e0);
-    M->e0i = cimag(e0);
-    M->e1r = creal(e1);
-    M->e1i = cimag(e1);
-    M->e2r = D[2];
-    M->e2i = 0;
-    return SKY_OK;
 }
 
 /* ---- the model form (sky_map_model.fill_at): inputs at positions ---------- */
@@ -1562,8 +1411,8 @@ static int gen_alloc(gen_point *g, size_t n, size_t ni, size_t npad, sky_error *
     int ok = GA(A, n * n) && GA(B, n * ni) && GA(C, n) && GA(D, ni) && GA(x, ni) && GA(k, ni) && GA(gx, ni) &&
              GA(b, ni * 3 * n) && GA(d, ni * 3) && GA(lr, n) && GA(li, n) && GA(rr, ni * n) && GA(ri, ni * n) &&
              GA(e, ni * 6) && GA(Ac, n * n) && GA(wr, n) && GA(wi, n) && GA(VR, n * n) && GA(work, g->lwork) &&
-             GA(V, n * n) && GA(Vf, n * n) && GA(cw, n) && GA(G, 3 * n) && GA(piv, n) && GA(pp, 2 * ni) && GA(ghr, ni * LANES) &&
-             GA(ghi, ni * LANES) && GA(phs, ni * 2 * npad);
+             GA(V, n * n) && GA(Vf, n * n) && GA(cw, n) && GA(G, 3 * n) && GA(piv, n) && GA(pp, 2 * ni) && GA(ghr, n * LANES) &&
+             GA(ghi, n * LANES) && GA(phs, ni * 2 * npad);
 #undef GA
     if (!ok) {
         gen_free(g);
@@ -1598,12 +1447,27 @@ static int gen_fill(const sky_map_plan *P, double speed, const double *vals, gen
     return SKY_OK;
 }
 
+/* The fixed-input model (sky_map_model.fill: [β, β', β''], one output) as
+ * one group at x = 0 with the orders 0, 1, 2. */
+static int gen_fill_fixed(const sky_map_plan *P, const sky_params *p, gen_point *g, sky_error *err)
+{
+    size_t n = g->n;
+    int rc = P->model.fill(p, g->A, g->B, g->C, g->D, P->model.ctx, err);
+    if (rc) return rc;
+    g->ng = 1;
+    g->modal = 0;
+    g->gx[0] = 0;
+    memcpy(g->b, g->B, 3 * n * sizeof *g->b);
+    memcpy(g->d, g->D, 3 * sizeof *g->d);
+    return SKY_OK;
+}
+
 /* dgeev of A and the modal form of every group:
  *     H_g(jω) = Σ_m ρ_mg/(jω − λ_m) + e0_g + e1_g jω + e2_g (jω)².
  * SKY_OK, −1 when the eigenvector matrix is too ill-conditioned (use the
- * solve), SKY_EPARAM for an eigenvalue with Re λ >= 0 (the RMS response is
- * not finite), or a LAPACK error. */
-static int gen_modal(gen_point *g, sky_error *err)
+ * solve), with `stable` SKY_EPARAM for an eigenvalue with Re λ >= 0 (the RMS
+ * response is not finite), or a LAPACK error. */
+static int gen_modal(gen_point *g, int stable, sky_error *err)
 {
     size_t n = g->n;
     lapack_int ln = (lapack_int)n;
@@ -1612,7 +1476,7 @@ static int gen_modal(gen_point *g, sky_error *err)
                                          g->work, (lapack_int)g->lwork);
     if (info < 0) return sky_fail(err, SKY_ELAPACK, "dgeev: argument %d illegal", (int)-info);
     if (info > 0) return sky_fail(err, SKY_ENOCONV, "dgeev: QR iteration failed to converge");
-    for (size_t j = 0; j < n; j++)
+    for (size_t j = 0; stable && j < n; j++)
         if (!(g->wr[j] < 0))
             return sky_fail(err, SKY_EPARAM, "the model is not asymptotically stable (eigenvalue %g%+gj 1/s): its RMS "
                             "response is not finite", g->wr[j], g->wi[j]);
@@ -1681,7 +1545,8 @@ static int gen_modal(gen_point *g, sky_error *err)
 }
 
 /* H at one node (n_k [cycles/m], ω [rad/s]) by a complex solve of
- * (jωI − A) y = Σ_g e^(−j2π n x_g) (b0 + jω b1 + (jω)² b2); 0 when singular. */
+ * (jωI − A) y = Σ_g e^(−j2π n x_g) (b0 + jω b1 + (jω)² b2) (LAPACK zgesv,
+ * partial pivoting); 0 when singular. */
 static int gen_H_solve(gen_point *g, double nk, double om, double complex *H)
 {
     size_t n = g->n;
@@ -1695,8 +1560,8 @@ static int gen_H_solve(gen_point *g, double nk, double om, double complex *H)
     }
     for (size_t j = 0; j < n; j++)
         for (size_t i = 0; i < n; i++) g->Vf[i + j * n] = (i == j ? s : 0) - g->A[i + j * n];
-    if (small_lu(n, g->Vf, g->piv)) return 0;
-    small_solve(n, g->Vf, g->piv, g->cw);
+    lapack_int ln = (lapack_int)n;
+    if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, ln, 1, g->Vf, ln, g->piv, g->cw, ln) != 0) return 0;
     for (size_t i = 0; i < n; i++) h += g->C[i] * g->cw[i];
     *H = h;
     return 1;
@@ -1728,37 +1593,46 @@ HOT static void kernel_gen(const double *restrict om, const double *const *restr
     for (int j = 0; j < NCH; j++)
         for (int l = 0; l < LANES; l++) acc[j][l] = 0;
     const size_t nm = g->n, ng = g->ng;
-    double *restrict ghr = g->ghr, *restrict ghi = g->ghi;
+    const double *restrict lrv = g->lr, *restrict liv = g->li;
+    double *restrict zr = g->ghr, *restrict zi = g->ghi;   /* [nm][LANES] reciprocals (ng > 1) */
     for (size_t k = 0; k < nf; k += LANES) {
-        for (size_t q = 0; q < ng; q++) {
-            const double *e = g->e + q * 6;
-            for (int l = 0; l < LANES; l++) {
-                double w = om[k + l], x = w * w;
-                ghr[q * LANES + l] = e[0] - w * e[3] - x * e[4];
-                ghi[q * LANES + l] = e[1] + w * e[2] - x * e[5];
-            }
-        }
-        for (size_t m = 0; m < nm; m++) {
-            const double lr = g->lr[m], li = g->li[m];
-            double zr[LANES], zi[LANES];
-            for (int l = 0; l < LANES; l++) {
-                double a = -lr, b = om[k + l] - li, inv = 1.0 / (a * a + b * b);
-                zr[l] = a * inv;
-                zi[l] = -b * inv;   /* 1/(a + jb) = (a − jb)/(a² + b²) */
-            }
-            for (size_t q = 0; q < ng; q++) {
-                const double rr = g->rr[q * nm + m], ri = g->ri[q * nm + m];
-                double *hr = ghr + q * LANES, *hi = ghi + q * LANES;
-                for (int l = 0; l < LANES; l++) {
-                    hr[l] += rr * zr[l] - ri * zi[l];
-                    hi[l] += rr * zi[l] + ri * zr[l];
-                }
-            }
-        }
         double Hr[LANES], Hi[LANES], h2[LANES];
+        if (ng > 1)
+            for (size_t m = 0; m < nm; m++)
+                for (int l = 0; l < LANES; l++) {
+                    double a = -lrv[m], b = om[k + l] - liv[m], inv = 1.0 / (a * a + b * b);
+                    zr[m * LANES + l] = a * inv;
+                    zi[m * LANES + l] = -b * inv;   /* 1/(a + jb) = (a − jb)/(a² + b²) */
+                }
         for (int l = 0; l < LANES; l++) Hr[l] = Hi[l] = 0;
         for (size_t q = 0; q < ng; q++) {
-            const double *hr = ghr + q * LANES, *hi = ghi + q * LANES;
+            const double *e = g->e + q * 6, *rrq = g->rr + q * nm, *riq = g->ri + q * nm;
+            double hr[LANES], hi[LANES];
+            for (int l = 0; l < LANES; l++) {
+                double w = om[k + l], x = w * w;
+                hr[l] = e[0] - w * e[3] - x * e[4];
+                hi[l] = e[1] + w * e[2] - x * e[5];
+            }
+            if (ng == 1) {   /* one group: the reciprocals used as they come */
+                for (size_t m = 0; m < nm; m++) {
+                    const double rr = rrq[m], ri = riq[m], a = -lrv[m];
+                    for (int l = 0; l < LANES; l++) {
+                        double b = om[k + l] - liv[m], inv = 1.0 / (a * a + b * b);
+                        double ar = a * inv, ai = -b * inv;
+                        hr[l] += rr * ar - ri * ai;
+                        hi[l] += rr * ai + ri * ar;
+                    }
+                }
+            } else {
+                for (size_t m = 0; m < nm; m++) {
+                    const double rr = rrq[m], ri = riq[m];
+                    const double *ar = zr + m * LANES, *ai = zi + m * LANES;
+                    for (int l = 0; l < LANES; l++) {
+                        hr[l] += rr * ar[l] - ri * ai[l];
+                        hi[l] += rr * ai[l] + ri * ar[l];
+                    }
+                }
+            }
             if (!phr[q]) {
                 for (int l = 0; l < LANES; l++) { Hr[l] += hr[l]; Hi[l] += hi[l]; }
             } else {
@@ -1779,21 +1653,6 @@ HOT static void kernel_gen(const double *restrict om, const double *const *restr
         double *a = acc[j];
         sum[j] = ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
     }
-}
-
-/* The naive path: a complex solve at every frequency. */
-static int naive_sum(const sky_map_model *Mo, const double *A, const double *B, const double *C, const double *D,
-                     const double *om, const double *const *W, size_t n, int nch, double *sum)
-{
-    for (int j = 0; j < nch; j++) sum[j] = 0;
-    for (size_t k = 0; k < n; k++) {
-        int ok;
-        double complex h = model_H(Mo, A, B, C, D, om[k], &ok);
-        if (!ok) return SKY_ESINGULAR;
-        double h2 = creal(h) * creal(h) + cimag(h) * cimag(h);
-        for (int j = 0; j < nch; j++) sum[j] += W[j][k] * h2;
-    }
-    return SKY_OK;
 }
 
 /* ------------------------------------------------------------------ execute */
@@ -1845,13 +1704,12 @@ static double line_closed(const sky_map_plan *P, const sky_params *p, double *va
     return cabs(ha) * sqrt(geo) * d.beta0;
 }
 
-static double line_general(const sky_map_plan *P, const sky_params *p, const double *A, const double *B,
-                           const double *C, const double *D, double *var)
+static double line_general(const sky_map_plan *P, const sky_params *p, gen_point *g, double *var)
 {
     double f = p->speed / p->wavelength, om = 2 * PI * f, beta0 = p->amplitude / p->a;
     double geo = sky_geo_filter2(1.0 / p->wavelength, P->in.axle_spacing, P->in.bogie_spacing);
-    int ok;
-    double complex h = model_H(&P->model, A, B, C, D, om, &ok);
+    double complex h;
+    if (!gen_H_solve(g, 0, om, &h)) h = INFINITY;
     double h2 = (creal(h) * creal(h) + cimag(h) * cimag(h)) * geo * beta0 * beta0 / 2.0;
     double by = sky_sperling_B(f, 1);
     for (int j = 0; j < P->nch; j++) {
@@ -1942,38 +1800,32 @@ static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)
     finish(P, var, inf, amp, res);
 }
 
-static int point_general(const sky_map_plan *P, size_t f, sky_map_result *res, sky_error *err)
+static int gen_sum(const sky_map_plan *P, size_t s, gen_point *g, int rc_modal, double *var, sky_error *err);
+
+/* A point of the fixed-input model (sky_map_model.fill) into res, with the
+ * thread's workspace g. */
+static int point_general(const sky_map_plan *P, size_t f, gen_point *g, sky_map_result *res, sky_error *err)
 {
-    enum { S = SKY_MAP_MAX_STATES };
     size_t c[NDIM];
     decode(P, f, c);
     sky_params p;
     params_of(P, c, &p);
-    size_t n = P->model.n;
-    double A[S * S], B[3 * S], C[S], D[3];
-    int rc = P->model.fill(&p, A, B, C, D, P->model.ctx, err);
+    int rc = gen_fill_fixed(P, &p, g, err);
     if (rc) return rc;
     double var[NCH] = {0}, amp = NAN;
     coef k;
     class_coef(&p, &k);
     int inf = P->builtin_model && diverges(P, &p, k.omega0);
     if (!inf && P->integrate) {
-        const double *om, *W[NCH];
-        size_t nf;
-        channel_ptrs(P, c[0], &om, W, &nf);
-        modal M;
-        int m = P->path == SKY_MAP_NAIVE ? 1 : modal_setup(n, A, B, C, D, &M, err);
-        if (m == SKY_OK) kernel_modal(om, W, nf, &M, var, P->nch);
-        else if (m == 1) {
-            if (naive_sum(&P->model, A, B, C, D, om, W, P->sg[c[0]].n, P->nch, var))
-                return sky_fail(err, SKY_ESINGULAR, "jωI − A is singular at a quadrature node");
-        } else return m;
-        double s = P->gunscale / (4 * p.a * p.a);
+        int m = P->path == SKY_MAP_NAIVE ? -1 : gen_modal(g, 0, err);
+        if (m > 0) return m;
+        if ((rc = gen_sum(P, c[0], g, m, var, err))) return rc;
+        double s = 1 / (4 * p.a * p.a);
         for (int j = 0; j < P->nch; j++) var[j] *= s;
     }
     if (P->in.periodic != SKY_PERIODIC_NONE) {
         double tmp[NCH] = {0};
-        amp = line_general(P, &p, A, B, C, D, tmp);
+        amp = line_general(P, &p, g, tmp);
         for (int j = 0; j < P->nch; j++) var[j] += tmp[j];
     }
     finish(P, var, inf, amp, res);
@@ -2032,8 +1884,8 @@ static int gen_sum(const sky_map_plan *P, size_t s, gen_point *g, int rc_modal, 
  * flat index s·pps + a at speed index s): fill_at and dgeev (its stability
  * checked) once when the model is not speed_dependent, else per speed.  On
  * failure *fidx is the lowest failing flat index. */
-static int combo_gen(const sky_map_plan *P, size_t a, size_t first, size_t count, sky_map_result *out, size_t *fidx,
-                     sky_error *err)
+static int combo_gen(const sky_map_plan *P, size_t a, size_t first, size_t count, gen_point *gw, sky_map_result *out,
+                     size_t *fidx, sky_error *err)
 {
     size_t pps = P->total / P->shape[0], last = first + count - 1;
     size_t s0 = first <= a ? 0 : (first - a + pps - 1) / pps, s1 = (last - a) / pps;
@@ -2042,23 +1894,19 @@ static int combo_gen(const sky_map_plan *P, size_t a, size_t first, size_t count
     decode(P, a, c);
     double vals[SKY_MAP_MAX_AXES] = {0};
     for (size_t d = 1; d < P->ndim; d++) vals[d - 1] = P->values[d][c[d]];
-    size_t npad = 0;
-    for (size_t s = s0; s <= s1; s++) npad = npad > P->sg[s].npad ? npad : P->sg[s].npad;
-    gen_point g;
-    *fidx = s0 * pps + a;
-    int rc = gen_alloc(&g, P->model.n, P->model.ninputs, npad, err), m = SKY_OK;
+    gen_point *g = gw;
+    int rc = SKY_OK, m = SKY_OK;
     for (size_t s = s0; s <= s1 && !rc; s++) {
         *fidx = s * pps + a;
         if (s == s0 || P->model.speed_dependent) {
-            if ((rc = gen_fill(P, P->values[0][s], vals, &g, err))) break;
-            m = gen_modal(&g, err);
+            if ((rc = gen_fill(P, P->values[0][s], vals, g, err))) break;
+            m = gen_modal(g, 1, err);
             if (m > 0) { rc = m; break; }
         }
         double var[NCH];
-        if ((rc = gen_sum(P, s, &g, m, var, err))) break;
+        if ((rc = gen_sum(P, s, g, m, var, err))) break;
         finish(P, var, 0, NAN, &out[s * pps + a - first]);
     }
-    gen_free(&g);
     return rc;
 }
 
@@ -2276,14 +2124,23 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
     size_t fidx = SIZE_MAX;
     sky_error ferr;
     sky_error_clear(&ferr);
-    if (P->gen) {   /* by axis point: the axis points the block touches, a0 .. a0 + na − 1 (mod pps) */
-        size_t pps = P->total / P->shape[0], a0 = count >= pps ? 0 : first % pps, na = count >= pps ? pps : count;
-        OMP(omp parallel for num_threads(nt) schedule(dynamic, 1))
-        for (size_t i = 0; i < na; i++) {
-            sky_error e;
-            sky_error_clear(&e);
-            size_t fi = SIZE_MAX, a = (a0 + i) % pps;
-            int rc = combo_gen(P, a, first, count, out, &fi, &e);
+    /* the state-space paths: a workspace per thread; the model form by axis
+     * point (the axis points the block touches, a0 .. a0 + na − 1 mod pps),
+     * the fixed-input model by grid point */
+    size_t pps = P->total / P->shape[0], a0 = count >= pps ? 0 : first % pps, na = count >= pps ? pps : count;
+    size_t nwork = P->gen ? na : count;
+    OMP(omp parallel num_threads(nt))
+    {
+        gen_point g;
+        sky_error e;
+        sky_error_clear(&e);
+        int arc = gen_alloc(&g, P->model.n, gen_ninputs(P), P->npad_max, &e);
+        OMP(omp for schedule(dynamic, P->gen ? 1 : 4))
+        for (size_t i = 0; i < nwork; i++) {
+            size_t fi = P->gen ? first + (a0 + i) % pps : first + i;   /* for an allocation failure */
+            int rc = arc;
+            if (!rc && P->gen) rc = combo_gen(P, (a0 + i) % pps, first, count, &g, out, &fi, &e);
+            else if (!rc) rc = point_general(P, first + i, &g, &out[i], &e);
             if (rc) {
                 OMP(omp critical(sky_map_fail))
                 if (fi < fidx) {
@@ -2293,22 +2150,7 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
                 }
             }
         }
-        if (frc) return sky_fail(err, frc, "grid point %zu: %s", fidx, ferr.msg);
-        return check_block(P, first, count, out, err);
-    }
-    OMP(omp parallel for num_threads(nt) schedule(dynamic, 4))
-    for (size_t i = 0; i < count; i++) {
-        sky_error e;
-        sky_error_clear(&e);
-        int rc = point_general(P, first + i, &out[i], &e);
-        if (rc) {
-            OMP(omp critical(sky_map_fail))
-            if (first + i < fidx) {
-                fidx = first + i;
-                frc = rc;
-                ferr = e;
-            }
-        }
+        gen_free(&g);
     }
     if (frc) return sky_fail(err, frc, "grid point %zu: %s", fidx, ferr.msg);
     apply_fallback(P, first, count, out);

@@ -257,7 +257,7 @@ static void user_model(void **state)
     spec_for(&S, s, SPEEDS, 5);
     add_axis(&S, "damping=0.1:0.4:2");
     add_axis(&S, "b=0.2:0.8:2");
-    sky_map_model m = {3, fill3, NULL, 0, NULL};
+    sky_map_model m = {3, fill3, NULL, 0, NULL, 0};
     S.model = &m;
     S.path = SKY_MAP_GENERAL;
     double w = check_against_rms(&S, 0);

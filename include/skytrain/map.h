@@ -47,20 +47,27 @@
  * point and sums H(jω) = Σ ρ_k/(jω − λ_k) + E0 + E1 jω + E2 (jω)²; where the
  * eigenvector matrix is ill-conditioned (reciprocal condition number below
  * 1e-5, e.g. D = 1) it falls back to a complex solve (zgesv) per frequency,
- * which is also the naive baseline path.
+ * which is also the naive baseline path.  The model form (fill_at: inputs at
+ * positions, the model's own parameters as axes, up to
+ * SKY_MAP_MAX_MODEL_STATES states; sky_map_source_create makes one from a
+ * model file) sums the same modal form per group of inputs at one position,
+ * each group times e^(−j2π n x); A is diagonalised once per point of the
+ * axes for all the block's speeds (unless the model is speed_dependent), and
+ * an eigenvalue with Re λ >= 0 is refused (SKY_EPARAM: no finite RMS).
  *
  * Results do not depend on the number of threads or on how the index range
  * is split into blocks, bit for bit: each point (or, on the b-structure
  * path, each class's moments) is computed by one thread in a fixed order.
- * Memory: the plan holds O(nspeeds × frequencies); execute allocates
- * nothing and writes only the caller's block.
+ * Memory: the plan holds O(nspeeds × frequencies); execute writes only
+ * the caller's block, and allocates only a workspace per thread on the
+ * general and naive paths (O(n² + n · inputs + frequencies)).
  *
  * Threads: OpenMP over points (classes on the b-structure path), the
  * spec's count or omp_get_max_threads().  With the pthreads build of
  * OpenBLAS, its own worker threads spin after start-up and after a call and
  * can take a core from these; a program that maps on all cores does best
  * with OPENBLAS_NUM_THREADS=1 (the general path calls LAPACK only on
- * n×n ≤ 16×16 matrices, where BLAS threads never pay).
+ * n×n matrices, n ≤ 200, where BLAS threads rarely pay).
  */
 #ifndef SKYTRAIN_MAP_H
 #define SKYTRAIN_MAP_H
@@ -230,7 +237,9 @@ typedef struct sky_map_plan sky_map_plan;
  * Errors: SKY_EINVAL (no speeds, too many or repeated axes, an axis on
  * speed or on an unknown parameter, count 0, a non-finite from/to, the
  * track input as sky_rms_eval, PHI/YC on a general path, a model with
- * n = 0 or > SKY_MAP_MAX_STATES), SKY_EPARAM (a grid value is not
+ * n = 0 or > SKY_MAP_MAX_STATES (model form: SKY_MAP_MAX_MODEL_STATES, and
+ * 1..SKY_MAP_MAX_MODEL_INPUTS inputs), a model-form map with a built-in
+ * parameter axis or a periodic line; AUTO on a model form is GENERAL), SKY_EPARAM (a grid value is not
  * physical: the message names it), SKY_EDOMAIN (derived quantities
  * overflow), SKY_ERANGE (more than 2^62 points), SKY_EQUAD (the
  * quadrature grid would need more than 10^5 panels per speed), SKY_ENOMEM. */
@@ -257,11 +266,13 @@ size_t sky_map_plan_nodes(const sky_map_plan *plan, size_t s, double *n, double 
                           double *wd2, double *by2);
 
 /* Fill out[0..count) with grid points first … first+count−1.  The plan is
- * const and execute allocates nothing: several threads may execute one plan
- * at once.  Uses plan's thread count (OpenMP).  Errors: SKY_EINVAL (NULL),
+ * const and execute allocates only per-thread workspace (general paths):
+ * several threads may execute one plan at once (a sky_map_source's model
+ * allows as many concurrent fills as it has copies).  Uses plan's thread count (OpenMP).  Errors: SKY_EINVAL (NULL),
  * SKY_ERANGE (past the end); on the general paths a model or LAPACK failure
  * at a point (the lowest such index is reported; SKY_ENOCONV, SKY_ELAPACK,
- * or the model's code). */
+ * SKY_EPARAM for an unstable model-form point, SKY_ENOMEM, or the model's
+ * code). */
 int sky_map_execute(const sky_map_plan *plan, size_t first, size_t count, sky_map_result *out,
                     sky_error *err);
 
