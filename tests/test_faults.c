@@ -431,6 +431,37 @@ static int run_rms(void *ctx, sky_error *e)
     return sky_rms_eval(&p, &in, &r, e);
 }
 
+/* map --model's library path from scratch: the model file, its map source
+ * (two private copies), the plan and the map of the cabin file over l_c */
+static int run_model_grid(void *ctx, sky_error *e)
+{
+    grid_ctx *g = ctx;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/models/meisinger-cabin.model", tu_top());
+    sky_model *m = NULL;
+    sky_map_source *src = NULL;
+    const sky_map_model *mm;
+    sky_map_spec S;
+    int rc = sky_model_load(path, &m, e);
+    if (!rc) rc = sky_map_spec_init(&S, g->s, e);
+    if (!rc) {
+        S.speeds = g->speeds;
+        S.nspeeds = 3;
+        S.naxes = 1;
+        S.threads = 2;
+        rc = sky_map_model_axis_parse(m, "lc=1:4:8", &S.axes[0], e);
+    }
+    if (!rc) rc = sky_map_source_create(m, SKY_MQ_CROSSLEVEL, 2, S.axes, 1, 2, &src, &mm, e);
+    if (!rc) {
+        S.model = mm;
+        size_t np;
+        rc = sky_map_eval(&S, g->out, 24, &np, e);
+    }
+    sky_map_source_destroy(src);
+    sky_model_destroy(m);
+    return rc;
+}
+
 static void test_grid(void **state)
 {
     (void)state;
@@ -446,6 +477,10 @@ static void test_grid(void **state)
         sweep_case c = {names[i], run_grid, grid_same, NULL, NULL, &g};
         sweep(&c);
     }
+    if (run_model_grid(&g, &e)) fail_msg("%s", e.msg);
+    memcpy(g.ref, g.out, sizeof g.ref);
+    sweep_case mg = {"grid, model file (map --model)", run_model_grid, grid_same, NULL, NULL, &g};
+    sweep(&mg);
     sweep_case r = {"rms (adaptive GK21)", run_rms, NULL, NULL, NULL, &g};
     sweep(&r);
     sky_spectrum_destroy(g.s);
@@ -573,6 +608,8 @@ static void test_program(void **state)
     snprintf(args, sizeof args, "rms --profile %s --nperseg 64 --speeds 10:40:10", small);
     sweep_cli("skytrain rms --profile", args);
     sweep_cli("skytrain map", "map --spectrum ore-low-crosslevel --speeds 10:40:10 --vary b=0.1:0.4:4 --quiet");
+    sweep_cli("skytrain map --model", "map --model meisinger-cabin --spectrum ore-low-crosslevel --speeds 10:40:10 "
+              "--vary lc=1:3:3 --threads 1 --quiet");
 }
 #else
 static void test_program(void **state)
