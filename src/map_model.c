@@ -174,7 +174,8 @@ int sky_map_source_create(const sky_model *m, sky_model_quantity q, size_t outpu
         if (qi == q) s->in[s->ni++] = i;
     }
     if (s->ni == 0) {
-        rc = sky_fail(err, SKY_EINVAL, "model %s has no input that reads %s (the excited quantity)", sky_model_file(m),
+        rc = sky_fail(err, SKY_EINVAL, "model %s has no input that reads %s, the excited quantity: add one (e.g. "
+                      "'u = %s at 0' in [inputs])", sky_model_file(m), sky_model_quantity_name((int)q),
                       sky_model_quantity_name((int)q));
         goto fail;
     }

@@ -709,6 +709,16 @@ static const bcase cases[] = {
     {"vary-twice", NULL, NULL, NULL,
      "map --spectrum ore-low-crosslevel --speeds 10:20:10 --vary b=0.1:0.5:3 --vary b=0.2:0.3:2 -o @OUTFILE@", 2,
      "skytrain: map: --vary b=0.2:0.3:2: b is already varied by --vary b=0.1:0.5:3", 0, 0, 0},
+    {"map-model-vary-derived", NULL, NULL, NULL,
+     "map --model meisinger-cabin --spectrum ore-low-crosslevel --speeds 10 --vary J_B=1:2:2 "
+     "-o @OUTFILE@", 2,
+     "skytrain: map: --vary: 'J_B=1:2:2': 'J_B' is derived (J_B = inertia + mass*lc^2); vary a free parameter: mass "
+     "inertia lc a b wavelength amplitude damping gravity La Lb", 0, 0, 0},
+    {"map-model-no-crosslevel", ".model",
+     "[inputs]\nu = alignment at 0\n[outputs]\ny = m/s^2\n[ss]\nA = -1\nB = 1\nC = 1\nD = 0\n", NULL,
+     "map --model @IN@ --spectrum ore-low-crosslevel --speeds 10 -o @OUTFILE@", 2,
+     "skytrain: map: --model @IN@: model @IN@ has no input that reads crosslevel, the excited quantity: add one (e.g. "
+     "'u = crosslevel at 0' in [inputs])", 0, 0, 0},
     {"grid-overflows-size_t", NULL, NULL, NULL,
      "map --spectrum ore-low-crosslevel --speeds 0:100:1 --vary b=0.1:0.5:1099511627776 --vary a=0.1:0.5:1099511627776 "
      "--vary lc=1:2:1099511627776 --vary mass=1000:2000:1099511627776 -o @OUTFILE@", 2,
