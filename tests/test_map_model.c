@@ -306,6 +306,16 @@ static void cli_map_model(void **state)
     tu_run_fails("map --model meisinger-cabin --speeds 50 --vary lc=1:2:2 --periodic --spectrum ore-low-crosslevel", 2,
                  "--periodic is for the built-in cabin");
     tu_run_fails("map --speeds 50 --vary lc=1:2:2 --set lc=3 --spectrum ore-low-crosslevel", 2, "--set needs --model");
+    tu_run_fails("map --model meisinger-cabin --speeds 50 --outputs rms_phi --spectrum ore-low-crosslevel", 2,
+                 "--outputs rms_phi: with --model the columns are of one model output");
+    /* --set and a model option fix parameters: lc = 4 by either equals --vary lc=4 */
+    char *v4 = tu_run_ok("map --model meisinger-cabin --speeds 50 --vary lc=4 --spectrum ore-low-crosslevel");
+    char *s4 = tu_run_ok("map --model meisinger-cabin --speeds 50 --vary damping=0.2 --set lc=4 --spectrum ore-low-crosslevel");
+    char *o4 = tu_run_ok("map --model meisinger-cabin --speeds 50 --vary damping=0.2 --lc 4 --spectrum ore-low-crosslevel");
+    assert_true(tu_csv_field(v4, 0, 2) == tu_csv_field(s4, 0, 2) && tu_csv_field(v4, 0, 2) == tu_csv_field(o4, 0, 2));
+    free(v4);
+    free(s4);
+    free(o4);
 }
 
 int main(void)

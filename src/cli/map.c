@@ -426,6 +426,11 @@ static int cmd_map_run(cli *cp, sky_model *model, const char *model_arg, const c
         if (x.weighting_given) cols[ncols++] = SKY_MAP_ACC_W;
         if (periodic) cols[ncols++] = 0;
     }
+    for (size_t k = 0; model && k < ncols; k++)
+        if (cols[k] == SKY_MAP_PHI || cols[k] == SKY_MAP_YC)
+            return cli_error(&c, EXIT_USAGE, "--outputs %s: with --model the columns are of one model output; map "
+                             "the angle or displacement with --output NAME (skytrain params --model %s --json lists "
+                             "the outputs)", col_name(cols[k]), model_arg);
     sky_map_limit lim[NMAPOUT];
     size_t nlim = 0;
     if (limit_arg && (rc = parse_limits(&c, limit_arg, x.weighting_given, lim, &nlim))) return rc;
