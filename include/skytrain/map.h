@@ -251,7 +251,9 @@ size_t sky_map_plan_size(const sky_map_plan *plan);
 /* The shape [nspeeds, N_1, …, N_naxes]; returns 1 + naxes. */
 size_t sky_map_plan_shape(const sky_map_plan *plan, size_t shape[1 + SKY_MAP_MAX_AXES]);
 /* The parameter set of grid point `index` (speed included) and, when coords
- * is not NULL, its coordinates [i_speed, i_1, …].  SKY_ERANGE past the end. */
+ * is not NULL, its coordinates [i_speed, i_1, …] (a model-form map's axes are
+ * not sky_params fields: there p is the base with the speed, and the axis
+ * values are sky_map_axis_value of the coordinates).  SKY_ERANGE past the end. */
 int sky_map_plan_point(const sky_map_plan *plan, size_t index, sky_params *p, size_t *coords,
                        sky_error *err);
 /* The path that execute takes (AUTO resolved) and the outputs it fills. */
