@@ -492,7 +492,7 @@ static int cmd_map_run(cli *cp, sky_model *model, const char *model_arg, const c
         if (sky_map_source_create(model, SKY_MQ_CROSSLEVEL, (size_t)oi, spec.axes, nvary, (int)threads, msrc, &mm,
                                   &e)) {
             free(sp);
-            return cli_error(&c, EXIT_USAGE, "--model %s: %s", model_arg, e.msg);
+            return cli_error(&c, cli_status_for(e.code), "--model %s: %s", model_arg, e.msg);
         }
         spec.model = mm;
         spec.path = SKY_MAP_GENERAL;
