@@ -197,6 +197,14 @@ int sky_map_source_create(const sky_model *m, sky_model_quantity q, size_t outpu
                 (rc = set_if(cp, (int)i, sky_model_param_value(m, i), err)))
                 goto fail;
         }
+        for (size_t i = 0; same && i < nin; i++) {   /* the inputs: quantity, order, position */
+            sky_model_quantity q0, q1;
+            int k0, k1;
+            double x0, x1;
+            sky_model_input(m, i, &q0, &k0, &x0);
+            sky_model_input(cp, i, &q1, &k1, &x1);
+            same = q0 == q1 && k0 == k1 && x0 == x1;
+        }
         same = same && memcmp(sky_model_A(cp), sky_model_A(m), n * n * sizeof(double)) == 0 &&
                memcmp(sky_model_B(cp), sky_model_B(m), n * nin * sizeof(double)) == 0 &&
                memcmp(sky_model_C(cp), sky_model_C(m), no * n * sizeof(double)) == 0 &&

@@ -234,6 +234,20 @@ static void random_vs_independent(void **state)
     free(Rn);
     free(R2);
     sky_map_source_destroy(src);
+    /* the copies are re-read from the file: a file changed since m was read is refused */
+    {
+        size_t len = 0;
+        char *text = tu_read_file(path, &len);
+        char *pos = strstr(text, "D = 0.1,");
+        assert_non_null(pos);
+        pos[6] = '3';   /* D = 0.3, ...: another feed-through */
+        FILE *f = fopen(path, "w");
+        fwrite(text, 1, len, f);
+        fclose(f);
+        free(text);
+        assert_int_equal(sky_map_source_create(m, SKY_MQ_CROSSLEVEL, 0, S.axes, S.naxes, 1, &src, &mm, &e), SKY_EINVAL);
+        assert_non_null(strstr(e.msg, "changed since it was read"));
+    }
     sky_model_destroy(m);
     sky_spectrum_destroy(s);
     unlink(path);
