@@ -138,6 +138,10 @@ struct sky_map_plan {
     /* model for the general paths */
     sky_map_model model;
     int builtin_model;
+    int gen;                     /* the model form (fill_at)              */
+    size_t npad_max;             /* the most nodes (padded) of a speed    */
+    size_t nph;                  /* its phase table: positions phx[nph]   */
+    double *phx, *ph;            /* ph[(2j)·nodes + k] = cos 2π n_k x_j, ph[(2j+1)·nodes + k] = −sin */
 };
 
 static void plan_free(sky_map_plan *P)
@@ -152,6 +156,8 @@ static void plan_free(sky_map_plan *P)
     sky_free(P->wb);
     sky_free(P->wd2);
     sky_free(P->by2);
+    sky_free(P->phx);
+    sky_free(P->ph);
     sky_free(P);
 }
 
@@ -186,7 +192,7 @@ static int cabin_fill(const sky_params *p, double *A, double *B, double *C, doub
 
 sky_map_model sky_map_model_cabin(void)
 {
-    sky_map_model m = {2, cabin_fill, NULL};
+    sky_map_model m = {2, cabin_fill, NULL, 0, NULL, 0};
     return m;
 }
 
@@ -270,9 +276,21 @@ static int validate(const sky_map_spec *S, sky_error *err)
             return sky_fail(err, SKY_EPARAM, "speed %zu of %zu must be finite and >= 0 m/s (got %g)", k,
                             S->nspeeds, v);
     }
+    const int gen = S->model && S->model->fill_at && !S->model->fill;
     for (size_t a = 0; a < S->naxes; a++) {
         const sky_map_axis *ax = &S->axes[a];
+        char mname[48];
         const char *nm = sky_param_name(ax->param);
+        if (ax->param >= SKY_MAP_MODEL_PARAM) {
+            if (!gen)
+                return sky_fail(err, SKY_EINVAL, "axis %zu: a model parameter needs a model-form map model (fill_at)",
+                                a + 1);
+            snprintf(mname, sizeof mname, "model parameter %d", ax->param - SKY_MAP_MODEL_PARAM);
+            nm = mname;
+        } else if (gen && nm) {
+            return sky_fail(err, SKY_EINVAL, "axis %zu: a model-form map varies the model's own parameters "
+                            "(SKY_MAP_MODEL_PARAM + k), not %s", a + 1, nm);
+        }
         if (!nm) return sky_fail(err, SKY_EINVAL, "axis %zu: unknown parameter index %d", a + 1, ax->param);
         if (ax->param == P_SPEED)
             return sky_fail(err, SKY_EINVAL, "axis %zu: speed is the speed list, not an axis", a + 1);
@@ -289,6 +307,12 @@ static int validate(const sky_map_spec *S, sky_error *err)
         if (!isfinite(ax->from) || !isfinite(ax->to))
             return sky_fail(err, SKY_EPARAM, "axis %zu (%s=%g:%g:%zu): %s must be finite (got %g)", a + 1, nm,
                             ax->from, ax->to, ax->count, nm, isfinite(ax->from) ? ax->to : ax->from);
+        if (gen) {   /* a model parameter: any finite value; the model checks it at each point */
+            for (size_t i = 0; ax->is_list && i < ax->count; i++)
+                if (!isfinite(ax->list[i]))
+                    return sky_fail(err, SKY_EPARAM, "axis %zu (%s): value %zu must be finite", a + 1, nm, i + 1);
+            continue;
+        }
         /* every value when there are not too many; otherwise the ends (the
          * values lie between them and every bound is a half-line) */
         if (ax->count <= 100000) {
@@ -302,6 +326,7 @@ static int validate(const sky_map_spec *S, sky_error *err)
             if (rc) return rc;
         }
     }
+    if (gen) return SKY_OK;   /* the model's own checks, at its corners and points */
     /* derived quantities at every corner of the grid */
     double vmin = S->speeds[0], vmax = S->speeds[0];
     for (size_t k = 1; k < S->nspeeds; k++) { vmin = fmin(vmin, S->speeds[k]); vmax = fmax(vmax, S->speeds[k]); }
@@ -357,6 +382,31 @@ static void gauss_legendre(int n, double *x, double *w)
 
 /* ---- the per-speed quadrature grid --------------------------------------- */
 
+typedef struct gen_point gen_point;
+/* One point of a model-form map: the model's matrices, its inputs grouped
+ * by position (orders 0, 1, 2 of a group folded together), the modal form,
+ * and scratch.  Heap memory: n goes to SKY_MAP_MAX_MODEL_STATES. */
+struct gen_point {
+    size_t n, ni, ng, npad;
+    double *A, *B, *C, *D, *x;
+    int *k;
+    double *gx;               /* [ng] group positions [m]                  */
+    double *b;                /* [ng][3][n]: Σ B_i of the group, per order */
+    double *d;                /* [ng][3]                                   */
+    int modal;                /* the modal form below is set               */
+    double *lr, *li;          /* [n] eigenvalues                           */
+    double *rr, *ri;          /* [ng][n] residues                          */
+    double *e;                /* [ng][6] e0r e0i e1r e1i e2r e2i           */
+    /* scratch */
+    double *Ac, *wr, *wi, *VR, *work;
+    size_t lwork;
+    double complex *V, *Vf, *cw, *G;
+    lapack_int *piv;
+    const double **pp;        /* [2][ng] phase pointers of the kernel        */
+    double *ghr, *ghi;        /* [n][LANES]: the kernel's reciprocals      */
+    double *phs;              /* [ng][2][npad]: computed phases            */
+};
+
 typedef struct probe {
     coef c;                   /* closed-form coefficients at a corner */
     sky_params p;
@@ -382,6 +432,7 @@ typedef struct grid_ctx {
     /* probes */
     size_t npr;
     probe pr[MAX_PROBES];
+    gen_point *gp;            /* the model form: the probes' points */
     int nfun;                 /* npr · nch */
     double gl_x[NG], gl_w[NG];
     double lag_l[NG], lag_r[NG];  /* Lagrange basis of the nodes at −1 and +1 */
@@ -431,11 +482,16 @@ static void base_eval(const grid_ctx *g, double n, double *wb, double *wd2, doub
     *ww2 = in->weighting == SKY_W_NONE ? 1.0 : sky_weighting_mag2(in->weighting, f);
 }
 
-static double complex model_H(const sky_map_model *M, const double *A, const double *B, const double *C,
-                              const double *D, double om, int *ok);
+static double complex gen_H_modal(const gen_point *g, double nk, double om);
+static int gen_alloc(gen_point *g, size_t n, size_t ni, size_t npad, sky_error *err);
+static void gen_free(gen_point *g);
+static int gen_fill(const sky_map_plan *P, double speed, const double *vals, gen_point *g, sky_error *err);
+static int gen_fill_fixed(const sky_map_plan *P, const sky_params *p, gen_point *g, sky_error *err);
+static int gen_modal(gen_point *g, int stable, sky_error *err);
+static int gen_H_solve(gen_point *g, double nk, double om, double complex *H);
 
 /* The probe integrands at n: out[i·nch + j]. */
-static void probe_eval(const grid_ctx *g, double n, double *out, const double *modelbuf)
+static void probe_eval(const grid_ctx *g, double n, double *out)
 {
     const sky_map_plan *P = g->P;
     double wb, wd2, by2, ww2;
@@ -451,11 +507,10 @@ static void probe_eval(const grid_ctx *g, double n, double *out, const double *m
             hphi = (c->kbsq * x * x + c->c1sq * x) / den;
             ha = hyc * x * x;
         } else {
-            size_t ns = P->model.n;
-            const double *mb = modelbuf + i * (ns * ns + 4 * ns + 3);
-            int ok;
-            double complex h = model_H(&P->model, mb, mb + ns * ns, mb + ns * ns + 3 * ns,
-                                       mb + ns * ns + 4 * ns, om, &ok);
+            gen_point *gq = &g->gp[i];
+            double complex h;
+            if (gq->modal) h = gen_H_modal(gq, n, om);
+            else if (!gen_H_solve(gq, n, om, &h)) h = INFINITY;
             ha = creal(h) * creal(h) + cimag(h) * cimag(h);
             hyc = hphi = 0;
         }
@@ -479,13 +534,13 @@ static void probe_eval(const grid_ctx *g, double n, double *out, const double *m
  * between each function at a and b and the node polynomial extrapolated
  * there (a kink or a feature between the outermost node and the panel's end
  * is invisible to the rule and to its halves; it is not to this). */
-static void panel_rule(const grid_ctx *g, double a, double b, double *q, double *tmp, const double *mb, double *end)
+static void panel_rule(const grid_ctx *g, double a, double b, double *q, double *tmp, double *end)
 {
     double c = 0.5 * (a + b), h = 0.5 * (b - a);
     double el[MAX_PROBES * NCH], er[MAX_PROBES * NCH], fm[MAX_PROBES * NCH];
     for (int f = 0; f < g->nfun; f++) q[f] = el[f] = er[f] = fm[f] = 0;
     for (int k = 0; k < NG; k++) {
-        probe_eval(g, c + h * g->gl_x[k], tmp, mb);
+        probe_eval(g, c + h * g->gl_x[k], tmp);
         for (int f = 0; f < g->nfun; f++) {
             q[f] += g->gl_w[k] * tmp[f];
             el[f] += g->lag_l[k] * tmp[f];
@@ -499,9 +554,9 @@ static void panel_rule(const grid_ctx *g, double a, double b, double *q, double 
      * the edge itself, and that jump belongs to the next panel (the offset
      * moves a smooth integrand by ~1e-9 relative, far below END_TOL) */
     double e = 0, in = 1e-9 * (b - a);
-    probe_eval(g, a + in, tmp, mb);
+    probe_eval(g, a + in, tmp);
     for (int f = 0; f < g->nfun; f++) if (fm[f] > 0) e = fmax(e, fabs(tmp[f] - el[f]) / fm[f]);
-    probe_eval(g, b - in, tmp, mb);
+    probe_eval(g, b - in, tmp);
     for (int f = 0; f < g->nfun; f++) if (fm[f] > 0) e = fmax(e, fabs(tmp[f] - er[f]) / fm[f]);
     *end = isfinite(e) ? e : INFINITY;
 }
@@ -511,7 +566,7 @@ typedef struct panel { double a, b; } panel;
 /* Build the panels of one speed: a priori widths, then bisection where the
  * probes' rule on a panel and on its halves differ by more than the panel's
  * share of rtol.  *out (sky_malloc'd) receives np panels. */
-static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, const double *mb, sky_error *err)
+static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, sky_error *err)
 {
     const sky_map_plan *P = g->P;
     size_t cap = 256, np = 0;
@@ -548,7 +603,7 @@ static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, con
         if (!T) goto nomem;
         /* totals from the a priori grid */
         for (size_t i = 0; i < np; i++) {
-            panel_rule(g, pa[i].a, pa[i].b, q, tmp, mb, NULL);
+            panel_rule(g, pa[i].a, pa[i].b, q, tmp, NULL);
             for (int f = 0; f < g->nfun; f++) T[f] += q[f];
         }
         for (int sweep = 0;; sweep++) {
@@ -561,9 +616,9 @@ static int build_panels(grid_ctx *g, double rtol, panel **out, size_t *npan, con
             for (size_t i = 0; i < np; i++) {
                 double m = 0.5 * (pa[i].a + pa[i].b);
                 double ee;
-                panel_rule(g, pa[i].a, pa[i].b, q, tmp, mb, &ee);
-                panel_rule(g, pa[i].a, m, qa, tmp, mb, NULL);
-                panel_rule(g, m, pa[i].b, qb, tmp, mb, NULL);
+                panel_rule(g, pa[i].a, pa[i].b, q, tmp, &ee);
+                panel_rule(g, pa[i].a, m, qa, tmp, NULL);
+                panel_rule(g, m, pa[i].b, qb, tmp, NULL);
                 double e = 0;
                 /* an end mismatch (a jump in G) matters only on a panel that
                  * holds a share of some total */
@@ -633,27 +688,6 @@ noconv:
                     "quadrature grid at %g m/s would need more than %d panels for rtol %g", g->v, MAX_PANELS, rtol);
 }
 
-/* ---- the general model: H(jω) by a direct complex solve -------------------- */
-
-static double complex model_H(const sky_map_model *M, const double *A, const double *B, const double *C,
-                              const double *D, double om, int *ok)
-{
-    size_t n = M->n;
-    lapack_complex_double Mx[SKY_MAP_MAX_STATES * SKY_MAP_MAX_STATES], x[SKY_MAP_MAX_STATES];
-    lapack_int ipiv[SKY_MAP_MAX_STATES];
-    double complex s = I * om, s2 = -om * om;
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = 0; i < n; i++) Mx[i + j * n] = (i == j ? s : 0) - A[i + j * n];
-    for (size_t i = 0; i < n; i++) x[i] = B[i] + s * B[i + n] + s2 * B[i + 2 * n];
-    lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, (lapack_int)n, 1, Mx, (lapack_int)n, ipiv, x,
-                                         (lapack_int)n);
-    *ok = info == 0;
-    if (info != 0) return INFINITY;
-    double complex h = D[0] + s * D[1] + s2 * D[2];
-    for (size_t i = 0; i < n; i++) h += C[i] * x[i];
-    return h;
-}
-
 /* corners of the grid as parameter sets (at most MAX_PROBES) */
 static size_t corners(const sky_map_plan *P, double v, sky_params *out)
 {
@@ -669,6 +703,32 @@ static size_t corners(const sky_map_plan *P, double v, sky_params *out)
         int dup = 0;
         for (size_t q = 0; q < nc && !dup; q++) dup = memcmp(&out[q], &p, sizeof p) == 0;
         if (!dup) out[nc++] = p;
+    }
+    return nc;
+}
+
+/* The poles of a probe's model, for the grading: s = λ ⇒ n = −jλ/(2πv). */
+static void probe_poles(grid_ctx *g, const gen_point *gq, double v)
+{
+    for (size_t k = 0; v > 0 && k < gq->n; k++) {
+        double complex w = -I * (gq->wr[k] + I * gq->wi[k]) / (2 * PI * v);
+        g->up[g->nup++] = creal(w) < 0 ? -conj(w) : w;
+    }
+}
+
+/* Inputs of the plan's state-space model: the model form's, or [β, β', β'']. */
+static size_t gen_ninputs(const sky_map_plan *P) { return P->gen ? P->model.ninputs : 3; }
+
+/* corners of a model-form grid as axis value vectors (at most MAX_PROBES) */
+static size_t corners_gen(const sky_map_plan *P, double out[MAX_PROBES][SKY_MAP_MAX_AXES])
+{
+    size_t nax = P->ndim - 1, nc = 0;
+    for (unsigned m = 0; m < (1u << nax) && nc < MAX_PROBES; m++) {
+        double v[SKY_MAP_MAX_AXES] = {0};
+        for (size_t a = 0; a < nax; a++) v[a] = P->values[a + 1][(m >> a) & 1 ? P->shape[a + 1] - 1 : 0];
+        int dup = 0;
+        for (size_t q = 0; q < nc && !dup; q++) dup = memcmp(out[q], v, sizeof v) == 0;
+        if (!dup) memcpy(out[nc++], v, sizeof v);
     }
     return nc;
 }
@@ -721,12 +781,11 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
     grid_ctx *g = sky_calloc(1, sizeof *g);
     panel **pan = sky_calloc(ns, sizeof *pan);
     size_t *npan = sky_calloc(ns, sizeof *npan);
-    double *mb = NULL;
     int rc = SKY_OK;
     if (!g || !pan || !npan) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
     g->P = P;
-    g->La = P->in.axle_spacing;
-    g->Lb = P->in.bogie_spacing;
+    g->La = P->gen ? 0 : P->in.axle_spacing;   /* the model form: from the positions */
+    g->Lb = P->gen ? 0 : P->in.bogie_spacing;
     /* A spectrum far from 1 (a profile of 1e-150 m gives G ~ 1e-300, near
      * the subnormals) would leave the grid's error estimates in the range
      * where a double loses bits and the bisection never ends: the weights
@@ -788,11 +847,12 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
                 goto out;
             }
         }
-    size_t msz = P->model.n * P->model.n + 4 * P->model.n + 3;
-    if (!P->builtin_model) {
-        mb = sky_malloc(MAX_PROBES * msz * sizeof *mb);
-        g->up = sky_malloc(MAX_PROBES * SKY_MAP_MAX_STATES * sizeof *g->up);
-        if (!mb || !g->up) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
+    if (!P->builtin_model) {   /* the probes of a state-space model: its points at the corners */
+        g->gp = sky_calloc(MAX_PROBES, sizeof *g->gp);
+        g->up = sky_malloc(MAX_PROBES * P->model.n * sizeof *g->up);
+        if (!g->gp || !g->up) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
+        for (size_t i = 0; i < MAX_PROBES && !rc; i++) rc = gen_alloc(&g->gp[i], P->model.n, gen_ninputs(P), 0, err);
+        if (rc) goto out;
     }
     for (size_t s = 0; s < ns && !rc; s++) {
         double v = P->values[0][s];
@@ -800,8 +860,28 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
         g->have_seg = g->have_real = 0;
         g->nup = 0;
         sky_params cp[MAX_PROBES];
-        size_t nc = corners(P, v, cp);
+        size_t nc = P->gen ? 0 : corners(P, v, cp);
         g->npr = 0;
+        if (P->gen) {
+            double cv[MAX_PROBES][SKY_MAP_MAX_AXES];
+            size_t ncv = corners_gen(P, cv);
+            for (size_t i = 0; i < ncv && !rc; i++) {
+                gen_point *gq = &g->gp[g->npr];
+                sky_error e;
+                int m = gen_fill(P, v, cv[i], gq, &e);
+                if (!m) m = gen_modal(gq, 1, &e);
+                if (m > 0) {
+                    char where[200] = "";
+                    size_t w = 0;
+                    for (size_t a = 0; a + 1 < P->ndim && w < sizeof where; a++)
+                        w += (size_t)snprintf(where + w, sizeof where - w, ", axis %zu = %g", a + 1, cv[i][a]);
+                    rc = sky_fail(err, m, "model at the grid corner speed = %g m/s%s: %s", v, where, e.msg);
+                    break;
+                }
+                probe_poles(g, gq, v);
+                g->npr++;
+            }
+        }
         for (size_t i = 0; i < nc; i++) {
             coef c;
             point_coef(&cp[i], &c);
@@ -809,22 +889,16 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
             g->pr[g->npr].c = c;
             g->pr[g->npr].p = cp[i];
             if (!P->builtin_model) {
-                double *m = mb + g->npr * msz;
-                size_t n = P->model.n;
+                gen_point *gq = &g->gp[g->npr];
                 sky_error e;
-                if ((rc = P->model.fill(&cp[i], m, m + n * n, m + n * n + 3 * n, m + n * n + 4 * n, P->model.ctx,
-                                        &e))) {
+                if ((rc = gen_fill_fixed(P, &cp[i], gq, &e))) {
                     rc = sky_fail(err, rc, "model at a grid corner: %s", e.msg);
                     break;
                 }
-                /* its poles, for the grading */
-                sky_mode modes[SKY_MAP_MAX_STATES];
-                if (v > 0 && sky_eig(n, m, n, modes, NULL, NULL) == SKY_OK)
-                    for (size_t k = 0; k < n; k++) {
-                        double complex l = modes[k].lambda;       /* s = λ ⇒ ω = −jλ */
-                        double complex w = -I * l / (2 * PI * v);
-                        g->up[g->nup++] = creal(w) < 0 ? -conj(w) : w;
-                    }
+                /* its poles, for the grading; without them (dgeev failed) the
+                 * probes take the solve */
+                if (gen_modal(gq, 0, &e) <= 0) probe_poles(g, gq, v);
+                else gq->modal = 0;
             }
             g->npr++;
         }
@@ -854,7 +928,7 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
             npan[s] = 0;
             continue;
         }
-        rc = build_panels(g, rtol, &pan[s], &npan[s], mb, err);
+        rc = build_panels(g, rtol, &pan[s], &npan[s], err);
         if (rc == SKY_EQUAD && P->builtin_model && P->total / ns <= FALLBACK_MAX) {
             /* no grid within MAX_PANELS (a band of thousands of axle-filter
              * periods where the integrand is large, soak seed 9, case 617):
@@ -874,6 +948,7 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
         P->sg[s].n = npan[s] * NG;
         P->sg[s].npad = (P->sg[s].n + LANES - 1) / LANES * LANES;
         total += P->sg[s].npad;
+        if (P->sg[s].npad > P->npad_max) P->npad_max = P->sg[s].npad;
     }
     P->nodes = total;
     P->om = sky_calloc(total, sizeof *P->om);
@@ -920,13 +995,32 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
         }
     }
     sky_free(ww2);
+    /* the model form: the phases e^(−j2π n x) of the positions of the first
+     * corner at every node (a point whose positions differ computes its own) */
+    if (P->gen && g->npr > 0) {
+        const gen_point *g0 = &g->gp[0];
+        P->phx = sky_malloc((g0->ng ? g0->ng : 1) * sizeof *P->phx);
+        if (!P->phx) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
+        for (size_t q = 0; q < g0->ng; q++) if (g0->gx[q] != 0) P->phx[P->nph++] = g0->gx[q];
+        if (P->nph && !(P->ph = sky_malloc(2 * P->nph * total * sizeof *P->ph))) {
+            rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan's phase table");
+            goto out;
+        }
+        for (size_t j = 0; j < P->nph; j++)
+            for (size_t k = 0; k < total; k++) {
+                double t = 2 * PI * P->n[k] * P->phx[j];
+                P->ph[2 * j * total + k] = cos(t);
+                P->ph[(2 * j + 1) * total + k] = -sin(t);
+            }
+    }
 out:
     if (pan) for (size_t s = 0; s < ns; s++) sky_free(pan[s]);
     sky_free(pan);
     sky_free(npan);
-    if (g) { sky_free(g->up); sky_free(g->kink); }
+    if (g && g->gp)
+        for (size_t i = 0; i < MAX_PROBES; i++) gen_free(&g->gp[i]);
+    if (g) { sky_free(g->gp); sky_free(g->up); sky_free(g->kink); }
     sky_free(g);
-    sky_free(mb);
     return rc;
 }
 
@@ -996,14 +1090,23 @@ int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *er
     if (outs & ~(unsigned)(SKY_MAP_ACC | SKY_MAP_ACC_WD | SKY_MAP_WZ | SKY_MAP_ACC_W | SKY_MAP_PHI | SKY_MAP_YC))
         return sky_fail(err, SKY_EINVAL, "unknown output bits 0x%x", outs);
     if (outs == 0) outs = SKY_MAP_COMFORT | (S->input.weighting != SKY_W_NONE ? SKY_MAP_ACC_W : 0u);
-    int general = S->path == SKY_MAP_GENERAL || S->path == SKY_MAP_NAIVE;
+    const int gen = S->model && S->model->fill_at && !S->model->fill;
+    sky_map_path spath = gen && S->path == SKY_MAP_AUTO ? SKY_MAP_GENERAL : S->path;
+    int general = spath == SKY_MAP_GENERAL || spath == SKY_MAP_NAIVE;
     if (general && (outs & (SKY_MAP_PHI | SKY_MAP_YC)))
         return sky_fail(err, SKY_EINVAL, "phi and yc are outputs of the closed-form paths only");
     if (!general && S->model)
         return sky_fail(err, SKY_EINVAL, "a model is used by the general and naive paths only");
-    if (S->model && (S->model->n == 0 || S->model->n > SKY_MAP_MAX_STATES || !S->model->fill))
+    if (S->model && !gen && (S->model->n == 0 || S->model->n > SKY_MAP_MAX_STATES || !S->model->fill))
         return sky_fail(err, SKY_EINVAL, "model must have 1..%d states and a fill function (got %zu)",
                         SKY_MAP_MAX_STATES, S->model->n);
+    if (gen && (S->model->n == 0 || S->model->n > SKY_MAP_MAX_MODEL_STATES || S->model->ninputs == 0 ||
+                S->model->ninputs > SKY_MAP_MAX_MODEL_INPUTS))
+        return sky_fail(err, SKY_EINVAL, "a model-form map model must have 1..%d states and 1..%d inputs (got %zu, %zu)",
+                        SKY_MAP_MAX_MODEL_STATES, SKY_MAP_MAX_MODEL_INPUTS, S->model->n, S->model->ninputs);
+    if (gen && S->input.periodic != SKY_PERIODIC_NONE)
+        return sky_fail(err, SKY_EINVAL, "the periodic line is the built-in cabin's (its beta0 = A/a): a model-form "
+                        "map takes the spectrum part only");
     /* the grid's size */
     size_t total = S->nspeeds;
     for (size_t a = 0; a < S->naxes; a++) {
@@ -1039,7 +1142,7 @@ int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *er
             P->values[d][i] = d == 0 ? S->speeds[i] : sky_map_axis_value(&S->axes[d - 1], i);
     }
     /* path */
-    sky_map_path path = S->path;
+    sky_map_path path = spath;   /* a model-form map: GENERAL for AUTO */
     if (path == SKY_MAP_AUTO) {
         size_t cheap = 1;
         for (size_t d = 1; d < P->ndim; d++) if (!P->cls[d]) cheap *= P->shape[d];
@@ -1061,6 +1164,7 @@ int sky_map_plan_create(const sky_map_spec *S, sky_map_plan **out, sky_error *er
     P->path = path;
     P->model = S->model ? *S->model : sky_map_model_cabin();
     P->builtin_model = !S->model || (S->model->fill == cabin_fill);
+    P->gen = gen;
     /* channels */
     P->nch = 0;
     for (int c = 0; c < NCH; c++) if (outs & ch_mask[c]) P->ch[P->nch++] = c;
@@ -1108,7 +1212,8 @@ static void params_of(const sky_map_plan *P, const size_t *c, sky_params *p)
 {
     *p = P->base;
     p->speed = P->values[0][c[0]];
-    for (size_t d = 1; d < P->ndim; d++) *sky_param_field(p, P->param[d]) = P->values[d][c[d]];
+    for (size_t d = 1; d < P->ndim; d++)
+        if (P->param[d] < SKY_MAP_MODEL_PARAM) *sky_param_field(p, P->param[d]) = P->values[d][c[d]];
 }
 
 int sky_map_plan_point(const sky_map_plan *P, size_t index, sky_params *p, size_t *coords, sky_error *err)
@@ -1239,58 +1344,16 @@ HOT static void kernel_moments(const double *om, const double *const *W, size_t 
     }
 }
 
-/* The modal form H(jω) = Σ ρ_k/(jω − λ_k) + E0 + E1 jω + E2 (jω)². */
-typedef struct modal {
-    size_t n;
-    double lr[SKY_MAP_MAX_STATES], li[SKY_MAP_MAX_STATES], rr[SKY_MAP_MAX_STATES], ri[SKY_MAP_MAX_STATES];
-    double e0r, e0i, e1r, e1i, e2r, e2i;
-} modal;
-
-HOT static void kernel_modal(const double *restrict om, const double *const *restrict W, size_t n, const modal *M,
-                             double *sum, int nch)
-{
-    double acc[NCH][LANES];
-    for (int j = 0; j < NCH; j++)
-        for (int l = 0; l < LANES; l++) acc[j][l] = 0;
-    const size_t nm = M->n;
-    for (size_t k = 0; k < n; k += LANES) {
-        double hr[LANES], hi[LANES], h2[LANES];
-        for (int l = 0; l < LANES; l++) {
-            double w = om[k + l], x = w * w;
-            hr[l] = M->e0r - w * M->e1i - x * M->e2r;
-            hi[l] = M->e0i + w * M->e1r - x * M->e2i;
-        }
-        for (size_t m = 0; m < nm; m++) {
-            const double lr = M->lr[m], li = M->li[m], rr = M->rr[m], ri = M->ri[m];
-            for (int l = 0; l < LANES; l++) {
-                double zr = -lr, zi = om[k + l] - li;
-                double inv = 1.0 / (zr * zr + zi * zi);
-                hr[l] += (rr * zr + ri * zi) * inv;
-                hi[l] += (ri * zr - rr * zi) * inv;
-            }
-        }
-        for (int l = 0; l < LANES; l++) h2[l] = hr[l] * hr[l] + hi[l] * hi[l];
-        for (int j = 0; j < nch; j++) {
-            const double *restrict wj = W[j] + k;
-            for (int l = 0; l < LANES; l++) acc[j][l] += wj[l] * h2[l];
-        }
-    }
-    for (int j = 0; j < nch; j++) {
-        double *a = acc[j];
-        sum[j] = ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
-    }
-}
-
 /* LU with partial pivoting of a small complex column-major n×n matrix, in
  * place; nonzero if singular. */
-static int small_lu(size_t n, double complex *A, int *piv)
+static int small_lu(size_t n, double complex *A, lapack_int *piv)
 {
     for (size_t k = 0; k < n; k++) {
         size_t p = k;
         double best = cabs(A[k + k * n]);
         for (size_t i = k + 1; i < n; i++)
             if (cabs(A[i + k * n]) > best) { best = cabs(A[i + k * n]); p = i; }
-        piv[k] = (int)p;
+        piv[k] = (lapack_int)p;
         if (best == 0) return 1;
         if (p != k)
             for (size_t j = 0; j < n; j++) {
@@ -1306,108 +1369,290 @@ static int small_lu(size_t n, double complex *A, int *piv)
     return 0;
 }
 
-static void small_solve(size_t n, const double complex *LU, const int *piv, double complex *b)
+static void small_solve(size_t n, const double complex *LU, const lapack_int *piv, double complex *b)
 {
+    /* every row interchange first: small_lu swapped whole rows, L's
+     * columns included, so L is that of P·A (as LAPACK's getrs applies laswp
+     * before the triangular solves; interleaving the swaps with the
+     * elimination would pair a row of b with another row's multipliers) */
     for (size_t k = 0; k < n; k++) {
         size_t p = (size_t)piv[k];
         if (p != k) { double complex t = b[k]; b[k] = b[p]; b[p] = t; }
-        for (size_t i = k + 1; i < n; i++) b[i] -= LU[i + k * n] * b[k];
     }
+    for (size_t k = 0; k < n; k++)
+        for (size_t i = k + 1; i < n; i++) b[i] -= LU[i + k * n] * b[k];
     for (size_t k = n; k-- > 0;) {
         b[k] /= LU[k + k * n];
         for (size_t i = 0; i < k; i++) b[i] -= LU[i + k * n] * b[k];
     }
 }
 
-/* Eigendecomposition of the model at one point into the modal form.
- * Returns SKY_OK, 1 when the eigenvector matrix is too ill-conditioned (use
- * the direct solve), or an error code. */
-static int modal_setup(size_t n, const double *A, const double *B, const double *C, const double *D, modal *M,
-                       sky_error *err)
+/* ---- the model form (sky_map_model.fill_at): inputs at positions ---------- */
+
+
+static void gen_free(gen_point *g)
 {
-    enum { S = SKY_MAP_MAX_STATES };
-    double Ac[S * S], wr[S], wi[S], VR[S * S], work[8 * S], rwork[2 * S];
-    lapack_complex_double V[S * S], Vf[S * S], G[S * 3], cw[2 * S];
-    int ipiv[S];
+    void *p[] = {g->A, g->B, g->C, g->D, g->x, g->k, g->gx, g->b, g->d, g->lr, g->li, g->rr, g->ri, g->e,
+                 g->Ac, g->wr, g->wi, g->VR, g->work, g->V, g->Vf, g->cw, g->G, g->piv, (void *)g->pp, g->ghr, g->ghi, g->phs};
+    for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) sky_free(p[i]);
+    memset(g, 0, sizeof *g);
+}
+
+static size_t at_least1(size_t c) { return c ? c : 1; }
+
+static int gen_alloc(gen_point *g, size_t n, size_t ni, size_t npad, sky_error *err)
+{
+    memset(g, 0, sizeof *g);
+    g->n = n;
+    g->ni = ni;
+    g->npad = npad;
+    g->lwork = 8 * n + 64;
+#define GA(f, cnt) (g->f = sky_malloc(at_least1(cnt) * sizeof *g->f))
+    int ok = GA(A, n * n) && GA(B, n * ni) && GA(C, n) && GA(D, ni) && GA(x, ni) && GA(k, ni) && GA(gx, ni) &&
+             GA(b, ni * 3 * n) && GA(d, ni * 3) && GA(lr, n) && GA(li, n) && GA(rr, ni * n) && GA(ri, ni * n) &&
+             GA(e, ni * 6) && GA(Ac, n * n) && GA(wr, n) && GA(wi, n) && GA(VR, n * n) && GA(work, g->lwork) &&
+             GA(V, n * n) && GA(Vf, n * n) && GA(cw, n) && GA(G, 3 * n) && GA(piv, n) && GA(pp, 2 * ni) && GA(ghr, n * LANES) &&
+             GA(ghi, n * LANES) && GA(phs, ni * 2 * npad);
+#undef GA
+    if (!ok) {
+        gen_free(g);
+        return sky_fail(err, SKY_ENOMEM, "out of memory for a %zu-state model point", n);
+    }
+    return SKY_OK;
+}
+
+/* fill_at, then the inputs grouped by position. */
+static int gen_fill(const sky_map_plan *P, double speed, const double *vals, gen_point *g, sky_error *err)
+{
+    size_t n = g->n, ni = g->ni;
+    int rc = P->model.fill_at(speed, vals, g->A, g->B, g->C, g->D, g->x, g->k, P->model.ctx, err);
+    if (rc) return rc;
+    g->ng = 0;
+    g->modal = 0;
+    for (size_t i = 0; i < ni; i++) {
+        if (!(g->x[i] >= 0) || !isfinite(g->x[i]) || g->k[i] < 0 || g->k[i] > 2)
+            return sky_fail(err, SKY_EPARAM, "model input %zu: position %g m, order %d (a position >= 0 m, an order "
+                            "0, 1 or 2)", i + 1, g->x[i], g->k[i]);
+        size_t j = 0;
+        while (j < g->ng && g->gx[j] != g->x[i]) j++;
+        if (j == g->ng) {
+            g->gx[g->ng++] = g->x[i];
+            for (size_t q = 0; q < 3 * n; q++) g->b[j * 3 * n + q] = 0;
+            for (int q = 0; q < 3; q++) g->d[j * 3 + q] = 0;
+        }
+        double *bj = g->b + j * 3 * n + (size_t)g->k[i] * n;
+        for (size_t r = 0; r < n; r++) bj[r] += g->B[r + i * n];
+        g->d[j * 3 + (size_t)g->k[i]] += g->D[i];
+    }
+    return SKY_OK;
+}
+
+/* The fixed-input model (sky_map_model.fill: [β, β', β''], one output) as
+ * one group at x = 0 with the orders 0, 1, 2. */
+static int gen_fill_fixed(const sky_map_plan *P, const sky_params *p, gen_point *g, sky_error *err)
+{
+    size_t n = g->n;
+    int rc = P->model.fill(p, g->A, g->B, g->C, g->D, P->model.ctx, err);
+    if (rc) return rc;
+    g->ng = 1;
+    g->modal = 0;
+    g->gx[0] = 0;
+    memcpy(g->b, g->B, 3 * n * sizeof *g->b);
+    memcpy(g->d, g->D, 3 * sizeof *g->d);
+    return SKY_OK;
+}
+
+/* dgeev of A and the modal form of every group:
+ *     H_g(jω) = Σ_m ρ_mg/(jω − λ_m) + e0_g + e1_g jω + e2_g (jω)².
+ * SKY_OK, −1 when the eigenvector matrix is too ill-conditioned (use the
+ * solve), with `stable` SKY_EPARAM for an eigenvalue with Re λ >= 0 (the RMS
+ * response is not finite), or a LAPACK error. */
+static int gen_modal(gen_point *g, int stable, sky_error *err)
+{
+    size_t n = g->n;
     lapack_int ln = (lapack_int)n;
-    memcpy(Ac, A, n * n * sizeof *Ac);
-    lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', ln, Ac, ln, wr, wi, NULL, 1, VR, ln, work,
-                                         8 * S);
+    memcpy(g->Ac, g->A, n * n * sizeof *g->Ac);
+    lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', ln, g->Ac, ln, g->wr, g->wi, NULL, 1, g->VR, ln,
+                                         g->work, (lapack_int)g->lwork);
     if (info < 0) return sky_fail(err, SKY_ELAPACK, "dgeev: argument %d illegal", (int)-info);
     if (info > 0) return sky_fail(err, SKY_ENOCONV, "dgeev: QR iteration failed to converge");
+    for (size_t j = 0; stable && j < n; j++)
+        if (!(g->wr[j] < 0))
+            return sky_fail(err, SKY_EPARAM, "the model is not asymptotically stable (eigenvalue %g%+gj 1/s): its RMS "
+                            "response is not finite", g->wr[j], g->wi[j]);
+    double complex *V = g->V;
     for (size_t j = 0; j < n; j++) {
-        if (wi[j] == 0) {
-            for (size_t i = 0; i < n; i++) V[i + j * n] = VR[i + j * n];
+        if (g->wi[j] == 0) {
+            for (size_t i = 0; i < n; i++) V[i + j * n] = g->VR[i + j * n];
         } else if (j + 1 < n) {
             for (size_t i = 0; i < n; i++) {
-                V[i + j * n] = VR[i + j * n] + I * VR[i + (j + 1) * n];
-                V[i + (j + 1) * n] = VR[i + j * n] - I * VR[i + (j + 1) * n];
+                V[i + j * n] = g->VR[i + j * n] + I * g->VR[i + (j + 1) * n];
+                V[i + (j + 1) * n] = g->VR[i + j * n] - I * g->VR[i + (j + 1) * n];
             }
             j++;
         }
     }
-    /* V⁻¹ [B0 B1 B2] and cond₁(V) by a small LU of our own (partial
-     * pivoting): LAPACK's optimised getrf takes a library lock in OpenBLAS,
-     * which serialises the threads for these tiny systems. */
     double anorm = 0;
     for (size_t j = 0; j < n; j++) {
         double s = 0;
         for (size_t i = 0; i < n; i++) s += cabs(V[i + j * n]);
         anorm = fmax(anorm, s);
     }
-    memcpy(Vf, V, n * n * sizeof *V);
-    if (small_lu(n, Vf, ipiv)) return 1;
+    memcpy(g->Vf, V, n * n * sizeof *V);
+    if (small_lu(n, g->Vf, g->piv)) return -1;
     double inorm = 0;
     for (size_t j = 0; j < n; j++) {
-        for (size_t i = 0; i < n; i++) cw[i] = i == j;
-        small_solve(n, Vf, ipiv, cw);
+        for (size_t i = 0; i < n; i++) g->cw[i] = i == j;
+        small_solve(n, g->Vf, g->piv, g->cw);
         double s = 0;
-        for (size_t i = 0; i < n; i++) s += cabs(cw[i]);
+        for (size_t i = 0; i < n; i++) s += cabs(g->cw[i]);
         inorm = fmax(inorm, s);
     }
-    double rcond = 1.0 / (anorm * inorm);
-    (void)rwork;
-    if (!(rcond >= RCOND_MIN)) return 1;
-    for (size_t k = 0; k < 3; k++) {
-        for (size_t i = 0; i < n; i++) G[i + k * n] = B[i + k * n];
-        small_solve(n, Vf, ipiv, G + k * n);
+    if (!(1.0 / (anorm * inorm) >= RCOND_MIN)) return -1;
+    /* c_m = C v_m */
+    for (size_t m = 0; m < n; m++) {
+        double complex c = 0;
+        for (size_t i = 0; i < n; i++) c += g->C[i] * V[i + m * n];
+        g->cw[m] = c;
+        g->lr[m] = g->wr[m];
+        g->li[m] = g->wi[m];
     }
-    double complex e0 = D[0], e1 = D[1];
-    M->n = n;
-    for (size_t k = 0; k < n; k++) {
-        double complex c = 0, l = wr[k] + I * wi[k];
-        for (size_t i = 0; i < n; i++) c += C[i] * V[i + k * n];
-        double complex g0 = G[k], g1 = G[k + n], g2 = G[k + 2 * n];
-        double complex rho = c * (g0 + l * (g1 + l * g2));
-        e0 += c * (g1 + l * g2);
-        e1 += c * g2;
-        M->lr[k] = wr[k];
-        M->li[k] = wi[k];
-        M->rr[k] = creal(rho);
-        M->ri[k] = cimag(rho);
+    for (size_t q = 0; q < g->ng; q++) {
+        for (int o = 0; o < 3; o++) {
+            for (size_t i = 0; i < n; i++) g->G[i + (size_t)o * n] = g->b[q * 3 * n + (size_t)o * n + i];
+            small_solve(n, g->Vf, g->piv, g->G + (size_t)o * n);
+        }
+        double complex e0 = g->d[q * 3], e1 = g->d[q * 3 + 1];
+        for (size_t m = 0; m < n; m++) {
+            double complex l = g->wr[m] + I * g->wi[m], c = g->cw[m];
+            double complex g0 = g->G[m], g1 = g->G[m + n], g2 = g->G[m + 2 * n];
+            double complex rho = c * (g0 + l * (g1 + l * g2));
+            e0 += c * (g1 + l * g2);
+            e1 += c * g2;
+            g->rr[q * n + m] = creal(rho);
+            g->ri[q * n + m] = cimag(rho);
+        }
+        double *e = g->e + q * 6;
+        e[0] = creal(e0);
+        e[1] = cimag(e0);
+        e[2] = creal(e1);
+        e[3] = cimag(e1);
+        e[4] = g->d[q * 3 + 2];
+        e[5] = 0;
     }
-    M->e0r = creal(e0);
-    M->e0i = cimag(e0);
-    M->e1r = creal(e1);
-    M->e1i = cimag(e1);
-    M->e2r = D[2];
-    M->e2i = 0;
+    g->modal = 1;
     return SKY_OK;
 }
 
-/* The naive path: a complex solve at every frequency. */
-static int naive_sum(const sky_map_model *Mo, const double *A, const double *B, const double *C, const double *D,
-                     const double *om, const double *const *W, size_t n, int nch, double *sum)
+/* H at one node (n_k [cycles/m], ω [rad/s]) by a complex solve of
+ * (jωI − A) y = Σ_g e^(−j2π n x_g) (b0 + jω b1 + (jω)² b2) (LAPACK zgesv,
+ * partial pivoting); 0 when singular. */
+static int gen_H_solve(gen_point *g, double nk, double om, double complex *H)
 {
-    for (int j = 0; j < nch; j++) sum[j] = 0;
-    for (size_t k = 0; k < n; k++) {
-        int ok;
-        double complex h = model_H(Mo, A, B, C, D, om[k], &ok);
-        if (!ok) return SKY_ESINGULAR;
-        double h2 = creal(h) * creal(h) + cimag(h) * cimag(h);
-        for (int j = 0; j < nch; j++) sum[j] += W[j][k] * h2;
+    size_t n = g->n;
+    double complex s = I * om, s2 = -om * om, h = 0;
+    for (size_t i = 0; i < n; i++) g->cw[i] = 0;
+    for (size_t q = 0; q < g->ng; q++) {
+        double complex ph = g->gx[q] == 0 ? 1.0 : cexp(-I * 2 * PI * nk * g->gx[q]);
+        const double *b = g->b + q * 3 * n;
+        for (size_t i = 0; i < n; i++) g->cw[i] += ph * (b[i] + s * b[i + n] + s2 * b[i + 2 * n]);
+        h += ph * (g->d[q * 3] + s * g->d[q * 3 + 1] + s2 * g->d[q * 3 + 2]);
     }
-    return SKY_OK;
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++) g->Vf[i + j * n] = (i == j ? s : 0) - g->A[i + j * n];
+    lapack_int ln = (lapack_int)n;
+    if (LAPACKE_zgesv_work(LAPACK_COL_MAJOR, ln, 1, g->Vf, ln, g->piv, g->cw, ln) != 0) return 0;
+    for (size_t i = 0; i < n; i++) h += g->C[i] * g->cw[i];
+    *H = h;
+    return 1;
+}
+
+/* H at one node from the modal form (the probes of the grid). */
+static double complex gen_H_modal(const gen_point *g, double nk, double om)
+{
+    double complex h = 0, s = I * om;
+    for (size_t q = 0; q < g->ng; q++) {
+        const double *e = g->e + q * 6;
+        double complex hq = (e[0] + I * e[1]) + s * (e[2] + I * e[3]) + s * s * (e[4] + I * e[5]);
+        for (size_t m = 0; m < g->n; m++)
+            hq += (g->rr[q * g->n + m] + I * g->ri[q * g->n + m]) / (s - (g->lr[m] + I * g->li[m]));
+        h += (g->gx[q] == 0 ? 1.0 : cexp(-I * 2 * PI * nk * g->gx[q])) * hq;
+    }
+    return h;
+}
+
+/* Σ_k W_j[k] |H(jω_k)|² over the nodes [0, nf) (nf a multiple of LANES),
+ * from the modal form: per lane of LANES frequencies the n reciprocals
+ * 1/(jω − λ_m), each group's sum, its phase e^(−j2π n x_g) (from the plan's
+ * table, or computed into the scratch when the position is not in it), the
+ * lanes summed in a fixed order. */
+HOT static void kernel_gen(const double *restrict om, const double *const *restrict W, size_t nf,
+                           const double *const *phr, const double *const *phi, gen_point *g, double *sum, int nch)
+{
+    double acc[NCH][LANES];
+    for (int j = 0; j < NCH; j++)
+        for (int l = 0; l < LANES; l++) acc[j][l] = 0;
+    const size_t nm = g->n, ng = g->ng;
+    const double *restrict lrv = g->lr, *restrict liv = g->li;
+    double *restrict zr = g->ghr, *restrict zi = g->ghi;   /* [nm][LANES] reciprocals (ng > 1) */
+    for (size_t k = 0; k < nf; k += LANES) {
+        double Hr[LANES], Hi[LANES], h2[LANES];
+        if (ng > 1)
+            for (size_t m = 0; m < nm; m++)
+                for (int l = 0; l < LANES; l++) {
+                    double a = -lrv[m], b = om[k + l] - liv[m], inv = 1.0 / (a * a + b * b);
+                    zr[m * LANES + l] = a * inv;
+                    zi[m * LANES + l] = -b * inv;   /* 1/(a + jb) = (a − jb)/(a² + b²) */
+                }
+        for (int l = 0; l < LANES; l++) Hr[l] = Hi[l] = 0;
+        for (size_t q = 0; q < ng; q++) {
+            const double *e = g->e + q * 6, *rrq = g->rr + q * nm, *riq = g->ri + q * nm;
+            double hr[LANES], hi[LANES];
+            for (int l = 0; l < LANES; l++) {
+                double w = om[k + l], x = w * w;
+                hr[l] = e[0] - w * e[3] - x * e[4];
+                hi[l] = e[1] + w * e[2] - x * e[5];
+            }
+            if (ng == 1) {   /* one group: the reciprocals used as they come */
+                for (size_t m = 0; m < nm; m++) {
+                    const double rr = rrq[m], ri = riq[m], a = -lrv[m];
+                    for (int l = 0; l < LANES; l++) {
+                        double b = om[k + l] - liv[m], inv = 1.0 / (a * a + b * b);
+                        double ar = a * inv, ai = -b * inv;
+                        hr[l] += rr * ar - ri * ai;
+                        hi[l] += rr * ai + ri * ar;
+                    }
+                }
+            } else {
+                for (size_t m = 0; m < nm; m++) {
+                    const double rr = rrq[m], ri = riq[m];
+                    const double *ar = zr + m * LANES, *ai = zi + m * LANES;
+                    for (int l = 0; l < LANES; l++) {
+                        hr[l] += rr * ar[l] - ri * ai[l];
+                        hi[l] += rr * ai[l] + ri * ar[l];
+                    }
+                }
+            }
+            if (!phr[q]) {
+                for (int l = 0; l < LANES; l++) { Hr[l] += hr[l]; Hi[l] += hi[l]; }
+            } else {
+                const double *pr = phr[q] + k, *pi = phi[q] + k;
+                for (int l = 0; l < LANES; l++) {
+                    Hr[l] += pr[l] * hr[l] - pi[l] * hi[l];
+                    Hi[l] += pr[l] * hi[l] + pi[l] * hr[l];
+                }
+            }
+        }
+        for (int l = 0; l < LANES; l++) h2[l] = Hr[l] * Hr[l] + Hi[l] * Hi[l];
+        for (int j = 0; j < nch; j++) {
+            const double *restrict wj = W[j] + k;
+            for (int l = 0; l < LANES; l++) acc[j][l] += wj[l] * h2[l];
+        }
+    }
+    for (int j = 0; j < nch; j++) {
+        double *a = acc[j];
+        sum[j] = ((a[0] + a[4]) + (a[2] + a[6])) + ((a[1] + a[5]) + (a[3] + a[7]));
+    }
 }
 
 /* ------------------------------------------------------------------ execute */
@@ -1459,13 +1704,12 @@ static double line_closed(const sky_map_plan *P, const sky_params *p, double *va
     return cabs(ha) * sqrt(geo) * d.beta0;
 }
 
-static double line_general(const sky_map_plan *P, const sky_params *p, const double *A, const double *B,
-                           const double *C, const double *D, double *var)
+static double line_general(const sky_map_plan *P, const sky_params *p, gen_point *g, double *var)
 {
     double f = p->speed / p->wavelength, om = 2 * PI * f, beta0 = p->amplitude / p->a;
     double geo = sky_geo_filter2(1.0 / p->wavelength, P->in.axle_spacing, P->in.bogie_spacing);
-    int ok;
-    double complex h = model_H(&P->model, A, B, C, D, om, &ok);
+    double complex h;
+    if (!gen_H_solve(g, 0, om, &h)) h = INFINITY;
     double h2 = (creal(h) * creal(h) + cimag(h) * cimag(h)) * geo * beta0 * beta0 / 2.0;
     double by = sky_sperling_B(f, 1);
     for (int j = 0; j < P->nch; j++) {
@@ -1556,42 +1800,114 @@ static void point_direct(const sky_map_plan *P, size_t f, sky_map_result *res)
     finish(P, var, inf, amp, res);
 }
 
-static int point_general(const sky_map_plan *P, size_t f, sky_map_result *res, sky_error *err)
+static int gen_sum(const sky_map_plan *P, size_t s, gen_point *g, int rc_modal, double *var, sky_error *err);
+
+/* A point of the fixed-input model (sky_map_model.fill) into res, with the
+ * thread's workspace g. */
+static int point_general(const sky_map_plan *P, size_t f, gen_point *g, sky_map_result *res, sky_error *err)
 {
-    enum { S = SKY_MAP_MAX_STATES };
     size_t c[NDIM];
     decode(P, f, c);
     sky_params p;
     params_of(P, c, &p);
-    size_t n = P->model.n;
-    double A[S * S], B[3 * S], C[S], D[3];
-    int rc = P->model.fill(&p, A, B, C, D, P->model.ctx, err);
+    int rc = gen_fill_fixed(P, &p, g, err);
     if (rc) return rc;
     double var[NCH] = {0}, amp = NAN;
     coef k;
     class_coef(&p, &k);
     int inf = P->builtin_model && diverges(P, &p, k.omega0);
     if (!inf && P->integrate) {
-        const double *om, *W[NCH];
-        size_t nf;
-        channel_ptrs(P, c[0], &om, W, &nf);
-        modal M;
-        int m = P->path == SKY_MAP_NAIVE ? 1 : modal_setup(n, A, B, C, D, &M, err);
-        if (m == SKY_OK) kernel_modal(om, W, nf, &M, var, P->nch);
-        else if (m == 1) {
-            if (naive_sum(&P->model, A, B, C, D, om, W, P->sg[c[0]].n, P->nch, var))
-                return sky_fail(err, SKY_ESINGULAR, "jωI − A is singular at a quadrature node");
-        } else return m;
-        double s = P->gunscale / (4 * p.a * p.a);
+        int m = P->path == SKY_MAP_NAIVE ? -1 : gen_modal(g, 0, err);
+        if (m > 0) return m;
+        if ((rc = gen_sum(P, c[0], g, m, var, err))) return rc;
+        double s = 1 / (4 * p.a * p.a);
         for (int j = 0; j < P->nch; j++) var[j] *= s;
     }
     if (P->in.periodic != SKY_PERIODIC_NONE) {
         double tmp[NCH] = {0};
-        amp = line_general(P, &p, A, B, C, D, tmp);
+        amp = line_general(P, &p, g, tmp);
         for (int j = 0; j < P->nch; j++) var[j] += tmp[j];
     }
     finish(P, var, inf, amp, res);
     return SKY_OK;
+}
+
+/* The spectrum part of one point of a model-form map at speed index s into
+ * var[], from the point's filled (and, rc_modal == SKY_OK, diagonalised)
+ * model: the modal kernel, or where the eigenvectors are ill-conditioned
+ * (and on the naive path) a complex solve at every node. */
+static int gen_sum(const sky_map_plan *P, size_t s, gen_point *g, int rc_modal, double *var, sky_error *err)
+{
+    for (int j = 0; j < NCH; j++) var[j] = 0;
+    const speed_grid *sg = &P->sg[s];
+    if (!P->integrate || !sg->n) return SKY_OK;
+    const double *om, *W[NCH];
+    size_t nf;
+    channel_ptrs(P, s, &om, W, &nf);
+    const double *nk = P->n + sg->off;
+    if (rc_modal == SKY_OK && P->path != SKY_MAP_NAIVE) {
+        const double **phr = g->pp, **phi = g->pp + g->ni;
+        for (size_t q = 0; q < g->ng; q++) {
+            phr[q] = phi[q] = NULL;
+            if (g->gx[q] == 0) continue;
+            size_t j = 0;
+            while (j < P->nph && P->phx[j] != g->gx[q]) j++;
+            if (j < P->nph) {
+                phr[q] = P->ph + 2 * j * P->nodes + sg->off;
+                phi[q] = P->ph + (2 * j + 1) * P->nodes + sg->off;
+            } else {   /* a position not in the table */
+                double *pr = g->phs + q * 2 * g->npad, *pi = pr + g->npad;
+                for (size_t k = 0; k < nf; k++) {
+                    double t = 2 * PI * nk[k] * g->gx[q];
+                    pr[k] = cos(t);
+                    pi[k] = -sin(t);
+                }
+                phr[q] = pr;
+                phi[q] = pi;
+            }
+        }
+        kernel_gen(om, W, nf, phr, phi, g, var, P->nch);
+    } else {
+        for (size_t k = 0; k < sg->n; k++) {
+            double complex h;
+            if (!gen_H_solve(g, nk[k], om[k], &h))
+                return sky_fail(err, SKY_ESINGULAR, "jωI − A is singular at a quadrature node");
+            double h2 = creal(h) * creal(h) + cimag(h) * cimag(h);
+            for (int j = 0; j < P->nch; j++) var[j] += W[j][k] * h2;
+        }
+    }
+    for (int j = 0; j < P->nch; j++) var[j] *= P->gunscale;
+    return SKY_OK;
+}
+
+/* Every grid point of the block [first, first + count) at axis point a (the
+ * flat index s·pps + a at speed index s): fill_at and dgeev (its stability
+ * checked) once when the model is not speed_dependent, else per speed.  On
+ * failure *fidx is the lowest failing flat index. */
+static int combo_gen(const sky_map_plan *P, size_t a, size_t first, size_t count, gen_point *gw, sky_map_result *out,
+                     size_t *fidx, sky_error *err)
+{
+    size_t pps = P->total / P->shape[0], last = first + count - 1;
+    size_t s0 = first <= a ? 0 : (first - a + pps - 1) / pps, s1 = (last - a) / pps;
+    if (last < a || s0 > s1) return SKY_OK;
+    size_t c[NDIM] = {0};
+    decode(P, a, c);
+    double vals[SKY_MAP_MAX_AXES] = {0};
+    for (size_t d = 1; d < P->ndim; d++) vals[d - 1] = P->values[d][c[d]];
+    gen_point *g = gw;
+    int rc = SKY_OK, m = SKY_OK;
+    for (size_t s = s0; s <= s1 && !rc; s++) {
+        *fidx = s * pps + a;
+        if (s == s0 || P->model.speed_dependent) {
+            if ((rc = gen_fill(P, P->values[0][s], vals, g, err))) break;
+            m = gen_modal(g, 1, err);
+            if (m > 0) { rc = m; break; }
+        }
+        double var[NCH];
+        if ((rc = gen_sum(P, s, g, m, var, err))) break;
+        finish(P, var, 0, NAN, &out[s * pps + a - first]);
+    }
+    return rc;
 }
 
 /* ---- the b-structure: classes of points sharing the denominator */
@@ -1815,19 +2131,33 @@ int sky_map_execute(const sky_map_plan *P, size_t first, size_t count, sky_map_r
     size_t fidx = SIZE_MAX;
     sky_error ferr;
     sky_error_clear(&ferr);
-    OMP(omp parallel for num_threads(nt) schedule(dynamic, 4))
-    for (size_t i = 0; i < count; i++) {
+    /* the state-space paths: a workspace per thread; the model form by axis
+     * point (the axis points the block touches, a0 .. a0 + na − 1 mod pps),
+     * the fixed-input model by grid point */
+    size_t pps = P->total / P->shape[0], a0 = count >= pps ? 0 : first % pps, na = count >= pps ? pps : count;
+    size_t nwork = P->gen ? na : count;
+    OMP(omp parallel num_threads(nt))
+    {
+        gen_point g;
         sky_error e;
         sky_error_clear(&e);
-        int rc = point_general(P, first + i, &out[i], &e);
-        if (rc) {
-            OMP(omp critical(sky_map_fail))
-            if (first + i < fidx) {
-                fidx = first + i;
-                frc = rc;
-                ferr = e;
+        int arc = gen_alloc(&g, P->model.n, gen_ninputs(P), P->npad_max, &e);
+        OMP(omp for schedule(dynamic, P->gen ? 1 : 4))
+        for (size_t i = 0; i < nwork; i++) {
+            size_t fi = P->gen ? first + (a0 + i) % pps : first + i;   /* for an allocation failure */
+            int rc = arc;
+            if (!rc && P->gen) rc = combo_gen(P, (a0 + i) % pps, first, count, &g, out, &fi, &e);
+            else if (!rc) rc = point_general(P, first + i, &g, &out[i], &e);
+            if (rc) {
+                OMP(omp critical(sky_map_fail))
+                if (fi < fidx) {
+                    fidx = fi;
+                    frc = rc;
+                    ferr = e;
+                }
             }
         }
+        gen_free(&g);
     }
     if (frc) return sky_fail(err, frc, "grid point %zu: %s", fidx, ferr.msg);
     apply_fallback(P, first, count, out);

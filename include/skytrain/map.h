@@ -47,20 +47,27 @@
  * point and sums H(jω) = Σ ρ_k/(jω − λ_k) + E0 + E1 jω + E2 (jω)²; where the
  * eigenvector matrix is ill-conditioned (reciprocal condition number below
  * 1e-5, e.g. D = 1) it falls back to a complex solve (zgesv) per frequency,
- * which is also the naive baseline path.
+ * which is also the naive baseline path.  The model form (fill_at: inputs at
+ * positions, the model's own parameters as axes, up to
+ * SKY_MAP_MAX_MODEL_STATES states; sky_map_source_create makes one from a
+ * model file) sums the same modal form per group of inputs at one position,
+ * each group times e^(−j2π n x); A is diagonalised once per point of the
+ * axes for all the block's speeds (unless the model is speed_dependent), and
+ * an eigenvalue with Re λ >= 0 is refused (SKY_EPARAM: no finite RMS).
  *
  * Results do not depend on the number of threads or on how the index range
  * is split into blocks, bit for bit: each point (or, on the b-structure
  * path, each class's moments) is computed by one thread in a fixed order.
- * Memory: the plan holds O(nspeeds × frequencies); execute allocates
- * nothing and writes only the caller's block.
+ * Memory: the plan holds O(nspeeds × frequencies); execute writes only
+ * the caller's block, and allocates only a workspace per thread on the
+ * general and naive paths (O(n² + n · inputs + frequencies)).
  *
  * Threads: OpenMP over points (classes on the b-structure path), the
  * spec's count or omp_get_max_threads().  With the pthreads build of
  * OpenBLAS, its own worker threads spin after start-up and after a call and
  * can take a core from these; a program that maps on all cores does best
  * with OPENBLAS_NUM_THREADS=1 (the general path calls LAPACK only on
- * n×n ≤ 16×16 matrices, where BLAS threads never pay).
+ * n×n matrices, n ≤ 200, where BLAS threads rarely pay).
  */
 #ifndef SKYTRAIN_MAP_H
 #define SKYTRAIN_MAP_H
@@ -69,6 +76,7 @@
 #include "params.h"
 #include "parse.h"
 #include "rms.h"
+#include "model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -125,14 +133,70 @@ enum {
  * column-major), C (n) and D (3) for the parameter set p.  It is called
  * from several threads at once and must be reentrant. */
 typedef struct sky_map_model {
-    size_t n;                 /* 1 .. SKY_MAP_MAX_STATES */
+    size_t n;                 /* 1 .. SKY_MAP_MAX_STATES (fill), .. SKY_MAP_MAX_MODEL_STATES (fill_at) */
     int (*fill)(const sky_params *p, double *A, double *B, double *C, double *D, void *ctx,
                 sky_error *err);
     void *ctx;
+    /* The model form (fill NULL): a vehicle with its own parameters and
+     * ninputs track inputs, input i the track quantity seen x_i >= 0 m behind
+     * the first axle, its k_i-th time derivative (k_i = 0, 1, 2), one output:
+     *     H(jω) = Σ_i e^(−jωx_i/v) (jω)^k_i (C (jωI − A)⁻¹ B_i + D_i)
+     * (the axle and bogie filtering comes from the positions, so the plan's
+     * axle/bogie spacings and the 1/(2a) of β are not applied).  Every axis
+     * of such a map is a model parameter (SKY_MAP_MODEL_PARAM + k).
+     * fill_at writes, for the speed v [m/s] and values[a] = the value of axis
+     * a of the point (in axis order), A (n×n), B (n×ninputs), C (n), D
+     * (ninputs), all column-major, x[ninputs] [m] and k[ninputs].  It is
+     * called from several threads at once and must be reentrant. */
+    size_t ninputs;           /* 1 .. SKY_MAP_MAX_MODEL_INPUTS */
+    int (*fill_at)(double speed, const double *values, double *A, double *B, double *C, double *D, double *x,
+                   int *k, void *ctx, sky_error *err);
+    /* 0: what fill_at writes does not depend on the speed, so execute calls
+     * it (and diagonalises A) once per point of the axes and sums every
+     * speed of the block from that; 1: once per grid point. */
+    int speed_dependent;
 } sky_map_model;
+
+#define SKY_MAP_MAX_MODEL_STATES 200
+#define SKY_MAP_MAX_MODEL_INPUTS 1000
+/* An axis on parameter k of a model-form map: sky_map_axis.param =
+ * SKY_MAP_MODEL_PARAM + k (see sky_map_model_axis_parse). */
+#define SKY_MAP_MODEL_PARAM 4096
 
 /* The built-in cabin (sky_ss_cabin, its acceleration row) as a general model. */
 sky_map_model sky_map_model_cabin(void);
+
+/* --------------------------------------------------- maps of a model file */
+
+/* A model file's model (include/skytrain/model.h) as a model-form map model:
+ * the inputs that read quantity q (the others are not excited), the output
+ * `output`.  The axes (the spec's, copied: naxes <= SKY_MAP_MAX_AXES) name
+ * free model parameters (sky_map_model_axis_parse); at every grid point
+ * they are set with sky_model_set, and a free parameter named "speed", if
+ * the model has one, is set to the point's speed [m/s].  muparser handles
+ * are not shareable across threads, so the source holds `copies` private
+ * copies of the model (0: omp_get_max_threads()), each re-read from
+ * sky_model_file(m) with m's free parameter values applied and checked to
+ * give m's matrices (SKY_EINVAL when the file changed since); a fill takes a
+ * free copy without a lock (an atomic flag per copy), so at most `copies`
+ * fills may run at once (more: SKY_EINVAL).  The model is speed_dependent
+ * when it has a free parameter "speed".  A copy keeps the values last
+ * set, and only the parameters that differ from them are set again.
+ * *out points into *src and lives as long as it.  Errors: SKY_EINVAL (no
+ * input reads q, output out of range, more than SKY_MAP_MAX_MODEL_STATES
+ * states, an axis that is not a free parameter), errors of sky_model_load /
+ * sky_model_set, SKY_ENOMEM. */
+typedef struct sky_map_source sky_map_source;
+int sky_map_source_create(const sky_model *m, sky_model_quantity q, size_t output, const sky_map_axis *axes,
+                          size_t naxes, int copies, sky_map_source **src, const sky_map_model **out,
+                          sky_error *err);
+void sky_map_source_destroy(sky_map_source *src);   /* NULL is a no-op */
+
+/* "NAME=FROM:TO:COUNT" or "NAME=V1,V2,..." as sky_map_axis_parse, NAME a
+ * free (not derived) parameter of m: param = SKY_MAP_MODEL_PARAM + its
+ * index.  SKY_EPARSE for malformed values or an unknown name; SKY_EINVAL for
+ * a derived parameter or "speed" (the message lists the free ones). */
+int sky_map_model_axis_parse(const sky_model *m, const char *text, sky_map_axis *axis, sky_error *err);
 
 typedef struct sky_map_spec {
     sky_params base;          /* every parameter that is not varied; base.speed is unused */
@@ -173,7 +237,9 @@ typedef struct sky_map_plan sky_map_plan;
  * Errors: SKY_EINVAL (no speeds, too many or repeated axes, an axis on
  * speed or on an unknown parameter, count 0, a non-finite from/to, the
  * track input as sky_rms_eval, PHI/YC on a general path, a model with
- * n = 0 or > SKY_MAP_MAX_STATES), SKY_EPARAM (a grid value is not
+ * n = 0 or > SKY_MAP_MAX_STATES (model form: SKY_MAP_MAX_MODEL_STATES, and
+ * 1..SKY_MAP_MAX_MODEL_INPUTS inputs), a model-form map with a built-in
+ * parameter axis or a periodic line; AUTO on a model form is GENERAL), SKY_EPARAM (a grid value is not
  * physical: the message names it), SKY_EDOMAIN (derived quantities
  * overflow), SKY_ERANGE (more than 2^62 points), SKY_EQUAD (the
  * quadrature grid would need more than 10^5 panels per speed), SKY_ENOMEM. */
@@ -185,7 +251,9 @@ size_t sky_map_plan_size(const sky_map_plan *plan);
 /* The shape [nspeeds, N_1, …, N_naxes]; returns 1 + naxes. */
 size_t sky_map_plan_shape(const sky_map_plan *plan, size_t shape[1 + SKY_MAP_MAX_AXES]);
 /* The parameter set of grid point `index` (speed included) and, when coords
- * is not NULL, its coordinates [i_speed, i_1, …].  SKY_ERANGE past the end. */
+ * is not NULL, its coordinates [i_speed, i_1, …] (a model-form map's axes are
+ * not sky_params fields: there p is the base with the speed, and the axis
+ * values are sky_map_axis_value of the coordinates).  SKY_ERANGE past the end. */
 int sky_map_plan_point(const sky_map_plan *plan, size_t index, sky_params *p, size_t *coords,
                        sky_error *err);
 /* The path that execute takes (AUTO resolved) and the outputs it fills. */
@@ -200,11 +268,13 @@ size_t sky_map_plan_nodes(const sky_map_plan *plan, size_t s, double *n, double 
                           double *wd2, double *by2);
 
 /* Fill out[0..count) with grid points first … first+count−1.  The plan is
- * const and execute allocates nothing: several threads may execute one plan
- * at once.  Uses plan's thread count (OpenMP).  Errors: SKY_EINVAL (NULL),
+ * const and execute allocates only per-thread workspace (general paths):
+ * several threads may execute one plan at once (a sky_map_source's model
+ * allows as many concurrent fills as it has copies).  Uses plan's thread count (OpenMP).  Errors: SKY_EINVAL (NULL),
  * SKY_ERANGE (past the end); on the general paths a model or LAPACK failure
  * at a point (the lowest such index is reported; SKY_ENOCONV, SKY_ELAPACK,
- * or the model's code). */
+ * SKY_EPARAM for an unstable model-form point, SKY_ENOMEM, or the model's
+ * code). */
 int sky_map_execute(const sky_map_plan *plan, size_t first, size_t count, sky_map_result *out,
                     sky_error *err);
 
