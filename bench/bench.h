@@ -26,4 +26,23 @@ static inline double bench_median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+#ifdef SKYTRAIN_MAP_H
+#include <stdio.h>
+/* For a NumPy baseline on the same grid and nodes: per speed, the node
+ * count (as a double) and the plan's nodes n, weights w, |Wd|², B_y²
+ * (sky_map_plan_nodes), raw doubles. */
+static inline void bench_write_nodes(FILE *f, const sky_map_plan *P, size_t nspeeds)
+{
+    for (size_t s = 0; s < nspeeds; s++) {
+        size_t nf = sky_map_plan_nodes(P, s, NULL, NULL, NULL, NULL);
+        double *buf = malloc(4 * nf * sizeof *buf), d = (double)nf;
+        if (!buf) return;
+        sky_map_plan_nodes(P, s, buf, buf + nf, buf + 2 * nf, buf + 3 * nf);
+        fwrite(&d, sizeof d, 1, f);
+        fwrite(buf, sizeof *buf, 4 * nf, f);
+        free(buf);
+    }
+}
+#endif
+
 #endif

@@ -163,14 +163,7 @@ static int numpy_map(const sky_map_spec *S, const sky_map_result *R, int reps, d
     fwrite(S->speeds, sizeof(double), S->nspeeds, f);
     size_t N = sky_map_plan_size(P);
     for (size_t i = 0; i < N; i++) fwrite(&R[i].acc, sizeof(double), 1, f);
-    for (size_t s = 0; s < shape[0]; s++) {
-        size_t nf = sky_map_plan_nodes(P, s, NULL, NULL, NULL, NULL);
-        double *buf = malloc(4 * nf * sizeof *buf), d = (double)nf;
-        sky_map_plan_nodes(P, s, buf, buf + nf, buf + 2 * nf, buf + 3 * nf);
-        fwrite(&d, sizeof d, 1, f);
-        fwrite(buf, sizeof *buf, 4 * nf, f);
-        free(buf);
-    }
+    bench_write_nodes(f, P, shape[0]);
     fclose(f);
     sky_map_plan_destroy(P);
     char cmd[4096];

@@ -179,14 +179,7 @@ static int numpy_map(sky_model *m, const sky_map_spec *S, const run *t, int reps
         fwrite(sky_model_C(m), sizeof(double), n, f);
         fwrite(sky_model_D(m), sizeof(double), 2, f);
     }
-    for (size_t s = 0; s < ns; s++) {
-        size_t nf = sky_map_plan_nodes(P, s, NULL, NULL, NULL, NULL);
-        double *buf = malloc(4 * nf * sizeof *buf), d = (double)nf;
-        sky_map_plan_nodes(P, s, buf, buf + nf, buf + 2 * nf, buf + 3 * nf);
-        fwrite(&d, sizeof d, 1, f);
-        fwrite(buf, sizeof *buf, 4 * nf, f);
-        free(buf);
-    }
+    bench_write_nodes(f, P, ns);
     fclose(f);
     sky_map_plan_destroy(P);
     char cmd[4096];
