@@ -31,7 +31,7 @@ int sky_lyapunov_solve(size_t n, const double *A, const double *Q, double *X, sk
                             k % n + 1, k / n + 1, isfinite(A[k]) ? "Q" : "A");
     int N = (int)n, ld = N, ldwork = (int)(2 * n * n + 3 * n + 64), info = 0;
     double scale = 1.0, sep = 0.0, ferr = 0.0;
-    double *a = malloc((2 * n * n + 2 * n + (size_t)ldwork) * sizeof *a);
+    double *a = sky_malloc((2 * n * n + 2 * n + (size_t)ldwork) * sizeof *a);
     if (!a) return sky_fail(err, SKY_ENOMEM, "Lyapunov equation: out of memory");
     double *u = a + n * n, *wr = u + n * n, *wi = wr + n, *dwork = wi + n;
     int iwork[1];
@@ -57,7 +57,7 @@ int sky_lyapunov_solve(size_t n, const double *A, const double *Q, double *X, sk
         if (!rc && scale != 1.0)
             for (size_t k = 0; k < n * n; k++) X[k] /= scale;
     }
-    free(a);
+    sky_free(a);
     return rc;
 }
 
@@ -164,8 +164,8 @@ int sky_lyapunov_cabin_rms(const sky_params *p, const sky_track_input *in, sky_l
         return sky_fail(err, SKY_EDOMAIN, "the Lyapunov method needs a speed > 0 (got %g km/h): a standing "
                         "vehicle sees no random process in time; use speeds > 0", p->speed * 3.6);
     if (!(p->damping > 0.0))
-        return sky_fail(err, SKY_EDOMAIN, "the Lyapunov method needs damping > 0 (got 0): an undamped cabin has "
-                                          "no stationary response");
+        return sky_fail(err, SKY_EDOMAIN, "the Lyapunov method needs damping > 0 (got %g): an undamped cabin has "
+                                          "no stationary response", p->damping);
     size_t nf;
     int dz_ok;
     double Af[9], Bf[3], Cf[9], Df[3];

@@ -39,7 +39,8 @@ enum {
     LANES = 8,         /* frequencies per inner step (node counts padded)  */
     NDIM = 1 + SKY_MAP_MAX_AXES,
     MAX_PANELS = 100000,
-    MAX_PROBES = 16,
+    MAX_PROBES = 64,
+    POLE_POINTS = 4096,   /* design points of a model-form map whose poles grade its grid */
     MAX_SWEEPS = 60,
     FALLBACK_MAX = 4096   /* points per speed integrated one by one when its grid fails */
 };
@@ -722,7 +723,21 @@ static size_t gen_ninputs(const sky_map_plan *P) { return P->gen ? P->model.ninp
 /* corners of a model-form grid as axis value vectors (at most MAX_PROBES) */
 static size_t corners_gen(const sky_map_plan *P, double out[MAX_PROBES][SKY_MAP_MAX_AXES])
 {
-    size_t nax = P->ndim - 1, nc = 0;
+    size_t nax = P->ndim - 1, nc = 0, npts = 1;
+    /* a grid of at most MAX_PROBES design points: all of them, so that the
+     * bisection sees every point's resonance (from the corners alone a light
+     * resonance at an interior value came out 5e-4 low) */
+    for (size_t d = 1; d < P->ndim; d++) npts *= P->shape[d];
+    if (npts <= MAX_PROBES) {
+        for (size_t f = 0; f < npts; f++) {
+            for (size_t d = P->ndim - 1, r = f; d >= 1; d--) {
+                out[f][d - 1] = P->values[d][r % P->shape[d]];
+                r /= P->shape[d];
+            }
+            for (size_t a = nax; a < SKY_MAP_MAX_AXES; a++) out[f][a] = 0;
+        }
+        return npts;
+    }
     for (unsigned m = 0; m < (1u << nax) && nc < MAX_PROBES; m++) {
         double v[SKY_MAP_MAX_AXES] = {0};
         for (size_t a = 0; a < nax; a++) v[a] = P->values[a + 1][(m >> a) & 1 ? P->shape[a + 1] - 1 : 0];
@@ -847,11 +862,21 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
                 goto out;
             }
         }
+    /* A model-form grid takes its panel grading from the poles of every
+     * design point (the corners alone miss a light resonance at an interior
+     * value, 10 % low and silent); up to POLE_POINTS of them. */
+    size_t npts = 1;
+    for (size_t d = 1; d < P->ndim; d++) npts *= P->shape[d];
+    if (P->gen && npts > POLE_POINTS) {
+        rc = sky_fail(err, SKY_EINVAL, "a model-file map of %zu design points per speed: at most %d (the quadrature "
+                      "grid is graded by every point's poles); vary fewer values", npts, POLE_POINTS);
+        goto out;
+    }
     if (!P->builtin_model) {   /* the probes of a state-space model: its points at the corners */
-        g->gp = sky_calloc(MAX_PROBES, sizeof *g->gp);
-        g->up = sky_malloc(MAX_PROBES * P->model.n * sizeof *g->up);
+        g->gp = sky_calloc(MAX_PROBES + 1, sizeof *g->gp);
+        g->up = sky_malloc((MAX_PROBES + (P->gen ? npts : 0)) * P->model.n * sizeof *g->up);
         if (!g->gp || !g->up) { rc = sky_fail(err, SKY_ENOMEM, "out of memory for the plan"); goto out; }
-        for (size_t i = 0; i < MAX_PROBES && !rc; i++) rc = gen_alloc(&g->gp[i], P->model.n, gen_ninputs(P), 0, err);
+        for (size_t i = 0; i <= MAX_PROBES && !rc; i++) rc = gen_alloc(&g->gp[i], P->model.n, gen_ninputs(P), 0, err);
         if (rc) goto out;
     }
     for (size_t s = 0; s < ns && !rc; s++) {
@@ -880,6 +905,20 @@ static int build_grid(sky_map_plan *P, double rtol, sky_error *err)
                 }
                 probe_poles(g, gq, v);
                 g->npr++;
+            }
+            /* the poles of every design point (gp[MAX_PROBES] is scratch) */
+            for (size_t f = 0; f < npts && !rc && v > 0; f++) {
+                double vals[SKY_MAP_MAX_AXES] = {0};
+                for (size_t d = P->ndim - 1, r = f; d >= 1; d--) {
+                    vals[d - 1] = P->values[d][r % P->shape[d]];
+                    r /= P->shape[d];
+                }
+                gen_point *gq = &g->gp[MAX_PROBES];
+                sky_error e;
+                int m = gen_fill(P, v, vals, gq, &e);
+                if (!m) m = gen_modal(gq, 1, &e);
+                if (m > 0) { rc = sky_fail(err, m, "model at a design point, speed = %g m/s: %s", v, e.msg); break; }
+                probe_poles(g, gq, v);
             }
         }
         for (size_t i = 0; i < nc; i++) {
@@ -1018,7 +1057,7 @@ out:
     sky_free(pan);
     sky_free(npan);
     if (g && g->gp)
-        for (size_t i = 0; i < MAX_PROBES; i++) gen_free(&g->gp[i]);
+        for (size_t i = 0; i <= MAX_PROBES; i++) gen_free(&g->gp[i]);
     if (g) { sky_free(g->gp); sky_free(g->up); sky_free(g->kink); }
     sky_free(g);
     return rc;

@@ -55,6 +55,12 @@ static int eval_expr(sky_model *m, const char *expr, int line, const char *what,
     if (plain_number(expr, &v)) {
         *out = v;
     } else {
+        /* muparser's '=' assigns to a variable: an expression that did so
+         * would change a parameter behind the file's back (found in review) */
+        for (const char *c = strchr(expr, '='); c; c = strchr(c + 1, '='))
+            if (!(c > expr && strchr("=<>!", c[-1])) && c[1] != '=')
+                return sky_fail(err, SKY_EPARSE, "%s:%d: %s = '%s': '=' assigns, which an expression may not (for "
+                                "a comparison write ==)", m->file, line, what, expr);
         muParserHandle_t h = m->parser;
         mupSetExpr(h, expr);
         int nv = mupGetExprVarNum(h);   /* parses the expression */

@@ -190,7 +190,7 @@ int sky_model_rms(const sky_model *m, const sky_model_excitation *x, double spee
     for (int q = 0; q < SKY_MODEL_QUANTITY_COUNT; q++)
         if (reads[q] && (rc = quantity_var(m, x, q, speed, md, var, err))) goto out;
     for (size_t o = 0; o < no; o++) {
-        if (!isfinite(var[o]) && var[o] != INFINITY) { rc = sky_fail(err, SKY_ERANGE, "the variance of output %s is not a number", m->out[o].name); goto out; }
+        if ((isnan(var[o]) || isnan(var[no + o]))) { rc = sky_fail(err, SKY_ERANGE, "the variance of output %s is not a number", m->out[o].name); goto out; }
         rms[o] = sqrt(var[o]);
         if (rms_wd) rms_wd[o] = sqrt(var[no + o]);
     }

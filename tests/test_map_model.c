@@ -332,6 +332,35 @@ static void cli_map_model(void **state)
     free(o4);
 }
 
+/* A light resonance at an interior design value (found in review): a 1-DOF
+ * model k varied, c = 0.2 (zeta 0.004 at k = 640).  The grid was built from
+ * the corners' resonances only and k = 640 came out 5e-4 low, k = 160 2e-5,
+ * silently.  Now every design point (up to 64) probes the grid and every
+ * point's poles grade it: each map point equals rms --model at that k to
+ * 1e-9 (the engines' bar). */
+static void interior_resonance(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/skytrain-sdof-XXXXXX.model";
+    FILE *f = fdopen(mkstemps(path, 6), "w");
+    fputs("[model]\nname = sdof\n[parameters]\nk = 40\nc = 0.2\n[inputs]\nu = crosslevel at 0\n[outputs]\ny = m\n"
+          "[ss]\nA = 0, 1; -k, -c\nB = 0; k\nC = 1, 0\n", f);
+    fclose(f);
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "map --model %s --spectrum ore-low-crosslevel --speeds 50 --vary k=10,40,160,640,2560 "
+             "--output y --threads 1", path);
+    char *m = tu_run_ok(cmd);
+    for (int r = 0; r < 5; r++) {
+        snprintf(cmd, sizeof cmd, "rms --model %s --spectrum ore-low-crosslevel --speeds 50 --set k=%.17g", path,
+                 tu_csv_field(m, r, 1));
+        char *ref = tu_run_ok(cmd);
+        assert_close(tu_csv_field(m, r, 2), tu_csv_field(ref, 0, 1), 1e-9, 0);
+        free(ref);
+    }
+    free(m);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -339,6 +368,7 @@ int main(void)
         cmocka_unit_test(random_vs_independent),
         cmocka_unit_test(axis_rules),
         cmocka_unit_test(cli_map_model),
+        cmocka_unit_test(interior_resonance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -249,11 +249,59 @@ static void cli_errors(void **state)
     tu_run_fails("rms --spectrum ore-low-crosslevel --spectrum ore-high-vertical", 2, "--spectrum given twice");
 }
 
+/* Review findings: (1) a free parameter named speed gets each row's speed
+ * [m/s] in rms --model, as map --model does (a damping c·speed: rms ignored
+ * it, 0.0052 against map's 0.0031 at 100 km/h); each row equals rms of the
+ * model with --set speed=v/3.6 at that one speed, and map --model.
+ * (2) muparser's '=' assignment is refused in an expression, FILE:LINE. */
+static void speed_parameter_and_assignment(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/skytrain-speedpar-XXXXXX.model";
+    FILE *f = fdopen(mkstemps(path, 6), "w");
+    fputs("[model]\nname = speed-dependent damping\n[parameters]\nspeed = 10\nc = 0.05\n[inputs]\nu = crosslevel at 0\n"
+          "[outputs]\ny = m\n[ss]\nA = 0, 1; -40, -c*speed\nB = 0; 40\nC = 1, 0\n", f);
+    fclose(f);
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rms --model %s --spectrum ore-low-crosslevel --speeds 50,100", path);
+    char *all = tu_run_ok(cmd);
+    snprintf(cmd, sizeof cmd, "map --model %s --spectrum ore-low-crosslevel --speeds 50,100 --output y --threads 1", path);
+    char *map = tu_run_ok(cmd);
+    const double v[2] = {50, 100};
+    for (int r = 0; r < 2; r++) {
+        snprintf(cmd, sizeof cmd, "rms --model %s --spectrum ore-low-crosslevel --speeds %g --set speed=%.17g", path,
+                 v[r], v[r] / 3.6);
+        char *one = tu_run_ok(cmd);
+        assert_true(tu_csv_field(all, r, 1) == tu_csv_field(one, 0, 1));
+        assert_close(tu_csv_field(map, r, 1), tu_csv_field(all, r, 1), 1e-9, 0);
+        free(one);
+    }
+    assert_true(fabs(tu_csv_field(all, 0, 1) / tu_csv_field(all, 1, 1) - 1) > 0.1);   /* the speed mattered */
+    free(all);
+    free(map);
+    unlink(path);
+    char bad[] = "/tmp/skytrain-assign-XXXXXX.model";
+    f = fdopen(mkstemps(bad, 6), "w");
+    fputs("[model]\nname = x\n[parameters]\nk = 40\nc = 0.2\n[inputs]\nu = crosslevel at 0\n[outputs]\ny = m\n[ss]\n"
+          "A = 0, 1; -(k = 100), -c\nB = 0; k\nC = 1, 0\n", f);
+    fclose(f);
+    char *out, *err;
+    snprintf(cmd, sizeof cmd, "params --model %s", bad);
+    assert_int_equal(tu_run(cmd, &out, &err), 2);
+    char want[300];
+    snprintf(want, sizeof want, "%s:11: A(2,1) = '-(k = 100)': '=' assigns", bad);
+    assert_non_null(strstr(err, want));
+    free(out);
+    free(err);
+    unlink(bad);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(random_vs_scipy), cmocka_unit_test(cabin_vs_builtin), cmocka_unit_test(bad_cases),
         cmocka_unit_test(cli_rms), cmocka_unit_test(cli_errors),
+        cmocka_unit_test(speed_parameter_and_assignment),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -619,12 +619,17 @@ int cli_model_rms(int argc, char **argv)
     size_t bad = sr.count;
     sky_error e;
     sky_error_clear(&e);
-#pragma omp parallel for schedule(dynamic, 1)
+    /* a model with a free parameter 'speed' gets each row's speed [m/s] in it
+     * (as map --model does), one row after the other: the model changes */
+    int ispeed = sky_model_param_index(m, "speed");
+    int set_speed = ispeed >= 0 && !sky_model_param_derived(m, (size_t)ispeed);
+#pragma omp parallel for schedule(dynamic, 1) if (!set_speed)
     for (size_t k = 0; k < sr.count; k++) {
         double *row = res + ncol * k;
         sky_error ek;
         row[0] = sky_range_value(&sr, k);
-        if (sky_model_rms(m, &ex, row[0] / 3.6, row + 1, row + 1 + no, &ek)) {
+        if ((set_speed && sky_model_set(m, "speed", row[0] / 3.6, &ek)) ||
+            sky_model_rms(m, &ex, row[0] / 3.6, row + 1, row + 1 + no, &ek)) {
 #pragma omp critical
             if (k < bad) { bad = k; e = ek; }
         }

@@ -39,7 +39,7 @@ $(FUZZ_B)/obj/fuzz/%.o: tests/fuzz/%.c tests/fuzz/fuzz_common.h
 
 $(FUZZ_B)/bin/fuzz_%: $(FUZZ_B)/obj/fuzz/fuzz_%.o $(FUZZ_LIB_OBJ)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) -fsanitize=fuzzer $(FUZZ_SAN) -o $@ $< $(FUZZ_LIB_OBJ) $(PC_LIBS) -fopenmp -lm
+	$(FUZZ_CC) -fsanitize=fuzzer $(FUZZ_SAN) -o $@ $< $(FUZZ_LIB_OBJ) $(LDLIBS_ALL)
 
 # Every target runs (one at a time) even when an earlier one fails; the make
 # fails at the end if any did.  The scratch corpus grows in build-fuzz/ only.
