@@ -311,8 +311,16 @@ static void cli_map_model(void **state)
                         "--spectrum ore-low-crosslevel");
     char *r = tu_run_ok("rms --speeds 50 --lc 2 --spectrum ore-low-crosslevel");   /* speed_kmh,rms_acc,rms_phi,rms_y */
     assert_true(rel(tu_csv_field(y, 0, 2), tu_csv_field(r, 0, 3)) < RTOL_MAP);
+    /* named for what it is (rms_yc, in m), and alone: Wd and Wz are for accelerations */
+    assert_non_null(strstr(y, "speed_kmh,lc,rms_yc\n"));
     free(y);
+    char *p = tu_run_ok("map --model meisinger-cabin --speeds 50 --vary lc=2 --output phi --spectrum ore-low-crosslevel");
+    assert_non_null(strstr(p, "speed_kmh,lc,rms_phi\n"));
+    assert_true(rel(tu_csv_field(p, 0, 2), tu_csv_field(r, 0, 2)) < RTOL_MAP);
+    free(p);
     free(r);
+    tu_run_fails("map --model meisinger-cabin --speeds 50 --vary lc=2 --output phi --outputs rms_acc_wd "
+                 "--spectrum ore-low-crosslevel", 2, "output phi is in rad, not m/s^2");
     tu_run_fails("map --model meisinger-cabin --speeds 50 --vary J_B=1:2:2 --spectrum ore-low-crosslevel", 2,
                  "'J_B' is derived");
     tu_run_fails("map --model meisinger-cabin --speeds 50 --vary lc=1:2:2 --output nosuch --spectrum ore-low-crosslevel",

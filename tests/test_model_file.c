@@ -712,6 +712,9 @@ static void cli_errors(void **state)
                  "skytrain: params: --set J_B=3: parameter 'J_B' of models/meisinger-cabin.model is derived");
     tu_run_fails("params --model meisinger-cabin --set nosuch=3", 2, "model models/meisinger-cabin.model has no parameter 'nosuch'");
     tu_run_fails("params --model meisinger-cabin --set mass", 2, "--set must be NAME=VALUE (got 'mass')");
+    /* a track quantity as input needs the model's speed > 0, and says which parameter (review) */
+    tu_run_fails("freqresp --model meisinger-cabin --input crosslevel --output acc --set speed=0 --points 3", 2,
+                 "parameter speed is 0 m/s: give --speed V (km/h) or --set speed=V (m/s) > 0");
     tu_run_fails("params --model meisinger-cabin --set mass=1 --set mass=2", 2, "both set 'mass'");
     tu_run_fails("params --model meisinger-cabin --set mass=1 --mass 2", 2, "--mass 2 and --set mass=1 both set 'mass'");
     tu_run_fails("params --model meisinger-cabin --set mass=abc", 2, "--set mass=abc: ");

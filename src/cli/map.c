@@ -63,8 +63,9 @@ static const char map_help[] =
     "                     with its delay x/v and derivative, so the axle spacings come\n"
     "                     from the file (--axle-spacing, --bogie-spacing unused); a\n"
     "                     parameter speed is set to each speed.  The columns are of\n"
-    "                     one model output (rms_acc its RMS in its unit; rms_acc_wd,\n"
-    "                     wz as if in m/s^2).  Not with --plot, --best, --periodic\n"
+    "                     one model output: for one in m/s^2 rms_acc, rms_acc_wd, wz;\n"
+    "                     for any other rms_NAME alone, in its unit.  Not with --plot,\n"
+    "                     --best, --periodic\n"
     "  --output NAME      with --model: the output mapped  [the first in m/s^2]\n"
     "  --set NAME=VALUE   with --model: a fixed model parameter (repeatable); the model\n"
     "                     options (--mass, --lc, ...) set the parameter of their name\n"
@@ -417,6 +418,7 @@ static int cmd_map_run(cli *cp, sky_model *model, const char *model_arg, const c
     int periodic = x.periodic != SKY_PERIODIC_NONE;
     unsigned cols[MAXCOL];
     size_t ncols = 0;
+    const char *model_rms_name = NULL;   /* a model output not in m/s^2: its column's name */
     if (outputs_arg) {
         if ((rc = parse_outputs(&c, outputs_arg, x.weighting_given, periodic, cols, &ncols))) return rc;
     } else {
@@ -488,6 +490,21 @@ static int cmd_map_run(cli *cp, sky_model *model, const char *model_arg, const c
                                  sky_model_file(model));
             }
         }
+        /* an output not in m/s^2 (an angle, a displacement, a force): its RMS
+         * alone, named for it; the Wd/Sperling/weighted figures are for
+         * accelerations only (found in review: phi came out as rms_acc) */
+        if (strcmp(sky_model_output_unit(model, (size_t)oi), "m/s^2") != 0) {
+            for (size_t k = 0; k < ncols; k++)
+                if (outputs_arg && cols[k] != SKY_MAP_ACC) {
+                    free(sp);
+                    return cli_error(&c, EXIT_USAGE, "--outputs %s: output %s is in %s, not m/s^2: only its RMS is "
+                                     "mapped (--outputs rms_acc, or no --outputs)", col_name(cols[k]),
+                                     sky_model_output_name(model, (size_t)oi), sky_model_output_unit(model, (size_t)oi));
+                }
+            ncols = 1;
+            cols[0] = SKY_MAP_ACC;
+            model_rms_name = sky_model_output_name(model, (size_t)oi);
+        }
         const sky_map_model *mm;
         if (sky_map_source_create(model, SKY_MQ_CROSSLEVEL, (size_t)oi, spec.axes, nvary, (int)threads, msrc, &mm,
                                   &e)) {
@@ -542,7 +559,9 @@ static int cmd_map_run(cli *cp, sky_model *model, const char *model_arg, const c
                 fprintf(o, ",%s", sky_model_param_name(model, (size_t)(spec.axes[i].param - SKY_MAP_MODEL_PARAM)));
             else
                 fprintf(o, ",%s%s", sky_param_name(spec.axes[i].param), param_unit_suffix(spec.axes[i].param));
-        for (size_t k = 0; k < ncols; k++) fprintf(o, ",%s", col_name(cols[k]));
+        for (size_t k = 0; k < ncols; k++)
+            if (model_rms_name) fprintf(o, ",rms_%s", model_rms_name);
+            else fprintf(o, ",%s", col_name(cols[k]));
         fputc('\n', o);
     }
     int bar = !quiet && isatty(2);

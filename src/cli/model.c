@@ -453,6 +453,14 @@ int cli_model_freqresp(int argc, char **argv)
     (logsp ? sky_logspace : sky_linspace)(fmin, fmax, npts, fz);
     for (size_t k = 0; k < npts; k++) w[k] = 2.0 * PI * fz[k];
     sky_error e;
+    if (quantity >= 0 && !(speed > 0 && isfinite(speed))) {
+        free(w);
+        free(H);
+        rc = cli_error(c, EXIT_USAGE, "--input %s: a track quantity is seen at a speed, and model %s's parameter "
+                       "speed is %g m/s: give --speed V (km/h) or --set speed=V (m/s) > 0", in_name ? in_name : "",
+                       sky_model_file(m), speed);
+        goto out;
+    }
     if (quantity >= 0 ? sky_model_freqresp_quantity(m, (sky_model_quantity)quantity, (size_t)out_i, speed, w, npts, H, &e)
                       : sky_model_freqresp_n(m, (size_t)in, (size_t)out_i, w, npts, H, &e)) {
         free(w);
