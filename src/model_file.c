@@ -35,8 +35,13 @@ static char *trim(char *s)
     return s;
 }
 
+/* A name: a letter or _, then letters, digits and _, at most NAME_MAX_LEN
+ * bytes (the derived names, NAME_d for a rate, are formed in fixed buffers:
+ * a longer name was cut and two names could clash; found in review). */
+#define NAME_MAX_LEN 64   /* below muparser's own limit on identifiers */
 static int is_ident(const char *s)
 {
+    if (strlen(s) > NAME_MAX_LEN) return 0;
     if (!(isalpha((unsigned char)*s) || *s == '_')) return 0;
     for (s++; *s; s++)
         if (!(isalnum((unsigned char)*s) || *s == '_')) return 0;
@@ -71,7 +76,7 @@ static int add_param(pstate *ps, int line, const char *name, const char *expr)
     sky_model *m = ps->m;
     if (!is_ident(name))
         return sky_fail(ps->err, SKY_EPARSE, "%s:%d: '%s' is not a parameter name (letters, digits and _, "
-                        "starting with a letter or _)", ps->file, line, name);
+                        "starting with a letter or _, at most 64)", ps->file, line, name);
     for (size_t i = 0; i < sizeof reserved / sizeof reserved[0]; i++)
         if (strcmp(name, reserved[i]) == 0)
             return sky_fail(ps->err, SKY_EPARSE, "%s:%d: '%s' is a built-in name of the expressions; call the "
@@ -102,7 +107,7 @@ static int add_input(pstate *ps, int line, const char *name, char *val)
 {
     sky_model *m = ps->m;
     if (!is_ident(name))
-        return sky_fail(ps->err, SKY_EPARSE, "%s:%d: '%s' is not an input name (letters, digits and _)", ps->file,
+        return sky_fail(ps->err, SKY_EPARSE, "%s:%d: '%s' is not an input name (letters, digits and _, at most 64)", ps->file,
                         line, name);
     if (m->ni && find_name(&m->in[0].name, m->ni, sizeof m->in[0], name) >= 0)
         return sky_fail(ps->err, SKY_EPARSE, "%s:%d: input '%s' defined twice", ps->file, line, name);
@@ -113,6 +118,10 @@ static int add_input(pstate *ps, int line, const char *name, char *val)
     while (isalpha((unsigned char)s[qlen]) || s[qlen] == '-') qlen++;
     /* NAME = external [UNIT]: an actuator's force or torque, not from the track */
     if (qlen == 8 && strncmp(s, "external", 8) == 0 && (s[8] == '\0' || s[8] == ' ' || s[8] == '\t')) {
+        const char *rest = s + 8 + strspn(s + 8, " \t");
+        if (strncmp(rest, "at", 2) == 0 && (rest[2] == '\0' || rest[2] == ' ' || rest[2] == '\t'))
+            return sky_fail(ps->err, SKY_EPARSE, "%s:%d: input '%s': an external input (an actuator) has no "
+                            "position on the track: drop 'at ...'", ps->file, line, name);
         if (grow((void **)&m->in, &ps->cap_in, m->ni, sizeof *m->in)) return NOMEM(ps);
         sky_minput *in = &m->in[m->ni];
         memset(in, 0, sizeof *in);
@@ -166,7 +175,7 @@ static int add_named(pstate *ps, int line, const char *what, sky_mnamed **list, 
                      const char *name, const char *text, int need_text)
 {
     if (!is_ident(name))
-        return sky_fail(ps->err, SKY_EPARSE, "%s:%d: '%s' is not %s name (letters, digits and _)", ps->file, line,
+        return sky_fail(ps->err, SKY_EPARSE, "%s:%d: '%s' is not %s name (letters, digits and _, at most 64)", ps->file, line,
                         name, what);
     if (*n && find_name(&(*list)[0].name, *n, sizeof **list, name) >= 0)
         return sky_fail(ps->err, SKY_EPARSE, "%s:%d: '%s' defined twice in this section", ps->file, line, name);

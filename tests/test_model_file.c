@@ -473,6 +473,25 @@ static void bad_files(void **state)
                "t.model:6: input 'u': at most the second derivative");
     expect_bad(WITH("[inputs]\nu = alignment 0\n[ss]\nA = -1\nB = 1\n"), SKY_EPARSE,
                "t.model:6: input 'u': expected 'QUANTITY at X'");
+    /* found in review: an external input with a position (it has none), and a
+     * name too long for the derived names (NAME_d was cut, and could clash) */
+    expect_bad(WITH("[inputs]\nT = external at 3\n[ss]\nA = -1\nB = 1\n"), SKY_EPARSE,
+               "t.model:6: input 'T': an external input (an actuator) has no position on the track");
+    {
+        char longname[200], body[400];
+        memset(longname, 'q', 65);
+        longname[65] = '\0';
+        snprintf(body, sizeof body, "%s = 3\n[ss]\nA = -1\n", longname);
+        expect_bad(WITH(body), SKY_EPARSE, "is not a parameter name (letters, digits and _, starting with a letter "
+                   "or _, at most 64)");
+        longname[64] = '\0';   /* 64 bytes are a name */
+        snprintf(body, sizeof body, "%s = 3\n[ss]\nA = -1\n", longname);
+        sky_model *mm = NULL;
+        sky_error e;
+        const char *text = WITH(body);
+        assert_int_equal(sky_model_parse(text, strlen(text), "t.model", &mm, &e), SKY_OK);
+        sky_model_destroy(mm);
+    }
     expect_bad(WITH("[inputs]\nu = vertical-right at -k\n[ss]\nA = -1\nB = 1\n"), SKY_EPARAM,
                "t.model:6: input 'u' at -2 m: a position is >= 0 m");
     expect_bad(WITH("[ss]\nA = 1/0\n"), SKY_EPARAM, "t.model:6: A(1,1) = '1/0' is inf, not a finite number");
