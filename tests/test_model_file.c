@@ -7,17 +7,7 @@
 #include "../src/internal.h"
 #include <complex.h>
 
-static sky_model *load(const char *rel)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", tu_top(), rel);
-    sky_model *m = NULL;
-    sky_error e;
-    if (sky_model_load(path, &m, &e)) fail_msg("%s: %s", path, e.msg);
-    return m;
-}
-
-static sky_model *cabin(void) { return load("models/meisinger-cabin.model"); }
+static sky_model *cabin(void) { return tu_model_load("models/meisinger-cabin.model"); }
 
 static double param(const sky_model *m, const char *name)
 {
@@ -114,7 +104,7 @@ static void check_oracle(sky_model *m, const char *ref, int n)
 static void random_vs_numpy(void **state)
 {
     (void)state;
-    sky_model *m = load("tests/data/model_random.model");
+    sky_model *m = tu_model_load("tests/data/model_random.model");
     assert_int_equal(sky_model_ninputs(m), 2);
     assert_int_equal(sky_model_noutputs(m), 3);
     assert_string_equal(sky_model_output_unit(m, 1), "m/s");
@@ -134,7 +124,7 @@ static void random_vs_numpy(void **state)
 static void mck_vs_numpy(void **state)
 {
     (void)state;
-    sky_model *m = load("tests/data/model_mck.model");
+    sky_model *m = tu_model_load("tests/data/model_mck.model");
     assert_int_equal(sky_model_ninputs(m), 2);
     assert_int_equal(sky_model_noutputs(m), 3);
     check_oracle(m, "model_mck_ref.txt", 6);

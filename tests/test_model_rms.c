@@ -6,22 +6,6 @@
 #include "testutil.h"
 #include <complex.h>
 
-static sky_model *load(const char *rel)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", tu_top(), rel);
-    sky_model *m = NULL;
-    sky_error e;
-    if (sky_model_load(path, &m, &e)) fail_msg("%s: %s", path, e.msg);
-    return m;
-}
-
-static void set(sky_model *m, const char *name, double v)
-{
-    sky_error e;
-    if (sky_model_set(m, name, v, &e)) fail_msg("set %s: %s", name, e.msg);
-}
-
 static void use(sky_model_excitation *x, int q, const sky_spectrum *s)
 {
     x->spectrum[q] = s;
@@ -33,7 +17,7 @@ static void use(sky_model_excitation *x, int q, const sky_spectrum *s)
 static void random_vs_scipy(void **state)
 {
     (void)state;
-    sky_model *m = load("tests/data/model_rms_random.model");
+    sky_model *m = tu_model_load("tests/data/model_rms_random.model");
     sky_spectrum *al = tu_spectrum("ore-low-alignment"), *cl = tu_spectrum("ore-low-crosslevel"),
                  *vt = tu_spectrum("ore-high-vertical");
     sky_model_excitation x;
@@ -79,10 +63,10 @@ static void random_vs_scipy(void **state)
  * agree to ~1e-12, and 1e-10 is the issue's requirement. */
 static void compare(const char *spec, double mass, double damping, double b, double kmh)
 {
-    sky_model *m = load("models/meisinger-cabin.model");
-    set(m, "mass", mass);
-    set(m, "damping", damping);
-    set(m, "b", b);
+    sky_model *m = tu_model_load("models/meisinger-cabin.model");
+    tu_model_set(m, "mass", mass);
+    tu_model_set(m, "damping", damping);
+    tu_model_set(m, "b", b);
     sky_params p = sky_params_default();
     p.mass = mass;
     p.damping = damping;
@@ -145,7 +129,7 @@ static void cabin_vs_builtin(void **state)
 static void bad_cases(void **state)
 {
     (void)state;
-    sky_model *m = load("models/meisinger-cabin.model");
+    sky_model *m = tu_model_load("models/meisinger-cabin.model");
     sky_spectrum *cl = tu_spectrum("ore-low-crosslevel"), *al = tu_spectrum("ore-low-alignment");
     sky_model_excitation x;
     sky_model_excitation_init(&x);

@@ -6,16 +6,6 @@
 #include "testutil.h"
 #include "../src/internal.h"
 
-static sky_model *load(const char *rel)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", tu_top(), rel);
-    sky_model *m = NULL;
-    sky_error e;
-    if (sky_model_load(path, &m, &e)) fail_msg("%s: %s", path, e.msg);
-    return m;
-}
-
 static sky_profile *profile(const char *name)
 {
     char path[1024];
@@ -43,7 +33,7 @@ static double max_abs(const double *x, size_t n, size_t stride)
  * series' size here); 1e-10 is the issue's requirement. */
 static void compare(const char *prof_name, double kmh, double damping)
 {
-    sky_model *m = load("models/meisinger-cabin.model");
+    sky_model *m = tu_model_load("models/meisinger-cabin.model");
     sky_error e;
     if (sky_model_set(m, "damping", damping, &e)) fail_msg("%s", e.msg);
     sky_params p = sky_params_default();
@@ -97,7 +87,7 @@ static void cabin_vs_builtin(void **state)
 static void random_vs_exact(void **state)
 {
     (void)state;
-    sky_model *m = load("tests/data/model_sim_random.model");
+    sky_model *m = tu_model_load("tests/data/model_sim_random.model");
     sky_profile *prof = profile("model_sim_profile.csv");
     tu_table t = tu_load("model_sim_ref.txt");
     sky_model_run run = {0};
@@ -136,7 +126,7 @@ static void random_vs_exact(void **state)
 static void bad_cases(void **state)
 {
     (void)state;
-    sky_model *m = load("tests/data/model_sim_random.model");
+    sky_model *m = tu_model_load("tests/data/model_sim_random.model");
     sky_profile *p = profile("simtrack_p025.csv");   /* left and right, no alignment */
     sky_model_run run;
     sky_error e;

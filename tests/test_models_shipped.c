@@ -3,22 +3,6 @@
  * closed forms of its spring, damper and actuator derived in docs/models.md. */
 #include "testutil.h"
 
-static sky_model *load(const char *rel)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", tu_top(), rel);
-    sky_model *m = NULL;
-    sky_error e;
-    if (sky_model_load(path, &m, &e)) fail_msg("%s", e.msg);
-    return m;
-}
-
-static void set(sky_model *m, const char *name, double v)
-{
-    sky_error e;
-    if (sky_model_set(m, name, v, &e)) fail_msg("%s", e.msg);
-}
-
 /* k_s = c_s = 0: the crosslevel response equals the built-in cabin's
  * H_β(jω)/(2a) times the four-axle average ¼ Σ e^(−jωx_i/v), for phi, yc and
  * acc, at 30 frequencies 0.01–100 rad/s, three damping ratios and speeds.
@@ -26,7 +10,7 @@ static void set(sky_model *m, const char *name, double v)
 static void suspension_free_is_paper_cabin(void **state)
 {
     (void)state;
-    sky_model *m = load("models/cabin-lateral-suspension.model");
+    sky_model *m = tu_model_load("models/cabin-lateral-suspension.model");
     const double Ds[] = {0.05, 0.2, 1.0}, vs[] = {20, 50, 120};
     const char *outs[] = {"acc", "phi", "yc"};
     const sky_output bout[] = {SKY_OUT_ACC, SKY_OUT_PHI, SKY_OUT_YC};
@@ -35,9 +19,9 @@ static void suspension_free_is_paper_cabin(void **state)
     for (int k = 0; k < NW; k++) w[k] = 0.01 * pow(10.0, 4.0 * k / (NW - 1));
     for (int id = 0; id < 3; id++)
         for (int iv = 0; iv < 3; iv++) {
-            set(m, "damping", Ds[id]);
+            tu_model_set(m, "damping", Ds[id]);
             double v = vs[iv] / 3.6;
-            set(m, "speed", v);
+            tu_model_set(m, "speed", v);
             sky_params p = sky_params_default();
             p.damping = Ds[id];
             p.speed = v;
@@ -74,14 +58,14 @@ static void suspension_free_is_paper_cabin(void **state)
 static void suspension_actuator_closed_form(void **state)
 {
     (void)state;
-    sky_model *m = load("models/cabin-lateral-suspension.model");
+    sky_model *m = tu_model_load("models/cabin-lateral-suspension.model");
     const double ks[] = {0, 3e5, 2e6}, cs[] = {0, 2e4, 1e5};
     int iT = sky_model_input_index(m, "T");
     assert_true(iT >= 0);
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) {
-            set(m, "k_s", ks[a]);
-            set(m, "c_s", cs[b]);
+            tu_model_set(m, "k_s", ks[a]);
+            tu_model_set(m, "c_s", cs[b]);
             const double mass = 5000, JC = 10000, lc = 2, g = 9.81, D = 0.2;
             double JB = JC + mass * lc * lc, w0 = sqrt(mass * g * lc / JB);
             double kk = w0 * w0 + ks[a] / JB, cc = 2 * D * w0 + cs[b] / JB;
@@ -123,11 +107,11 @@ static void suspension_actuator_closed_form(void **state)
 static void suspension_static_limit(void **state)
 {
     (void)state;
-    sky_model *m = load("models/cabin-lateral-suspension.model");
+    sky_model *m = tu_model_load("models/cabin-lateral-suspension.model");
     const double ks[] = {1e4, 3e5, 1e7};
     for (int a = 0; a < 3; a++) {
-        set(m, "k_s", ks[a]);
-        set(m, "c_s", 5e4);
+        tu_model_set(m, "k_s", ks[a]);
+        tu_model_set(m, "c_s", 5e4);
         double mgl = 5000 * 9.81 * 2, beta = 1 / (2 * 0.2);
         const char *outs[] = {"phi", "rel", "yc", "acc"};
         double want[] = {ks[a] / (mgl + ks[a]) * beta, -mgl / (mgl + ks[a]) * beta,
@@ -193,12 +177,12 @@ static double complex Hq(sky_model *m, sky_model_quantity q, const char *out, do
 static void hbahn_rigid_guide_is_paper_cabin(void **state)
 {
     (void)state;
-    sky_model *m = load("models/h-bahn.model");
-    set(m, "m_empty", 5000);
-    set(m, "Wcab", sqrt(12.0));
-    set(m, "Hcab", sqrt(12.0));
-    set(m, "hanger", 2 - sqrt(12.0) / 2);
-    set(m, "Lb", 6);
+    sky_model *m = tu_model_load("models/h-bahn.model");
+    tu_model_set(m, "m_empty", 5000);
+    tu_model_set(m, "Wcab", sqrt(12.0));
+    tu_model_set(m, "Hcab", sqrt(12.0));
+    tu_model_set(m, "hanger", 2 - sqrt(12.0) / 2);
+    tu_model_set(m, "Lb", 6);
     assert_close(sky_model_param_value(m, (size_t)sky_model_param_index(m, "inertia")), 10000, 1e-14, 0);
     assert_close(sky_model_param_value(m, (size_t)sky_model_param_index(m, "lc")), 2, 1e-15, 0);
     sky_params p = sky_params_default();
@@ -219,7 +203,7 @@ static void hbahn_rigid_guide_is_paper_cabin(void **state)
             double dev[3];
             const double kg[3] = {1e8, 4e8, 1e12};
             for (int j = 0; j < 3; j++) {
-                set(m, "k_g", kg[j]);
+                tu_model_set(m, "k_g", kg[j]);
                 dev[j] = cabs(Hq(m, SKY_MQ_CROSSLEVEL, outs[o], w) - want) / cabs(want);
             }
             if (!(dev[0] / dev[1] > 3.8 && dev[0] / dev[1] < 4.2))
@@ -240,9 +224,9 @@ static void hbahn_rigid_guide_is_paper_cabin(void **state)
 static void hbahn_static_limits(void **state)
 {
     (void)state;
-    sky_model *m = load("models/h-bahn.model");
+    sky_model *m = tu_model_load("models/h-bahn.model");
     for (int pl = 0; pl < 2; pl++) {
-        set(m, "payload", pl ? 4923 : 0);
+        tu_model_set(m, "payload", pl ? 4923 : 0);
         const double a = 0.2, b = 0.6, Lb = 5.689;
         assert_close(creal(Hq(m, SKY_MQ_CROSSLEVEL, "phi", 0)), 0, 0, 1e-13);
         assert_close(creal(Hq(m, SKY_MQ_CROSSLEVEL, "yc", 0)), b / (2 * a), 1e-13, 0);
@@ -274,7 +258,7 @@ static void hbahn_static_limits(void **state)
 static void hbahn_symmetry(void **state)
 {
     (void)state;
-    sky_model *m = load("models/h-bahn.model");
+    sky_model *m = tu_model_load("models/h-bahn.model");
     for (int k = 0; k < 12; k++) {
         double w = 0.1 * pow(10.0, k / 4.0);
         const char *outs[] = {"phi", "yc", "acc"};
@@ -301,9 +285,9 @@ static void hbahn_symmetry(void **state)
 static void hbahn_modes(void **state)
 {
     (void)state;
-    sky_model *m = load("models/h-bahn.model");
+    sky_model *m = tu_model_load("models/h-bahn.model");
     for (int pl = 0; pl < 3; pl++) {
-        set(m, "payload", pl * 4923.0 / 2);
+        tu_model_set(m, "payload", pl * 4923.0 / 2);
         sky_mode modes[6];
         double res[6];
         sky_error e;
@@ -338,7 +322,7 @@ static void hbahn_modes(void **state)
 static void hbahn_against_energies(void **state)
 {
     (void)state;
-    sky_model *m = load("models/h-bahn.model");
+    sky_model *m = tu_model_load("models/h-bahn.model");
     tu_table t = tu_load("hbahn_ref.txt");
     double worst = 0;
     for (size_t i = 0; i < t.nlines; i++) {
@@ -346,7 +330,7 @@ static void hbahn_against_energies(void **state)
         double payload, w, re, im;
         if (sscanf(t.line[i], "%31s %31s %lf %lf %lf %lf", q, out, &payload, &w, &re, &im) != 6)
             fail_msg("bad line %zu of hbahn_ref.txt", i + 1);
-        set(m, "payload", payload);
+        tu_model_set(m, "payload", payload);
         double complex H = Hq(m, sky_model_quantity_parse(q), out, w), want = re + I * im;
         double err = cabs(H - want);
         worst = fmax(worst, err / (cabs(want) + 1e-3));

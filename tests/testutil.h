@@ -128,6 +128,25 @@ __attribute__((unused)) static char *tu_read_file(const char *path, size_t *len)
         return system(cmd_);                                                     \
     }
 
+
+/* A model file of the tree (path relative to the top), or fail. */
+static inline sky_model *tu_model_load(const char *rel)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", tu_top(), rel);
+    sky_model *m = NULL;
+    sky_error e;
+    if (sky_model_load(path, &m, &e)) fail_msg("%s: %s", path, e.msg);
+    return m;
+}
+
+/* sky_model_set, or fail naming the parameter. */
+static inline void tu_model_set(sky_model *m, const char *name, double v)
+{
+    sky_error e;
+    if (sky_model_set(m, name, v, &e)) fail_msg("set %s: %s", name, e.msg);
+}
+
 #endif
 
 /* ---- reference data files (tests/data/NAME.txt): '#' comments, whitespace tokens */
